@@ -1,0 +1,30 @@
+//! pickmap: learn top-down robot grasps from a handful of human labels.
+//!
+//! A simulated UR5 with a parallel-jaw gripper stands between two totes; a 128 x 128 top-down RGB-D
+//! camera looks into tote 1. Data flows one way:
+//!
+//! ```text
+//!  seed ─┐
+//! assets ─► sim (rapier) ──SceneSnapshot (plain data: mesh, pose, colour)──► render (wgpu) ──► Observation
+//!             ▲                                                                     (rgb u8, depth_m f32, mask)
+//!             │                          labels.json + PNGs ◄── label (human GUI / oracle) ◄───────┤
+//!             │                                 │                                                  │
+//!             │                                 ▼                                                  ▼
+//!             │                        train (candle) ──► checkpoint ──► predict: 8 rotations ─► ImageGrasp + heatmaps
+//!             │                                                                                    │
+//!             └──── execute grasp / place ◄── camera: ImageGrasp + depth → WorldGrasp ◄────────────┘
+//! ```
+//!
+//! Modules present so far: [`camera`] (pure pinhole model and grasp conversions), [`grasp`],
+//! [`scene`] (URDF and mesh loading into plain descriptions, the workcell, snapshots),
+//! [`kinematics`] (URDF-chain and UR5 DH forward kinematics), [`render`] (the only module that
+//! names wgpu), [`observation`] and [`vision`].
+
+pub mod camera;
+pub mod grasp;
+pub mod kinematics;
+pub mod observation;
+pub mod render;
+pub mod scene;
+pub mod scene_setup;
+pub mod vision;

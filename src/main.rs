@@ -1,0 +1,189 @@
+//! The `pickmap` command line: subcommands for every job, `--headless` for CI and batch work.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::{Context, Result, bail};
+use clap::{Args, Parser, Subcommand};
+
+use pickmap::camera::{Camera, OrbitCamera};
+use pickmap::kinematics::ur5;
+use pickmap::render::{Gpu, Renderer};
+use pickmap::scene::ObjectSet;
+use pickmap::scene::object_set::assets_dir;
+use pickmap::scene_setup::StaticScene;
+
+#[derive(Parser)]
+#[command(name = "pickmap", version, about = "Learn robot grasps from a handful of human labels")]
+struct Cli {
+    /// Run without a window (CI and batch work).
+    #[arg(long, global = true)]
+    headless: bool,
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Render the top-down camera observation (RGB, depth, mask) of objects standing in tote 1.
+    Render(RenderArgs),
+    /// Measure performance.
+    #[command(subcommand)]
+    Bench(BenchCommand),
+    /// Print the GPU adapter, the asset folder and the objects of an object set.
+    Info(ObjectSetArg),
+}
+
+#[derive(Subcommand)]
+enum BenchCommand {
+    /// Median time of one 128x128 observation render + readback (RGB, depth, mask).
+    Render {
+        #[arg(long, default_value_t = 200)]
+        iterations: usize,
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        #[command(flatten)]
+        set: ObjectSetArg,
+    },
+}
+
+#[derive(Args, Clone)]
+struct ObjectSetArg {
+    /// Folder of objects in the homework layout (<DIR>/<Name>/model.urdf); default: the shipped set.
+    #[arg(long = "object-set", alias = "object_set", value_name = "DIR")]
+    object_set: Option<PathBuf>,
+}
+
+impl ObjectSetArg {
+    fn open(&self) -> Result<ObjectSet> {
+        let dir = self.object_set.clone().unwrap_or_else(ObjectSet::default_dir);
+        ObjectSet::open(&dir).with_context(|| format!("opening the object set {}", dir.display()))
+    }
+}
+
+#[derive(Args)]
+struct RenderArgs {
+    /// Seed of the object placement.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Objects to place (default: every object of the set).
+    #[arg(long, num_args = 1.., value_name = "NAME")]
+    objects: Vec<String>,
+    #[command(flatten)]
+    set: ObjectSetArg,
+    /// Output folder.
+    #[arg(long, default_value = "out/render")]
+    out: PathBuf,
+    /// Also write view.png, a free view of the whole workcell with the robot at home, of this size.
+    #[arg(long, value_name = "WxH", value_parser = parse_size)]
+    view: Option<(u32, u32)>,
+}
+
+fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let (w, h) = s.split_once('x').ok_or_else(|| format!("expected WxH, got '{s}'"))?;
+    let parse = |v: &str| v.trim().parse::<u32>().map_err(|_| format!("'{v}' is not a pixel count"));
+    Ok((parse(w)?, parse(h)?))
+}
+
+fn main() {
+    tracing_subscriber::fmt()
+        .with_env_filter(
+            tracing_subscriber::EnvFilter::try_from_default_env().unwrap_or_else(|_| "info,wgpu=warn,naga=warn".into()),
+        )
+        .with_writer(std::io::stderr)
+        .init();
+    if let Err(e) = run(Cli::parse()) {
+        eprintln!("error: {e:#}");
+        std::process::exit(1);
+    }
+}
+
+fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        Some(Command::Render(args)) => render(args),
+        Some(Command::Bench(BenchCommand::Render { iterations, seed, set })) => bench_render(iterations, seed, &set),
+        Some(Command::Info(set)) => info(&set),
+        None => {
+            if cli.headless {
+                bail!("nothing to do: name a subcommand (see `pickmap --help`)");
+            }
+            bail!("the desktop app is not part of this build yet; run a subcommand, e.g. `pickmap render --headless` (see `pickmap --help`)");
+        }
+    }
+}
+
+fn object_names(set: &ObjectSet, requested: &[String]) -> Result<Vec<String>> {
+    if requested.is_empty() {
+        return Ok(set.names.clone());
+    }
+    for name in requested {
+        if !set.names.contains(name) {
+            bail!("object '{name}' is not in {} (it has: {})", set.dir.display(), set.names.join(", "));
+        }
+    }
+    Ok(requested.to_vec())
+}
+
+fn render(args: RenderArgs) -> Result<()> {
+    let set = args.set.open()?;
+    let names = object_names(&set, &args.objects)?;
+    let scene = StaticScene::build(&assets_dir(), &set, &names, args.seed).context("building the scene")?;
+    let mut renderer = Renderer::new(Gpu::headless()?);
+    let observation = renderer.observe(&scene.camera_snapshot(), &Camera::homework_top_down())?;
+    let mut written = observation.save(&args.out)?;
+    if let Some((w, h)) = args.view {
+        let mut snapshot = scene.camera_snapshot();
+        snapshot.extend(scene.workcell.robot_snapshot(&ur5::HOME_JOINTS_RAD, 0.0425));
+        let view = renderer.render_view(&snapshot, &OrbitCamera::default().camera(w, h))?;
+        let path = args.out.join("view.png");
+        view.save(&path).with_context(|| format!("writing {}", path.display()))?;
+        written.push(path);
+    }
+    let legend: Vec<String> = names.iter().enumerate().map(|(i, n)| format!("{}={n}", i + 1)).collect();
+    println!("seed {}: {} objects (mask ids {})", args.seed, names.len(), legend.join(", "));
+    for path in written {
+        println!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
+fn bench_render(iterations: usize, seed: u64, set: &ObjectSetArg) -> Result<()> {
+    let set = set.open()?;
+    let scene = StaticScene::build(&assets_dir(), &set, &set.names.clone(), seed)?;
+    let snapshot = scene.camera_snapshot();
+    let camera = Camera::homework_top_down();
+    let mut renderer = Renderer::new(Gpu::headless()?);
+    renderer.observe(&snapshot, &camera)?; // warm-up: uploads meshes, builds targets
+    let mut times_ms = Vec::with_capacity(iterations);
+    for _ in 0..iterations.max(1) {
+        let start = Instant::now();
+        std::hint::black_box(renderer.observe(&snapshot, &camera)?);
+        times_ms.push(start.elapsed().as_secs_f64() * 1e3);
+    }
+    times_ms.sort_by(f64::total_cmp);
+    let pct = |p: f64| times_ms[((times_ms.len() - 1) as f64 * p).round() as usize];
+    println!(
+        "observation 128x128 (rgb+depth+mask, {} draw items, {} objects) on {}:",
+        snapshot.items.len(),
+        scene.objects.len(),
+        renderer.gpu().describe()
+    );
+    println!("  median {:.3} ms, p10 {:.3} ms, p90 {:.3} ms over {} renders", pct(0.5), pct(0.1), pct(0.9), times_ms.len());
+    println!("  reference PyBullet camera here: 134 ms -> {:.0}x faster", 134.0 / pct(0.5));
+    Ok(())
+}
+
+fn info(set: &ObjectSetArg) -> Result<()> {
+    println!("assets: {}", assets_dir().display());
+    let set = set.open()?;
+    println!("object set {}: {} objects", set.dir.display(), set.names.len());
+    for name in &set.names {
+        let model = set.load(name)?;
+        println!("  {name}: {} links, {:.3} kg", model.links.len(), model.mass_kg());
+    }
+    match Gpu::headless() {
+        Ok(gpu) => println!("GPU adapter: {}{}", gpu.describe(), if gpu.is_software() { " [software]" } else { "" }),
+        Err(e) => println!("GPU adapter: none ({e})"),
+    }
+    Ok(())
+}

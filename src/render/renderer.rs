@@ -1,0 +1,435 @@
+//! Draws scene snapshots with wgpu into colour, linear depth and mask targets and reads them back.
+
+use std::collections::HashMap;
+
+use nalgebra::{Matrix4, Vector3};
+
+use super::cache::{GpuCache, Vertex, texture_bind_group};
+use super::gpu::{Gpu, RenderError};
+use super::projection::clip_from_camera;
+use super::shaders::SCENE_WGSL;
+use crate::camera::Camera;
+use crate::observation::Observation;
+use crate::scene::snapshot::SceneSnapshot;
+use crate::scene::texture::Texture;
+
+const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+const DEPTH_M_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Float;
+const MASK_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Uint;
+const Z_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+/// Uniform offsets must be multiples of 256 bytes.
+const INSTANCE_STRIDE: u64 = 256;
+/// Light: ambient + directional, from above and a little to the side.
+const LIGHT_DIR_WORLD: [f64; 3] = [0.4, -0.3, 1.0];
+pub const AMBIENT: f32 = 0.45;
+pub const DIFFUSE: f32 = 0.55;
+
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct FrameUniform {
+    light_dir_world: [f32; 4],
+    lighting: [f32; 4],
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct InstanceUniform {
+    clip_from_mesh: [[f32; 4]; 4],
+    camera_from_mesh: [[f32; 4]; 4],
+    world_rotation_from_mesh: [[f32; 4]; 4],
+    color: [f32; 4],
+    ids: [u32; 4],
+}
+
+/// Colour (RGBA8), depth along the optical axis (m; `far` where nothing was drawn) and mask ids, row-major.
+#[derive(Debug, Clone)]
+pub struct RenderOutput {
+    pub width: u32,
+    pub height: u32,
+    pub rgba: Vec<u8>,
+    pub depth_m: Vec<f32>,
+    pub mask: Vec<u32>,
+}
+
+struct Targets {
+    color: wgpu::Texture,
+    depth_m: wgpu::Texture,
+    mask: wgpu::Texture,
+    z: wgpu::TextureView,
+    readback: [wgpu::Buffer; 3],
+    padded_row_bytes: u32,
+}
+
+/// The renderer; it never creates a window and works with any [`Gpu`].
+pub struct Renderer {
+    gpu: Gpu,
+    pipeline: wgpu::RenderPipeline,
+    frame_buffer: wgpu::Buffer,
+    frame_bind_group: wgpu::BindGroup,
+    instance_layout: wgpu::BindGroupLayout,
+    instance_buffer: wgpu::Buffer,
+    instance_bind_group: wgpu::BindGroup,
+    instance_capacity: u64,
+    texture_layout: wgpu::BindGroupLayout,
+    sampler: wgpu::Sampler,
+    white: wgpu::BindGroup,
+    cache: GpuCache,
+    targets: HashMap<(u32, u32), Targets>,
+}
+
+fn to_f32_cols(m: &Matrix4<f64>) -> [[f32; 4]; 4] {
+    std::array::from_fn(|c| std::array::from_fn(|r| m[(r, c)] as f32))
+}
+
+impl Renderer {
+    pub fn new(gpu: Gpu) -> Self {
+        let device = &gpu.device;
+        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("scene.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(SCENE_WGSL.into()),
+        });
+        let uniform_entry = |dynamic: bool| wgpu::BindGroupLayoutEntry {
+            binding: 0,
+            visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+            ty: wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Uniform,
+                has_dynamic_offset: dynamic,
+                min_binding_size: None,
+            },
+            count: None,
+        };
+        let frame_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("frame layout"),
+            entries: &[uniform_entry(false)],
+        });
+        let instance_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("instance layout"),
+            entries: &[uniform_entry(true)],
+        });
+        let texture_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("texture layout"),
+            entries: &[
+                wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                    count: None,
+                },
+            ],
+        });
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("scene pipeline layout"),
+            bind_group_layouts: &[Some(&frame_layout), Some(&instance_layout), Some(&texture_layout)],
+            immediate_size: 0,
+        });
+        let vertex_attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x2];
+        let plain = |format| Some(wgpu::ColorTargetState { format, blend: None, write_mask: wgpu::ColorWrites::ALL });
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("scene pipeline"),
+            layout: Some(&layout),
+            vertex: wgpu::VertexState {
+                module: &shader,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[Some(wgpu::VertexBufferLayout {
+                    array_stride: std::mem::size_of::<Vertex>() as u64,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: &vertex_attributes,
+                })],
+            },
+            primitive: wgpu::PrimitiveState {
+                topology: wgpu::PrimitiveTopology::TriangleList,
+                // Meshes from files may have either winding; draw both sides.
+                cull_mode: None,
+                ..Default::default()
+            },
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: Z_FORMAT,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::Less),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &shader,
+                entry_point: Some("fs_main"),
+                compilation_options: Default::default(),
+                targets: &[plain(COLOR_FORMAT), plain(DEPTH_M_FORMAT), plain(MASK_FORMAT)],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        let frame_buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("frame uniform"),
+            size: std::mem::size_of::<FrameUniform>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let frame_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("frame bind group"),
+            layout: &frame_layout,
+            entries: &[wgpu::BindGroupEntry { binding: 0, resource: frame_buffer.as_entire_binding() }],
+        });
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("diffuse sampler"),
+            address_mode_u: wgpu::AddressMode::Repeat,
+            address_mode_v: wgpu::AddressMode::Repeat,
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..Default::default()
+        });
+        let white = texture_bind_group(device, &gpu.queue, &texture_layout, &sampler, &Texture::from_rgba(1, 1, vec![255; 4]));
+        let (instance_buffer, instance_bind_group) = Self::instance_storage(device, &instance_layout, 64);
+        Self {
+            pipeline,
+            frame_buffer,
+            frame_bind_group,
+            instance_layout,
+            instance_buffer,
+            instance_bind_group,
+            instance_capacity: 64,
+            texture_layout,
+            sampler,
+            white,
+            cache: GpuCache::default(),
+            targets: HashMap::new(),
+            gpu,
+        }
+    }
+
+    pub fn gpu(&self) -> &Gpu {
+        &self.gpu
+    }
+
+    fn instance_storage(device: &wgpu::Device, layout: &wgpu::BindGroupLayout, capacity: u64) -> (wgpu::Buffer, wgpu::BindGroup) {
+        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("instance uniforms"),
+            size: capacity * INSTANCE_STRIDE,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("instance bind group"),
+            layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                    buffer: &buffer,
+                    offset: 0,
+                    size: wgpu::BufferSize::new(std::mem::size_of::<InstanceUniform>() as u64),
+                }),
+            }],
+        });
+        (buffer, bind_group)
+    }
+
+    fn targets(&mut self, width: u32, height: u32) -> &Targets {
+        let device = &self.gpu.device;
+        self.targets.entry((width, height)).or_insert_with(|| {
+            let size = wgpu::Extent3d { width, height, depth_or_array_layers: 1 };
+            let texture = |label, format, usage| {
+                device.create_texture(&wgpu::TextureDescriptor {
+                    label: Some(label),
+                    size,
+                    mip_level_count: 1,
+                    sample_count: 1,
+                    dimension: wgpu::TextureDimension::D2,
+                    format,
+                    usage,
+                    view_formats: &[],
+                })
+            };
+            let readable = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC;
+            // All three targets have 4 bytes per pixel; rows are padded to 256 bytes for the copy.
+            let padded_row_bytes = (width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+            let readback = |label| {
+                device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some(label),
+                    size: padded_row_bytes as u64 * height as u64,
+                    usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+                    mapped_at_creation: false,
+                })
+            };
+            Targets {
+                color: texture("colour target", COLOR_FORMAT, readable),
+                depth_m: texture("depth target", DEPTH_M_FORMAT, readable),
+                mask: texture("mask target", MASK_FORMAT, readable),
+                z: texture("z buffer", Z_FORMAT, wgpu::TextureUsages::RENDER_ATTACHMENT)
+                    .create_view(&wgpu::TextureViewDescriptor::default()),
+                readback: [readback("colour readback"), readback("depth readback"), readback("mask readback")],
+                padded_row_bytes,
+            }
+        })
+    }
+
+    /// Renders `snapshot` through `camera` and reads back colour, depth and mask.
+    pub fn render(&mut self, snapshot: &SceneSnapshot, camera: &Camera) -> Result<RenderOutput, RenderError> {
+        let k = camera.intrinsics;
+        let max = self.gpu.device.limits().max_texture_dimension_2d;
+        if k.width_px == 0 || k.height_px == 0 || k.width_px > max || k.height_px > max {
+            return Err(RenderError::BadSize { width: k.width_px, height: k.height_px, max });
+        }
+        let (width, height) = (k.width_px, k.height_px);
+
+        // Uniforms: composed in f64 so depth stays exact to float precision.
+        let light = Vector3::from(LIGHT_DIR_WORLD).normalize();
+        let frame = FrameUniform {
+            light_dir_world: [light.x as f32, light.y as f32, light.z as f32, 0.0],
+            lighting: [AMBIENT, DIFFUSE, 0.0, 0.0],
+        };
+        self.gpu.queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&frame));
+        let count = snapshot.items.len() as u64;
+        if count > self.instance_capacity {
+            let capacity = count.next_power_of_two();
+            let (buffer, group) = Self::instance_storage(&self.gpu.device, &self.instance_layout, capacity);
+            (self.instance_buffer, self.instance_bind_group, self.instance_capacity) = (buffer, group, capacity);
+        }
+        let clip_from_camera = clip_from_camera(&k);
+        let camera_from_world = camera.camera_from_world().to_homogeneous();
+        let mut bytes = vec![0u8; (count * INSTANCE_STRIDE) as usize];
+        for (i, item) in snapshot.items.iter().enumerate() {
+            let world_from_mesh = item.world_from_mesh.to_homogeneous();
+            let camera_from_mesh = camera_from_world * world_from_mesh;
+            let uniform = InstanceUniform {
+                clip_from_mesh: to_f32_cols(&(clip_from_camera * camera_from_mesh)),
+                camera_from_mesh: to_f32_cols(&camera_from_mesh),
+                world_rotation_from_mesh: to_f32_cols(&item.world_from_mesh.rotation.to_homogeneous()),
+                color: item.material.rgba,
+                ids: [item.mask_id, item.material.texture.is_some() as u32, 0, 0],
+            };
+            let at = i * INSTANCE_STRIDE as usize;
+            bytes[at..at + std::mem::size_of::<InstanceUniform>()].copy_from_slice(bytemuck::bytes_of(&uniform));
+        }
+        if !bytes.is_empty() {
+            self.gpu.queue.write_buffer(&self.instance_buffer, 0, &bytes);
+        }
+        for item in &snapshot.items {
+            self.cache.mesh(&self.gpu.device, &item.mesh);
+            if let Some(t) = &item.material.texture {
+                self.cache.texture(&self.gpu.device, &self.gpu.queue, &self.texture_layout, &self.sampler, t);
+            }
+        }
+        self.targets(width, height);
+        let targets = &self.targets[&(width, height)];
+        let views = [&targets.color, &targets.depth_m, &targets.mask].map(|t| t.create_view(&Default::default()));
+
+        let mut encoder = self.gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("render") });
+        {
+            let attachment = |view, clear: wgpu::Color| {
+                Some(wgpu::RenderPassColorAttachment {
+                    view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations { load: wgpu::LoadOp::Clear(clear), store: wgpu::StoreOp::Store },
+                })
+            };
+            let background = wgpu::Color { r: 0.78, g: 0.82, b: 0.86, a: 1.0 }; // pale sky for free views
+            let far = wgpu::Color { r: k.far_m, g: 0.0, b: 0.0, a: 0.0 };
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("scene pass"),
+                color_attachments: &[
+                    attachment(&views[0], background),
+                    attachment(&views[1], far),
+                    attachment(&views[2], wgpu::Color::TRANSPARENT),
+                ],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &targets.z,
+                    depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Discard }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_pipeline(&self.pipeline);
+            pass.set_bind_group(0, &self.frame_bind_group, &[]);
+            for (i, item) in snapshot.items.iter().enumerate() {
+                let mesh = &self.cache.meshes[&item.mesh.id];
+                if mesh.index_count == 0 {
+                    continue;
+                }
+                pass.set_bind_group(1, &self.instance_bind_group, &[(i as u64 * INSTANCE_STRIDE) as u32]);
+                let texture = item.material.texture.as_ref().map(|t| &self.cache.textures[&t.id]).unwrap_or(&self.white);
+                pass.set_bind_group(2, texture, &[]);
+                pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+                pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..mesh.index_count, 0, 0..1);
+            }
+        }
+        let size = wgpu::Extent3d { width, height, depth_or_array_layers: 1 };
+        for (texture, buffer) in [&targets.color, &targets.depth_m, &targets.mask].into_iter().zip(&targets.readback) {
+            encoder.copy_texture_to_buffer(
+                texture.as_image_copy(),
+                wgpu::TexelCopyBufferInfo {
+                    buffer,
+                    layout: wgpu::TexelCopyBufferLayout {
+                        offset: 0,
+                        bytes_per_row: Some(targets.padded_row_bytes),
+                        rows_per_image: Some(height),
+                    },
+                },
+                size,
+            );
+        }
+        self.gpu.queue.submit([encoder.finish()]);
+
+        let (tx, rx) = std::sync::mpsc::channel();
+        for (i, buffer) in targets.readback.iter().enumerate() {
+            let tx = tx.clone();
+            buffer.slice(..).map_async(wgpu::MapMode::Read, move |r| {
+                let _ = tx.send((i, r));
+            });
+        }
+        drop(tx);
+        self.gpu
+            .device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|e| RenderError::Readback { what: "all", reason: e.to_string() })?;
+        const NAMES: [&str; 3] = ["colour", "depth", "mask"];
+        for _ in 0..targets.readback.len() {
+            let (i, result) = rx.recv().map_err(|_| RenderError::Readback { what: "all", reason: "map callback never ran".into() })?;
+            result.map_err(|e| RenderError::Readback { what: NAMES[i], reason: e.to_string() })?;
+        }
+        let row = (width * 4) as usize;
+        let unpad = |buffer: &wgpu::Buffer, what: &'static str| -> Result<Vec<u8>, RenderError> {
+            let data = buffer.slice(..).get_mapped_range().map_err(|e| RenderError::Readback { what, reason: e.to_string() })?;
+            let mut out = Vec::with_capacity(row * height as usize);
+            for r in 0..height as usize {
+                let start = r * targets.padded_row_bytes as usize;
+                out.extend_from_slice(&data[start..start + row]);
+            }
+            Ok(out)
+        };
+        let rgba = unpad(&targets.readback[0], NAMES[0])?;
+        let depth_m: Vec<f32> = bytemuck::pod_collect_to_vec(&unpad(&targets.readback[1], NAMES[1])?);
+        let mask: Vec<u32> = bytemuck::pod_collect_to_vec(&unpad(&targets.readback[2], NAMES[2])?);
+        for buffer in &targets.readback {
+            buffer.unmap();
+        }
+        Ok(RenderOutput { width, height, rgba, depth_m, mask })
+    }
+
+    /// The camera observation: RGB, depth (m) and instance mask.
+    pub fn observe(&mut self, snapshot: &SceneSnapshot, camera: &Camera) -> Result<Observation, RenderError> {
+        let out = self.render(snapshot, camera)?;
+        let rgb = out.rgba.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect();
+        Ok(Observation { width: out.width, height: out.height, rgb, depth_m: out.depth_m, mask: out.mask })
+    }
+
+    /// A colour image of any size from any camera (e.g. the GUI's orbit view), RGBA8 row-major.
+    pub fn render_view(&mut self, snapshot: &SceneSnapshot, camera: &Camera) -> Result<image::RgbaImage, RenderError> {
+        let out = self.render(snapshot, camera)?;
+        Ok(image::RgbaImage::from_raw(out.width, out.height, out.rgba).expect("readback has width*height*4 bytes"))
+    }
+}

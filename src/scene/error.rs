@@ -1,0 +1,35 @@
+//! Typed errors of scene loading; each names the file and the element at fault.
+
+use std::path::PathBuf;
+
+#[derive(Debug, thiserror::Error)]
+pub enum SceneError {
+    #[error("cannot read {path}: {source}")]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("malformed URDF {path}: {message}")]
+    MalformedUrdf { path: PathBuf, message: String },
+    #[error("URDF {path}, link '{link}': unknown geometry <{element}> (expected box, cylinder, sphere, capsule or mesh)")]
+    UnknownGeometry { path: PathBuf, link: String, element: String },
+    #[error("URDF {urdf}, link '{link}': mesh file {mesh} does not exist")]
+    MissingMesh { urdf: PathBuf, link: String, mesh: PathBuf },
+    #[error("mesh {mesh}: texture {texture} does not exist")]
+    MissingTexture { mesh: PathBuf, texture: PathBuf },
+    #[error("URDF {urdf}, link '{link}': material '{material}': texture {texture} does not exist")]
+    MissingMaterialTexture { urdf: PathBuf, link: String, material: String, texture: PathBuf },
+    #[error("cannot decode texture {path}: {message}")]
+    BadTexture { path: PathBuf, message: String },
+    #[error("mesh {path}: {message}")]
+    BadMesh { path: PathBuf, message: String },
+    #[error("mesh {path}: unsupported format '{extension}' (expected .obj or .stl)")]
+    UnsupportedMesh { path: PathBuf, extension: String },
+    #[error("URDF {path}: {message}")]
+    BadStructure { path: PathBuf, message: String },
+    #[error("object set {dir}: {message}")]
+    ObjectSet { dir: PathBuf, message: String },
+}
+
+pub type SceneResult<T> = Result<T, SceneError>;

@@ -1,0 +1,18 @@
+//! Scene descriptions: URDF and mesh loading into plain data, the workcell, object sets and snapshots.
+
+pub mod description;
+pub mod error;
+pub mod mesh;
+pub mod mesh_file;
+pub mod object_set;
+pub mod placement;
+pub mod snapshot;
+pub mod texture;
+pub mod urdf;
+pub mod workcell;
+
+pub use description::{Material, Model};
+pub use error::{SceneError, SceneResult};
+pub use object_set::ObjectSet;
+pub use snapshot::{DrawItem, SceneSnapshot};
+pub use workcell::Workcell;

@@ -1,0 +1,135 @@
+//! Object sets in the homework layout: `<dir>/<Name>/model.urdf`, plus the train/test split.
+
+use std::path::{Path, PathBuf};
+
+use super::description::Model;
+use super::error::{SceneError, SceneResult};
+use super::urdf::load_urdf;
+
+/// The homework's training objects (split.csv "train").
+pub const TRAIN_OBJECTS: [&str; 5] = ["YcbHammer", "YcbMediumClamp", "YcbMustardBottle", "YcbPowerDrill", "YcbTomatoSoupCan"];
+/// The homework's test objects (split.csv "test").
+pub const TEST_OBJECTS: [&str; 10] = [
+    "YcbBanana",
+    "YcbChipsCan",
+    "YcbFoamBrick",
+    "YcbGelatinBox",
+    "YcbMasterChefCan",
+    "YcbPear",
+    "YcbPottedMeatCan",
+    "YcbScissors",
+    "YcbStrawberry",
+    "YcbTennisBall",
+];
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Split {
+    Train,
+    Test,
+}
+
+/// A folder of objects in the homework layout.
+#[derive(Debug, Clone)]
+pub struct ObjectSet {
+    pub dir: PathBuf,
+    /// Object names, sorted (the folder names that hold a `model.urdf`).
+    pub names: Vec<String>,
+    /// (name, split) from `split.csv` when the set has one (in the folder or its parent).
+    pub split: Vec<(String, Split)>,
+}
+
+/// The project's asset folder: `./assets` when run from the repository, else the one the crate was built from.
+pub fn assets_dir() -> PathBuf {
+    if let Ok(dir) = std::env::var("PICKMAP_ASSETS") {
+        return PathBuf::from(dir);
+    }
+    let local = PathBuf::from("assets");
+    if local.join("objects").is_dir() {
+        return local;
+    }
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("assets")
+}
+
+impl ObjectSet {
+    /// The shipped primitive objects.
+    pub fn default_dir() -> PathBuf {
+        assets_dir().join("objects")
+    }
+
+    pub fn open(dir: &Path) -> SceneResult<Self> {
+        let entries = std::fs::read_dir(dir).map_err(|source| SceneError::Io { path: dir.to_path_buf(), source })?;
+        let mut names = Vec::new();
+        for entry in entries {
+            let entry = entry.map_err(|source| SceneError::Io { path: dir.to_path_buf(), source })?;
+            if entry.path().join("model.urdf").is_file()
+                && let Some(name) = entry.file_name().to_str()
+            {
+                names.push(name.to_string());
+            }
+        }
+        names.sort();
+        if names.is_empty() {
+            return Err(SceneError::ObjectSet { dir: dir.to_path_buf(), message: "no <Name>/model.urdf inside".into() });
+        }
+        let split_path = [dir.join("split.csv"), dir.parent().map(|p| p.join("split.csv")).unwrap_or_default()]
+            .into_iter()
+            .find(|p| p.is_file());
+        let split = match split_path {
+            Some(p) => parse_split(&p)?,
+            None => Vec::new(),
+        };
+        Ok(Self { dir: dir.to_path_buf(), names, split })
+    }
+
+    pub fn urdf_path(&self, name: &str) -> PathBuf {
+        self.dir.join(name).join("model.urdf")
+    }
+
+    pub fn load(&self, name: &str) -> SceneResult<Model> {
+        if !self.names.iter().any(|n| n == name) {
+            return Err(SceneError::ObjectSet {
+                dir: self.dir.clone(),
+                message: format!("no object '{name}' (has: {})", self.names.join(", ")),
+            });
+        }
+        load_urdf(&self.urdf_path(name))
+    }
+
+    /// Names in a split: from `split.csv` if present, else the homework's lists.
+    pub fn names_in(&self, split: Split) -> Vec<String> {
+        if self.split.is_empty() {
+            let list: &[&str] = match split {
+                Split::Train => &TRAIN_OBJECTS,
+                Split::Test => &TEST_OBJECTS,
+            };
+            return list.iter().map(|s| s.to_string()).collect();
+        }
+        self.split.iter().filter(|(_, s)| *s == split).map(|(n, _)| n.clone()).collect()
+    }
+}
+
+/// `split.csv`: one `name,train|test` per line; a header line and blank lines are skipped.
+pub fn parse_split(path: &Path) -> SceneResult<Vec<(String, Split)>> {
+    let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io { path: path.to_path_buf(), source })?;
+    let mut out = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        let line = line.trim();
+        if line.is_empty() {
+            continue;
+        }
+        let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+        let split = match fields.get(1).map(|s| s.to_ascii_lowercase()).as_deref() {
+            Some("train") => Split::Train,
+            Some("test") => Split::Test,
+            _ if i == 0 => continue, // header
+            _ => {
+                return Err(SceneError::ObjectSet {
+                    dir: path.to_path_buf(),
+                    message: format!("line {}: expected 'name,train' or 'name,test', got '{line}'", i + 1),
+                });
+            }
+        };
+        out.push((fields[0].to_string(), split));
+    }
+    Ok(out)
+}

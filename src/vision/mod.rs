@@ -1,0 +1,3 @@
+//! Pure image operations (no GPU, no physics).
+
+pub mod colormap;
