@@ -5,7 +5,9 @@
 //! camera frame is OpenCV's (x right, y down, z along the optical axis);
 //! depth is metric distance along the optical axis.
 
-use nalgebra::{Isometry3, Matrix3, Point2, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{
+    Isometry3, Matrix3, Point2, Point3, Rotation3, Translation3, UnitQuaternion, Vector3,
+};
 
 use crate::grasp::{ImageGrasp, WorldGrasp};
 
@@ -14,6 +16,7 @@ pub const IMAGE_SIZE: u32 = 128;
 /// Field of view of the homework camera, horizontal and vertical, in degrees.
 pub const HOMEWORK_FOV_DEG: f64 = 80.0;
 /// Height of the homework camera above the world origin (m).
+#[allow(clippy::approx_constant)] // the homework states 0.70711 (about 1/sqrt 2), not the exact constant
 pub const HOMEWORK_CAMERA_HEIGHT_M: f64 = 0.70711;
 /// Where the homework camera looks from, in the world (m).
 pub const HOMEWORK_CAMERA_POSITION_M: [f64; 3] = [0.5, 0.0, HOMEWORK_CAMERA_HEIGHT_M];
@@ -37,7 +40,14 @@ pub struct Intrinsics {
 
 impl Intrinsics {
     /// Intrinsics for a symmetric field of view: `f = (size / 2) / tan(fov / 2)`, principal point at `size / 2`.
-    pub fn from_fov(width_px: u32, height_px: u32, fov_x_deg: f64, fov_y_deg: f64, near_m: f64, far_m: f64) -> Self {
+    pub fn from_fov(
+        width_px: u32,
+        height_px: u32,
+        fov_x_deg: f64,
+        fov_y_deg: f64,
+        near_m: f64,
+        far_m: f64,
+    ) -> Self {
         let fx_px = (width_px as f64 / 2.0) / (fov_x_deg.to_radians() / 2.0).tan();
         let fy_px = (height_px as f64 / 2.0) / (fov_y_deg.to_radians() / 2.0).tan();
         Self {
@@ -54,12 +64,21 @@ impl Intrinsics {
 
     /// The homework camera: 128 x 128, fov 80 degrees, near 0.01, far 10.
     pub fn homework() -> Self {
-        Self::from_fov(IMAGE_SIZE, IMAGE_SIZE, HOMEWORK_FOV_DEG, HOMEWORK_FOV_DEG, 0.01, 10.0)
+        Self::from_fov(
+            IMAGE_SIZE,
+            IMAGE_SIZE,
+            HOMEWORK_FOV_DEG,
+            HOMEWORK_FOV_DEG,
+            0.01,
+            10.0,
+        )
     }
 
     /// The 3x3 matrix `K`.
     pub fn matrix(&self) -> Matrix3<f64> {
-        Matrix3::new(self.fx_px, 0.0, self.cx_px, 0.0, self.fy_px, self.cy_px, 0.0, 0.0, 1.0)
+        Matrix3::new(
+            self.fx_px, 0.0, self.cx_px, 0.0, self.fy_px, self.cy_px, 0.0, 0.0, 1.0,
+        )
     }
 }
 
@@ -75,11 +94,21 @@ pub struct Camera {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum CameraError {
     #[error("pixel ({x}, {y}) is outside the {width}x{height} image")]
-    PixelOutside { x: f64, y: f64, width: u32, height: u32 },
+    PixelOutside {
+        x: f64,
+        y: f64,
+        width: u32,
+        height: u32,
+    },
     #[error("depth {depth_m} m at pixel ({x}, {y}) is not a finite positive distance")]
     BadDepth { x: f64, y: f64, depth_m: f64 },
     #[error("point ({px}, {py}, {pz}) in the world is behind the camera (depth {depth_m} m)")]
-    BehindCamera { px: f64, py: f64, pz: f64, depth_m: f64 },
+    BehindCamera {
+        px: f64,
+        py: f64,
+        pz: f64,
+        depth_m: f64,
+    },
 }
 
 impl Camera {
@@ -107,7 +136,12 @@ impl Camera {
     }
 
     /// A camera at `eye` looking at `target`, with `up_hint` pointing up on screen.
-    pub fn look_at(intrinsics: Intrinsics, eye: Point3<f64>, target: Point3<f64>, up_hint: Vector3<f64>) -> Self {
+    pub fn look_at(
+        intrinsics: Intrinsics,
+        eye: Point3<f64>,
+        target: Point3<f64>,
+        up_hint: Vector3<f64>,
+    ) -> Self {
         let z_cam = (target - eye).normalize();
         // OpenCV axes: x right = forward x up, y down = forward x right.
         let mut x_cam = z_cam.cross(&up_hint);
@@ -116,7 +150,8 @@ impl Camera {
         }
         let x_cam = x_cam.normalize();
         let y_cam = z_cam.cross(&x_cam);
-        let rotation = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[x_cam, y_cam, z_cam]));
+        let rotation =
+            Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[x_cam, y_cam, z_cam]));
         Self {
             intrinsics,
             world_from_camera: Isometry3::from_parts(
@@ -135,7 +170,10 @@ impl Camera {
         let k = &self.intrinsics;
         let z = point_in_camera.z;
         (
-            Point2::new(k.fx_px * point_in_camera.x / z + k.cx_px, k.fy_px * point_in_camera.y / z + k.cy_px),
+            Point2::new(
+                k.fx_px * point_in_camera.x / z + k.cx_px,
+                k.fy_px * point_in_camera.y / z + k.cy_px,
+            ),
             z,
         )
     }
@@ -197,14 +235,23 @@ impl Camera {
         if inside {
             Ok(())
         } else {
-            Err(CameraError::PixelOutside { x, y, width: k.width_px, height: k.height_px })
+            Err(CameraError::PixelOutside {
+                x,
+                y,
+                width: k.width_px,
+                height: k.height_px,
+            })
         }
     }
 
     /// Image grasp + the depth image's value at its pixel to a world grasp, as the homework does it:
     /// `p = pixel_to_world(x, y, depth)`, `z = max(0.022, p.z - 0.05)`, and the finger-closing
     /// direction is the image direction `(cos a, sin a)` carried into the world by the camera axes.
-    pub fn image_grasp_to_world(&self, grasp: &ImageGrasp, depth_m: f64) -> Result<WorldGrasp, CameraError> {
+    pub fn image_grasp_to_world(
+        &self,
+        grasp: &ImageGrasp,
+        depth_m: f64,
+    ) -> Result<WorldGrasp, CameraError> {
         let surface = self.pixel_to_world(grasp.x, grasp.y, depth_m)?;
         let angle = grasp.angle_deg.to_radians();
         let direction_in_camera = Vector3::new(angle.cos(), angle.sin(), 0.0);
@@ -286,6 +333,7 @@ mod tests {
     }
 
     #[test]
+    #[allow(clippy::approx_constant)] // DESIGN.md states the check with depth 0.7071
     fn pixel_origin_at_design_depth_is_the_stated_world_point() {
         let cam = Camera::homework_top_down();
         let p = cam.pixel_to_world(0.0, 0.0, 0.7071).unwrap();
@@ -307,15 +355,26 @@ mod tests {
     fn image_axes_follow_world_axes() {
         let cam = Camera::homework_top_down();
         let right = cam.world_to_pixel(&Point3::new(0.5, 0.1, 0.0)).unwrap();
-        assert!(right.x > 64.0 && close(right.y, 64.0, 1e-9), "world +y is image +x: {right}");
+        assert!(
+            right.x > 64.0 && close(right.y, 64.0, 1e-9),
+            "world +y is image +x: {right}"
+        );
         let down = cam.world_to_pixel(&Point3::new(0.6, 0.0, 0.0)).unwrap();
-        assert!(down.y > 64.0 && close(down.x, 64.0, 1e-9), "world +x is image +y: {down}");
+        assert!(
+            down.y > 64.0 && close(down.x, 64.0, 1e-9),
+            "world +x is image +y: {down}"
+        );
     }
 
     #[test]
     fn project_unproject_round_trip() {
         let cam = Camera::homework_top_down();
-        for &(x, y, z) in &[(0.5, 0.0, 0.0), (0.3, -0.2, 0.1), (0.7, 0.25, 0.05), (0.45, 0.1, 0.3)] {
+        for &(x, y, z) in &[
+            (0.5, 0.0, 0.0),
+            (0.3, -0.2, 0.1),
+            (0.7, 0.25, 0.05),
+            (0.45, 0.1, 0.3),
+        ] {
             let p = Point3::new(x, y, z);
             let (px, depth) = cam.project(&p).unwrap();
             let q = cam.unproject(px, depth);
@@ -326,7 +385,12 @@ mod tests {
     #[test]
     fn look_at_camera_sees_its_target_at_the_principal_point() {
         let k = Intrinsics::from_fov(320, 240, 60.0, 45.0, 0.01, 10.0);
-        let cam = Camera::look_at(k, Point3::new(1.5, -1.0, 1.2), Point3::new(0.0, 0.0, 0.3), Vector3::z());
+        let cam = Camera::look_at(
+            k,
+            Point3::new(1.5, -1.0, 1.2),
+            Point3::new(0.0, 0.0, 0.3),
+            Vector3::z(),
+        );
         let (px, _) = cam.project(&Point3::new(0.0, 0.0, 0.3)).unwrap();
         assert!(close(px.x, 160.0, 1e-9) && close(px.y, 120.0, 1e-9), "{px}");
         // World up must appear up on screen (smaller row).
@@ -337,29 +401,56 @@ mod tests {
     #[test]
     fn pixel_outside_and_bad_depth_are_errors() {
         let cam = Camera::homework_top_down();
-        assert!(matches!(cam.pixel_to_world(128.0, 3.0, 0.7), Err(CameraError::PixelOutside { .. })));
-        assert!(matches!(cam.pixel_to_world(-1.0, 3.0, 0.7), Err(CameraError::PixelOutside { .. })));
-        assert!(matches!(cam.pixel_to_world(3.0, 3.0, f64::NAN), Err(CameraError::BadDepth { .. })));
-        assert!(matches!(cam.pixel_to_world(3.0, 3.0, 0.0), Err(CameraError::BadDepth { .. })));
+        assert!(matches!(
+            cam.pixel_to_world(128.0, 3.0, 0.7),
+            Err(CameraError::PixelOutside { .. })
+        ));
+        assert!(matches!(
+            cam.pixel_to_world(-1.0, 3.0, 0.7),
+            Err(CameraError::PixelOutside { .. })
+        ));
+        assert!(matches!(
+            cam.pixel_to_world(3.0, 3.0, f64::NAN),
+            Err(CameraError::BadDepth { .. })
+        ));
+        assert!(matches!(
+            cam.pixel_to_world(3.0, 3.0, 0.0),
+            Err(CameraError::BadDepth { .. })
+        ));
     }
 
     #[test]
     fn grasp_angles_map_to_world_closing_axes() {
         let cam = Camera::homework_top_down();
         let depth = 0.6;
-        let g0 = cam.image_grasp_to_world(&ImageGrasp::new(64.0, 64.0, 0.0), depth).unwrap();
+        let g0 = cam
+            .image_grasp_to_world(&ImageGrasp::new(64.0, 64.0, 0.0), depth)
+            .unwrap();
         let d0 = g0.closing_direction();
-        assert!(close(d0.x, 0.0, 1e-12) && close(d0.y.abs(), 1.0, 1e-12), "angle 0 closes along world y: {d0}");
-        let g90 = cam.image_grasp_to_world(&ImageGrasp::new(64.0, 64.0, 90.0), depth).unwrap();
+        assert!(
+            close(d0.x, 0.0, 1e-12) && close(d0.y.abs(), 1.0, 1e-12),
+            "angle 0 closes along world y: {d0}"
+        );
+        let g90 = cam
+            .image_grasp_to_world(&ImageGrasp::new(64.0, 64.0, 90.0), depth)
+            .unwrap();
         let d90 = g90.closing_direction();
-        assert!(close(d90.x.abs(), 1.0, 1e-12) && close(d90.y, 0.0, 1e-12), "angle 90 closes along world x: {d90}");
+        assert!(
+            close(d90.x.abs(), 1.0, 1e-12) && close(d90.y, 0.0, 1e-12),
+            "angle 90 closes along world x: {d90}"
+        );
         // The closing direction is (sin a, cos a, 0) up to the jaw's symmetry.
         for k in 0..8 {
             let a = 22.5 * k as f64;
-            let g = cam.image_grasp_to_world(&ImageGrasp::new(50.0, 70.0, a), depth).unwrap();
+            let g = cam
+                .image_grasp_to_world(&ImageGrasp::new(50.0, 70.0, a), depth)
+                .unwrap();
             let d = g.closing_direction();
             let expected = Vector3::new(a.to_radians().sin(), a.to_radians().cos(), 0.0);
-            assert!(close(d.dot(&expected).abs(), 1.0, 1e-12), "a = {a}: {d} vs {expected}");
+            assert!(
+                close(d.dot(&expected).abs(), 1.0, 1e-12),
+                "a = {a}: {d} vs {expected}"
+            );
         }
     }
 
@@ -367,11 +458,20 @@ mod tests {
     fn grasp_angle_and_its_half_turn_are_the_same_grasp() {
         let cam = Camera::homework_top_down();
         for a in [0.0, 22.5, 45.0, 67.5, 90.0, 112.5, 135.0, 157.5] {
-            let g = cam.image_grasp_to_world(&ImageGrasp::new(40.0, 80.0, a), 0.65).unwrap();
-            let h = cam.image_grasp_to_world(&ImageGrasp::new(40.0, 80.0, a + 180.0), 0.65).unwrap();
+            let g = cam
+                .image_grasp_to_world(&ImageGrasp::new(40.0, 80.0, a), 0.65)
+                .unwrap();
+            let h = cam
+                .image_grasp_to_world(&ImageGrasp::new(40.0, 80.0, a + 180.0), 0.65)
+                .unwrap();
             assert!((g.position_m - h.position_m).norm() < 1e-12);
             let same_axis = g.closing_direction().dot(&h.closing_direction()).abs();
-            assert!(close(same_axis, 1.0, 1e-12), "{a}: {} vs {}", g.yaw_rad, h.yaw_rad);
+            assert!(
+                close(same_axis, 1.0, 1e-12),
+                "{a}: {} vs {}",
+                g.yaw_rad,
+                h.yaw_rad
+            );
         }
     }
 
@@ -379,10 +479,21 @@ mod tests {
     fn grasp_height_follows_the_homework_rule() {
         let cam = Camera::homework_top_down();
         // Floor under the centre at depth 0.695 -> surface z 0.0121 -> clamped to 0.022.
-        let low = cam.image_grasp_to_world(&ImageGrasp::new(64.0, 64.0, 0.0), 0.695).unwrap();
+        let low = cam
+            .image_grasp_to_world(&ImageGrasp::new(64.0, 64.0, 0.0), 0.695)
+            .unwrap();
         assert!(close(low.position_m.z, MIN_GRASP_HEIGHT_M, 1e-12));
         // A surface 0.2 m up -> z = 0.15.
-        let high = cam.image_grasp_to_world(&ImageGrasp::new(64.0, 64.0, 0.0), HOMEWORK_CAMERA_HEIGHT_M - 0.2).unwrap();
-        assert!(close(high.position_m.z, 0.15, 1e-9), "{}", high.position_m.z);
+        let high = cam
+            .image_grasp_to_world(
+                &ImageGrasp::new(64.0, 64.0, 0.0),
+                HOMEWORK_CAMERA_HEIGHT_M - 0.2,
+            )
+            .unwrap();
+        assert!(
+            close(high.position_m.z, 0.15, 1e-9),
+            "{}",
+            high.position_m.z
+        );
     }
 }

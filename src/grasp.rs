@@ -92,8 +92,14 @@ mod tests {
     fn finger_points_are_symmetric_about_the_centre() {
         let g = ImageGrasp::new(10.0, 20.0, 90.0);
         let [a, b] = g.finger_points(10.0);
-        assert!((a.0 - 10.0).abs() < 1e-12 && (a.1 - 10.0).abs() < 1e-12, "{a:?}");
-        assert!((b.0 - 10.0).abs() < 1e-12 && (b.1 - 30.0).abs() < 1e-12, "{b:?}");
+        assert!(
+            (a.0 - 10.0).abs() < 1e-12 && (a.1 - 10.0).abs() < 1e-12,
+            "{a:?}"
+        );
+        assert!(
+            (b.0 - 10.0).abs() < 1e-12 && (b.1 - 30.0).abs() < 1e-12,
+            "{b:?}"
+        );
     }
 
     #[test]

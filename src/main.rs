@@ -14,7 +14,11 @@ use pickmap::scene::object_set::assets_dir;
 use pickmap::scene_setup::StaticScene;
 
 #[derive(Parser)]
-#[command(name = "pickmap", version, about = "Learn robot grasps from a handful of human labels")]
+#[command(
+    name = "pickmap",
+    version,
+    about = "Learn robot grasps from a handful of human labels"
+)]
 struct Cli {
     /// Run without a window (CI and batch work).
     #[arg(long, global = true)]
@@ -56,7 +60,10 @@ struct ObjectSetArg {
 
 impl ObjectSetArg {
     fn open(&self) -> Result<ObjectSet> {
-        let dir = self.object_set.clone().unwrap_or_else(ObjectSet::default_dir);
+        let dir = self
+            .object_set
+            .clone()
+            .unwrap_or_else(ObjectSet::default_dir);
         ObjectSet::open(&dir).with_context(|| format!("opening the object set {}", dir.display()))
     }
 }
@@ -80,15 +87,22 @@ struct RenderArgs {
 }
 
 fn parse_size(s: &str) -> Result<(u32, u32), String> {
-    let (w, h) = s.split_once('x').ok_or_else(|| format!("expected WxH, got '{s}'"))?;
-    let parse = |v: &str| v.trim().parse::<u32>().map_err(|_| format!("'{v}' is not a pixel count"));
+    let (w, h) = s
+        .split_once('x')
+        .ok_or_else(|| format!("expected WxH, got '{s}'"))?;
+    let parse = |v: &str| {
+        v.trim()
+            .parse::<u32>()
+            .map_err(|_| format!("'{v}' is not a pixel count"))
+    };
     Ok((parse(w)?, parse(h)?))
 }
 
 fn main() {
     tracing_subscriber::fmt()
         .with_env_filter(
-            tracing_subscriber::EnvFilter::try_from_default_env().unwrap_or_else(|_| "info,wgpu=warn,naga=warn".into()),
+            tracing_subscriber::EnvFilter::try_from_default_env()
+                .unwrap_or_else(|_| "info,wgpu=warn,naga=warn".into()),
         )
         .with_writer(std::io::stderr)
         .init();
@@ -101,13 +115,19 @@ fn main() {
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Some(Command::Render(args)) => render(args),
-        Some(Command::Bench(BenchCommand::Render { iterations, seed, set })) => bench_render(iterations, seed, &set),
+        Some(Command::Bench(BenchCommand::Render {
+            iterations,
+            seed,
+            set,
+        })) => bench_render(iterations, seed, &set),
         Some(Command::Info(set)) => info(&set),
         None => {
             if cli.headless {
                 bail!("nothing to do: name a subcommand (see `pickmap --help`)");
             }
-            bail!("the desktop app is not part of this build yet; run a subcommand, e.g. `pickmap render --headless` (see `pickmap --help`)");
+            bail!(
+                "the desktop app is not part of this build yet; run a subcommand, e.g. `pickmap render --headless` (see `pickmap --help`)"
+            );
         }
     }
 }
@@ -118,7 +138,11 @@ fn object_names(set: &ObjectSet, requested: &[String]) -> Result<Vec<String>> {
     }
     for name in requested {
         if !set.names.contains(name) {
-            bail!("object '{name}' is not in {} (it has: {})", set.dir.display(), set.names.join(", "));
+            bail!(
+                "object '{name}' is not in {} (it has: {})",
+                set.dir.display(),
+                set.names.join(", ")
+            );
         }
     }
     Ok(requested.to_vec())
@@ -127,7 +151,8 @@ fn object_names(set: &ObjectSet, requested: &[String]) -> Result<Vec<String>> {
 fn render(args: RenderArgs) -> Result<()> {
     let set = args.set.open()?;
     let names = object_names(&set, &args.objects)?;
-    let scene = StaticScene::build(&assets_dir(), &set, &names, args.seed).context("building the scene")?;
+    let scene =
+        StaticScene::build(&assets_dir(), &set, &names, args.seed).context("building the scene")?;
     let mut renderer = Renderer::new(Gpu::headless()?);
     let observation = renderer.observe(&scene.camera_snapshot(), &Camera::homework_top_down())?;
     let mut written = observation.save(&args.out)?;
@@ -136,11 +161,21 @@ fn render(args: RenderArgs) -> Result<()> {
         snapshot.extend(scene.workcell.robot_snapshot(&ur5::HOME_JOINTS_RAD, 0.0425));
         let view = renderer.render_view(&snapshot, &OrbitCamera::default().camera(w, h))?;
         let path = args.out.join("view.png");
-        view.save(&path).with_context(|| format!("writing {}", path.display()))?;
+        view.save(&path)
+            .with_context(|| format!("writing {}", path.display()))?;
         written.push(path);
     }
-    let legend: Vec<String> = names.iter().enumerate().map(|(i, n)| format!("{}={n}", i + 1)).collect();
-    println!("seed {}: {} objects (mask ids {})", args.seed, names.len(), legend.join(", "));
+    let legend: Vec<String> = names
+        .iter()
+        .enumerate()
+        .map(|(i, n)| format!("{}={n}", i + 1))
+        .collect();
+    println!(
+        "seed {}: {} objects (mask ids {})",
+        args.seed,
+        names.len(),
+        legend.join(", ")
+    );
     for path in written {
         println!("wrote {}", path.display());
     }
@@ -168,21 +203,42 @@ fn bench_render(iterations: usize, seed: u64, set: &ObjectSetArg) -> Result<()> 
         scene.objects.len(),
         renderer.gpu().describe()
     );
-    println!("  median {:.3} ms, p10 {:.3} ms, p90 {:.3} ms over {} renders", pct(0.5), pct(0.1), pct(0.9), times_ms.len());
-    println!("  reference PyBullet camera here: 134 ms -> {:.0}x faster", 134.0 / pct(0.5));
+    println!(
+        "  median {:.3} ms, p10 {:.3} ms, p90 {:.3} ms over {} renders",
+        pct(0.5),
+        pct(0.1),
+        pct(0.9),
+        times_ms.len()
+    );
+    println!(
+        "  reference PyBullet camera here: 134 ms -> {:.0}x faster",
+        134.0 / pct(0.5)
+    );
     Ok(())
 }
 
 fn info(set: &ObjectSetArg) -> Result<()> {
     println!("assets: {}", assets_dir().display());
     let set = set.open()?;
-    println!("object set {}: {} objects", set.dir.display(), set.names.len());
+    println!(
+        "object set {}: {} objects",
+        set.dir.display(),
+        set.names.len()
+    );
     for name in &set.names {
         let model = set.load(name)?;
-        println!("  {name}: {} links, {:.3} kg", model.links.len(), model.mass_kg());
+        println!(
+            "  {name}: {} links, {:.3} kg",
+            model.links.len(),
+            model.mass_kg()
+        );
     }
     match Gpu::headless() {
-        Ok(gpu) => println!("GPU adapter: {}{}", gpu.describe(), if gpu.is_software() { " [software]" } else { "" }),
+        Ok(gpu) => println!(
+            "GPU adapter: {}{}",
+            gpu.describe(),
+            if gpu.is_software() { " [software]" } else { "" }
+        ),
         Err(e) => println!("GPU adapter: none ({e})"),
     }
     Ok(())

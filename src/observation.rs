@@ -21,7 +21,12 @@ pub struct Observation {
 #[derive(Debug, thiserror::Error)]
 pub enum ObservationError {
     #[error("pixel ({x}, {y}) is outside the {width}x{height} observation")]
-    PixelOutside { x: i64, y: i64, width: u32, height: u32 },
+    PixelOutside {
+        x: i64,
+        y: i64,
+        width: u32,
+        height: u32,
+    },
     #[error("cannot write {path}: {message}")]
     Write { path: PathBuf, message: String },
 }
@@ -29,7 +34,12 @@ pub enum ObservationError {
 impl Observation {
     fn index(&self, x: i64, y: i64) -> Result<usize, ObservationError> {
         if x < 0 || y < 0 || x >= self.width as i64 || y >= self.height as i64 {
-            return Err(ObservationError::PixelOutside { x, y, width: self.width, height: self.height });
+            return Err(ObservationError::PixelOutside {
+                x,
+                y,
+                width: self.width,
+                height: self.height,
+            });
         }
         Ok(y as usize * self.width as usize + x as usize)
     }
@@ -48,46 +58,67 @@ impl Observation {
     }
 
     pub fn rgb_image(&self) -> image::RgbImage {
-        image::RgbImage::from_raw(self.width, self.height, self.rgb.clone()).expect("rgb has width*height*3 bytes")
+        image::RgbImage::from_raw(self.width, self.height, self.rgb.clone())
+            .expect("rgb has width*height*3 bytes")
     }
 
     /// Depth colour-mapped with viridis between the nearest and farthest drawn depths (near = dark).
     pub fn depth_image(&self) -> image::RgbImage {
         let drawn = self.depth_m.iter().copied().filter(|d| d.is_finite());
-        let (lo, hi) = drawn.fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), d| (lo.min(d), hi.max(d)));
+        let (lo, hi) = drawn.fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), d| {
+            (lo.min(d), hi.max(d))
+        });
         viridis_image(&self.depth_m, self.width, self.height, lo, hi)
     }
 
     /// The mask with one colour per object.
     pub fn mask_color_image(&self) -> image::RgbImage {
         let pixels = self.mask.iter().flat_map(|&id| mask_color(id)).collect();
-        image::RgbImage::from_raw(self.width, self.height, pixels).expect("mask has width*height entries")
+        image::RgbImage::from_raw(self.width, self.height, pixels)
+            .expect("mask has width*height entries")
     }
 
     /// The mask ids as 8-bit grey (ids above 255 saturate), exact for up to 255 objects.
     pub fn mask_id_image(&self) -> image::GrayImage {
         let pixels = self.mask.iter().map(|&id| id.min(255) as u8).collect();
-        image::GrayImage::from_raw(self.width, self.height, pixels).expect("mask has width*height entries")
+        image::GrayImage::from_raw(self.width, self.height, pixels)
+            .expect("mask has width*height entries")
     }
 
     /// Writes `rgb.png`, `depth.png` (viridis), `depth.npy` (float32 metres, shape [height, width]),
     /// `mask.png` (ids as grey values) and `mask_color.png` into `dir`.
     pub fn save(&self, dir: &Path) -> Result<Vec<PathBuf>, ObservationError> {
-        std::fs::create_dir_all(dir).map_err(|e| ObservationError::Write { path: dir.to_path_buf(), message: e.to_string() })?;
-        let write_err = |path: &Path, e: &dyn std::fmt::Display| ObservationError::Write { path: path.to_path_buf(), message: e.to_string() };
-        let mut written = Vec::new();
-        let mut save_png = |name: &str, result: Result<(), image::ImageError>| -> Result<(), ObservationError> {
-            let path = dir.join(name);
-            result.map_err(|e| write_err(&path, &e))?;
-            written.push(path);
-            Ok(())
+        std::fs::create_dir_all(dir).map_err(|e| ObservationError::Write {
+            path: dir.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        let write_err = |path: &Path, e: &dyn std::fmt::Display| ObservationError::Write {
+            path: path.to_path_buf(),
+            message: e.to_string(),
         };
+        let mut written = Vec::new();
+        let mut save_png =
+            |name: &str, result: Result<(), image::ImageError>| -> Result<(), ObservationError> {
+                let path = dir.join(name);
+                result.map_err(|e| write_err(&path, &e))?;
+                written.push(path);
+                Ok(())
+            };
         save_png("rgb.png", self.rgb_image().save(dir.join("rgb.png")))?;
         save_png("depth.png", self.depth_image().save(dir.join("depth.png")))?;
         save_png("mask.png", self.mask_id_image().save(dir.join("mask.png")))?;
-        save_png("mask_color.png", self.mask_color_image().save(dir.join("mask_color.png")))?;
+        save_png(
+            "mask_color.png",
+            self.mask_color_image().save(dir.join("mask_color.png")),
+        )?;
         let npy = dir.join("depth.npy");
-        write_npy_f32(&npy, &self.depth_m, self.height as usize, self.width as usize).map_err(|e| write_err(&npy, &e))?;
+        write_npy_f32(
+            &npy,
+            &self.depth_m,
+            self.height as usize,
+            self.width as usize,
+        )
+        .map_err(|e| write_err(&npy, &e))?;
         written.push(npy);
         Ok(written)
     }
@@ -96,7 +127,8 @@ impl Observation {
 /// Writes a 2-D little-endian float32 array in NumPy's `.npy` format (version 1.0).
 pub fn write_npy_f32(path: &Path, values: &[f32], rows: usize, cols: usize) -> std::io::Result<()> {
     assert_eq!(values.len(), rows * cols, "npy shape");
-    let mut header = format!("{{'descr': '<f4', 'fortran_order': False, 'shape': ({rows}, {cols}), }}");
+    let mut header =
+        format!("{{'descr': '<f4', 'fortran_order': False, 'shape': ({rows}, {cols}), }}");
     // Magic (6) + version (2) + length (2) + header + '\n' must be a multiple of 64.
     let unpadded = 10 + header.len() + 1;
     header.push_str(&" ".repeat(unpadded.next_multiple_of(64) - unpadded));
@@ -115,24 +147,48 @@ pub fn write_npy_f32(path: &Path, values: &[f32], rows: usize, cols: usize) -> s
 /// Reads back a file written by [`write_npy_f32`]: (rows, cols, values).
 pub fn read_npy_f32(path: &Path) -> std::io::Result<(usize, usize, Vec<f32>)> {
     let bytes = std::fs::read(path)?;
-    let bad = |m: &str| std::io::Error::new(std::io::ErrorKind::InvalidData, format!("{}: {m}", path.display()));
+    let bad = |m: &str| {
+        std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!("{}: {m}", path.display()),
+        )
+    };
     if bytes.len() < 10 || &bytes[..6] != b"\x93NUMPY" {
         return Err(bad("not an .npy file"));
     }
     let header_len = u16::from_le_bytes([bytes[8], bytes[9]]) as usize;
-    let header = std::str::from_utf8(bytes.get(10..10 + header_len).ok_or_else(|| bad("truncated header"))?)
-        .map_err(|_| bad("header is not text"))?;
+    let header = std::str::from_utf8(
+        bytes
+            .get(10..10 + header_len)
+            .ok_or_else(|| bad("truncated header"))?,
+    )
+    .map_err(|_| bad("header is not text"))?;
     if !header.contains("'<f4'") {
         return Err(bad("not little-endian float32"));
     }
-    let shape = header.split("'shape': (").nth(1).and_then(|s| s.split(')').next()).ok_or_else(|| bad("no shape"))?;
-    let dims: Vec<usize> = shape.split(',').filter_map(|s| s.trim().parse().ok()).collect();
-    let [rows, cols] = dims[..] else { return Err(bad("not 2-D")) };
+    let shape = header
+        .split("'shape': (")
+        .nth(1)
+        .and_then(|s| s.split(')').next())
+        .ok_or_else(|| bad("no shape"))?;
+    let dims: Vec<usize> = shape
+        .split(',')
+        .filter_map(|s| s.trim().parse().ok())
+        .collect();
+    let [rows, cols] = dims[..] else {
+        return Err(bad("not 2-D"));
+    };
     let data = &bytes[10 + header_len..];
     if data.len() != rows * cols * 4 {
         return Err(bad("data length does not match the shape"));
     }
-    Ok((rows, cols, data.chunks_exact(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect()))
+    Ok((
+        rows,
+        cols,
+        data.chunks_exact(4)
+            .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
+            .collect(),
+    ))
 }
 
 #[cfg(test)]
@@ -155,9 +211,21 @@ mod tests {
 
     #[test]
     fn pixel_outside_is_an_error() {
-        let o = Observation { width: 2, height: 2, rgb: vec![0; 12], depth_m: vec![1.0; 4], mask: vec![0; 4] };
+        let o = Observation {
+            width: 2,
+            height: 2,
+            rgb: vec![0; 12],
+            depth_m: vec![1.0; 4],
+            mask: vec![0; 4],
+        };
         assert!(o.depth_at(1, 1).is_ok());
-        assert!(matches!(o.depth_at(2, 0), Err(ObservationError::PixelOutside { .. })));
-        assert!(matches!(o.mask_at(0, -1), Err(ObservationError::PixelOutside { .. })));
+        assert!(matches!(
+            o.depth_at(2, 0),
+            Err(ObservationError::PixelOutside { .. })
+        ));
+        assert!(matches!(
+            o.mask_at(0, -1),
+            Err(ObservationError::PixelOutside { .. })
+        ));
     }
 }

@@ -27,20 +27,37 @@ pub struct StaticScene {
 
 impl StaticScene {
     /// Loads the workcell from `assets` and `names` from `set`, and places them with `seed`.
-    pub fn build(assets: &Path, set: &ObjectSet, names: &[String], seed: u64) -> Result<Self, SetupError> {
+    pub fn build(
+        assets: &Path,
+        set: &ObjectSet,
+        names: &[String],
+        seed: u64,
+    ) -> Result<Self, SetupError> {
         let workcell = Workcell::load(assets)?;
-        let objects = names.iter().map(|n| set.load(n)).collect::<Result<Vec<_>, _>>()?;
+        let objects = names
+            .iter()
+            .map(|n| set.load(n))
+            .collect::<Result<Vec<_>, _>>()?;
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let refs: Vec<&Model> = objects.iter().collect();
         let world_from_objects = place_upright(&refs, &mut rng)?;
-        Ok(Self { workcell, objects, world_from_objects })
+        Ok(Self {
+            workcell,
+            objects,
+            world_from_objects,
+        })
     }
 
     /// What the top-down camera sees: ground, totes and objects (object `i` has mask id `i + 1`); no robot.
     pub fn camera_snapshot(&self) -> SceneSnapshot {
         let mut s = self.workcell.environment_snapshot();
         let none = JointPositions::new();
-        for (i, (model, pose)) in self.objects.iter().zip(&self.world_from_objects).enumerate() {
+        for (i, (model, pose)) in self
+            .objects
+            .iter()
+            .zip(&self.world_from_objects)
+            .enumerate()
+        {
             s.add_model(model, &link_poses(model, pose, &none), i as u32 + 1);
         }
         s

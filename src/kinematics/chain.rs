@@ -23,16 +23,24 @@ pub fn joint_transform(model: &Model, joint: usize, q: f64) -> Isometry3<f64> {
     let j = &model.joints[joint];
     let motion = match j.kind {
         JointKind::Fixed => Isometry3::identity(),
-        JointKind::Revolute | JointKind::Continuous => {
-            Isometry3::from_parts(Translation3::identity(), UnitQuaternion::from_axis_angle(&j.axis, q))
-        }
-        JointKind::Prismatic => Isometry3::from_parts(Translation3::from(j.axis.into_inner() * q), UnitQuaternion::identity()),
+        JointKind::Revolute | JointKind::Continuous => Isometry3::from_parts(
+            Translation3::identity(),
+            UnitQuaternion::from_axis_angle(&j.axis, q),
+        ),
+        JointKind::Prismatic => Isometry3::from_parts(
+            Translation3::from(j.axis.into_inner() * q),
+            UnitQuaternion::identity(),
+        ),
     };
     j.parent_from_joint * motion
 }
 
 /// World pose of every link (indexed like `model.links`) given the root's world pose.
-pub fn link_poses(model: &Model, world_from_root: &Isometry3<f64>, positions: &JointPositions) -> Vec<Isometry3<f64>> {
+pub fn link_poses(
+    model: &Model,
+    world_from_root: &Isometry3<f64>,
+    positions: &JointPositions,
+) -> Vec<Isometry3<f64>> {
     let mut poses: Vec<Option<Isometry3<f64>>> = vec![None; model.links.len()];
     poses[model.root] = Some(*world_from_root);
     // Joints can be listed in any order: sweep until every reachable link is placed.
@@ -43,12 +51,16 @@ pub fn link_poses(model: &Model, world_from_root: &Isometry3<f64>, positions: &J
             if poses[j.child].is_none()
                 && let Some(parent) = poses[j.parent]
             {
-                poses[j.child] = Some(parent * joint_transform(model, i, joint_position(model, i, positions)));
+                poses[j.child] =
+                    Some(parent * joint_transform(model, i, joint_position(model, i, positions)));
                 changed = true;
             }
         }
     }
-    poses.into_iter().map(|p| p.unwrap_or(*world_from_root)).collect()
+    poses
+        .into_iter()
+        .map(|p| p.unwrap_or(*world_from_root))
+        .collect()
 }
 
 /// Movable, non-mimic joints on the path from the root to `link`, root first.

@@ -17,8 +17,14 @@ pub const HOME_JOINTS_RAD: [f64; 6] = [-PI, -FRAC_PI_2, FRAC_PI_2, -FRAC_PI_2, -
 /// Joints that put the gripper above tote 2.
 pub const PLACE_JOINTS_RAD: [f64; 6] = [0.0, -FRAC_PI_2, FRAC_PI_2, -FRAC_PI_2, -FRAC_PI_2, 0.0];
 /// Names of the six arm joints in the URDF, base to wrist.
-pub const JOINT_NAMES: [&str; 6] =
-    ["shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint", "wrist_2_joint", "wrist_3_joint"];
+pub const JOINT_NAMES: [&str; 6] = [
+    "shoulder_pan_joint",
+    "shoulder_lift_joint",
+    "elbow_joint",
+    "wrist_1_joint",
+    "wrist_2_joint",
+    "wrist_3_joint",
+];
 /// Name of the flange link in the URDF (the tool mounting face).
 pub const FLANGE_LINK: &str = "flange";
 
@@ -32,7 +38,9 @@ pub fn dh_step(theta: f64, d: f64, a: f64, alpha: f64) -> Isometry3<f64> {
 
 /// Pose of the flange in the robot base frame.
 pub fn base_from_flange(q: &[f64; 6]) -> Isometry3<f64> {
-    (0..6).fold(Isometry3::identity(), |t, i| t * dh_step(q[i], DH_D_M[i], DH_A_M[i], DH_ALPHA_RAD[i]))
+    (0..6).fold(Isometry3::identity(), |t, i| {
+        t * dh_step(q[i], DH_D_M[i], DH_A_M[i], DH_ALPHA_RAD[i])
+    })
 }
 
 /// Pose of the robot base in the world.
@@ -61,9 +69,15 @@ mod tests {
     fn home_points_the_tool_down_above_tote_one() {
         let flange = world_from_flange(&HOME_JOINTS_RAD);
         let p = flange.translation.vector;
-        assert!(p.x > 0.4 && p.x < 0.6 && p.y.abs() < 0.2 && p.z > 0.7, "{p}");
+        assert!(
+            p.x > 0.4 && p.x < 0.6 && p.y.abs() < 0.2 && p.z > 0.7,
+            "{p}"
+        );
         let tool_axis = flange.rotation * Vector3::z();
-        assert!((tool_axis - Vector3::new(0.0, 0.0, -1.0)).norm() < 1e-12, "{tool_axis}");
+        assert!(
+            (tool_axis - Vector3::new(0.0, 0.0, -1.0)).norm() < 1e-12,
+            "{tool_axis}"
+        );
         let place = world_from_flange(&PLACE_JOINTS_RAD).translation.vector;
         assert!(place.x < -0.4 && place.x > -0.6, "{place}");
     }

@@ -1,63 +1,99 @@
-//! GPU copies of meshes and textures, uploaded once and looked up by their ids.
+//! GPU copies of textures, uploaded once and looked up by id, and the per-frame vertex batch.
 
 use std::collections::HashMap;
 
-use wgpu::util::DeviceExt;
+use nalgebra::{Point3, Vector3};
 
-use crate::scene::mesh::{MeshId, TriMesh};
+use crate::scene::snapshot::SceneSnapshot;
 use crate::scene::texture::{Texture, TextureId};
 
+/// A vertex already in the world frame, with its item's material and mask id.
 #[repr(C)]
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
 pub(crate) struct Vertex {
-    pub position: [f32; 3],
-    pub normal: [f32; 3],
+    pub position_world: [f32; 3],
+    pub normal_world: [f32; 3],
     pub uv: [f32; 2],
+    pub color: [f32; 4],
+    /// Mask id, and 1 when the texture applies.
+    pub ids: [u32; 2],
 }
 
-pub(crate) struct GpuMesh {
-    pub vertices: wgpu::Buffer,
-    pub indices: wgpu::Buffer,
-    pub index_count: u32,
+/// Every item of a snapshot in one vertex and index array, grouped into one range per texture.
+#[derive(Default)]
+pub(crate) struct Batch {
+    pub vertices: Vec<Vertex>,
+    pub indices: Vec<u32>,
+    pub ranges: Vec<DrawRange>,
+}
+
+/// Consecutive indices drawn with one texture (or none) and one culling mode.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct DrawRange {
+    pub cull_back_faces: bool,
+    pub texture: Option<TextureId>,
+    pub indices: std::ops::Range<u32>,
+}
+
+impl Batch {
+    /// Transforms every item into the world on the CPU: a software adapter pays dearly per draw call,
+    /// far less per vertex.
+    pub fn build(&mut self, snapshot: &SceneSnapshot) {
+        self.vertices.clear();
+        self.indices.clear();
+        self.ranges.clear();
+        let mut order: Vec<usize> = (0..snapshot.items.len()).collect();
+        let key = |i: usize| {
+            let item = &snapshot.items[i];
+            (item.mesh.outward_winding, item.material.texture.as_ref().map(|t| t.id))
+        };
+        order.sort_by_key(|&i| key(i));
+        for i in order {
+            let item = &snapshot.items[i];
+            let (cull_back_faces, texture) = key(i);
+            let start = self.indices.len() as u32;
+            let base = self.vertices.len() as u32;
+            let pose = item.world_from_mesh;
+            let mesh = &item.mesh;
+            let ids = [item.mask_id, texture.is_some() as u32];
+            for ((p, n), uv) in mesh.positions.iter().zip(&mesh.normals).zip(&mesh.uvs) {
+                let p = pose * Point3::new(p[0] as f64, p[1] as f64, p[2] as f64);
+                let n = pose.rotation * Vector3::new(n[0] as f64, n[1] as f64, n[2] as f64);
+                self.vertices.push(Vertex {
+                    position_world: [p.x as f32, p.y as f32, p.z as f32],
+                    normal_world: [n.x as f32, n.y as f32, n.z as f32],
+                    uv: *uv,
+                    color: item.material.rgba,
+                    ids,
+                });
+            }
+            self.indices.extend(mesh.indices.iter().map(|&k| k + base));
+            let end = self.indices.len() as u32;
+            match self.ranges.last_mut() {
+                Some(r) if r.texture == texture && r.cull_back_faces == cull_back_faces => r.indices.end = end,
+                _ => self.ranges.push(DrawRange { cull_back_faces, texture, indices: start..end }),
+            }
+        }
+    }
 }
 
 #[derive(Default)]
-pub(crate) struct GpuCache {
-    pub meshes: HashMap<MeshId, GpuMesh>,
+pub(crate) struct TextureCache {
     pub textures: HashMap<TextureId, wgpu::BindGroup>,
 }
 
-impl GpuCache {
-    pub fn mesh(&mut self, device: &wgpu::Device, mesh: &TriMesh) -> &GpuMesh {
-        self.meshes.entry(mesh.id).or_insert_with(|| {
-            let vertices: Vec<Vertex> = (0..mesh.positions.len())
-                .map(|i| Vertex { position: mesh.positions[i], normal: mesh.normals[i], uv: mesh.uvs[i] })
-                .collect();
-            GpuMesh {
-                vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                    label: Some("mesh vertices"),
-                    contents: bytemuck::cast_slice(&vertices),
-                    usage: wgpu::BufferUsages::VERTEX,
-                }),
-                indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                    label: Some("mesh indices"),
-                    contents: bytemuck::cast_slice(&mesh.indices),
-                    usage: wgpu::BufferUsages::INDEX,
-                }),
-                index_count: mesh.indices.len() as u32,
-            }
-        })
-    }
-
-    pub fn texture(
+impl TextureCache {
+    pub fn ensure(
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         layout: &wgpu::BindGroupLayout,
         sampler: &wgpu::Sampler,
         texture: &Texture,
-    ) -> &wgpu::BindGroup {
-        self.textures.entry(texture.id).or_insert_with(|| texture_bind_group(device, queue, layout, sampler, texture))
+    ) {
+        self.textures
+            .entry(texture.id)
+            .or_insert_with(|| texture_bind_group(device, queue, layout, sampler, texture));
     }
 }
 
@@ -69,7 +105,12 @@ pub(crate) fn texture_bind_group(
     sampler: &wgpu::Sampler,
     texture: &Texture,
 ) -> wgpu::BindGroup {
-    let size = wgpu::Extent3d { width: texture.width, height: texture.height, depth_or_array_layers: 1 };
+    use wgpu::util::DeviceExt;
+    let size = wgpu::Extent3d {
+        width: texture.width,
+        height: texture.height,
+        depth_or_array_layers: 1,
+    };
     let gpu_texture = device.create_texture_with_data(
         queue,
         &wgpu::TextureDescriptor {

@@ -28,7 +28,10 @@ pub struct Gpu {
 
 impl std::fmt::Debug for Gpu {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Gpu").field("adapter", &self.adapter_info.name).field("backend", &self.adapter_info.backend).finish()
+        f.debug_struct("Gpu")
+            .field("adapter", &self.adapter_info.name)
+            .field("backend", &self.adapter_info.backend)
+            .finish()
     }
 }
 
@@ -45,8 +48,11 @@ impl Gpu {
             compatible_surface: None,
             apply_limit_buckets: false,
         };
-        let adapter = pollster::block_on(instance.request_adapter(&options))
-            .map_err(|e| RenderError::NoAdapter { reason: e.to_string() })?;
+        let adapter = pollster::block_on(instance.request_adapter(&options)).map_err(|e| {
+            RenderError::NoAdapter {
+                reason: e.to_string(),
+            }
+        })?;
         let adapter_info = adapter.get_info();
         let descriptor = wgpu::DeviceDescriptor {
             label: Some("pickmap headless device"),
@@ -54,16 +60,33 @@ impl Gpu {
             required_limits: wgpu::Limits::downlevel_defaults().using_resolution(adapter.limits()),
             ..Default::default()
         };
-        let (device, queue) = pollster::block_on(adapter.request_device(&descriptor))
-            .map_err(|e| RenderError::NoDevice { adapter: adapter_info.name.clone(), reason: e.to_string() })?;
-        let gpu = Self { device: Arc::new(device), queue: Arc::new(queue), adapter_info };
+        let (device, queue) =
+            pollster::block_on(adapter.request_device(&descriptor)).map_err(|e| {
+                RenderError::NoDevice {
+                    adapter: adapter_info.name.clone(),
+                    reason: e.to_string(),
+                }
+            })?;
+        let gpu = Self {
+            device: Arc::new(device),
+            queue: Arc::new(queue),
+            adapter_info,
+        };
         gpu.log_adapter();
         Ok(gpu)
     }
 
     /// Wraps a device created elsewhere (the GUI's eframe render state).
-    pub fn from_parts(device: Arc<wgpu::Device>, queue: Arc<wgpu::Queue>, adapter_info: wgpu::AdapterInfo) -> Self {
-        let gpu = Self { device, queue, adapter_info };
+    pub fn from_parts(
+        device: Arc<wgpu::Device>,
+        queue: Arc<wgpu::Queue>,
+        adapter_info: wgpu::AdapterInfo,
+    ) -> Self {
+        let gpu = Self {
+            device,
+            queue,
+            adapter_info,
+        };
         gpu.log_adapter();
         gpu
     }
@@ -76,7 +99,10 @@ impl Gpu {
     /// One line naming the adapter and its backend.
     pub fn describe(&self) -> String {
         let i = &self.adapter_info;
-        format!("{} ({:?}, {:?}, driver {} {})", i.name, i.backend, i.device_type, i.driver, i.driver_info)
+        format!(
+            "{} ({:?}, {:?}, driver {} {})",
+            i.name, i.backend, i.device_type, i.driver, i.driver_info
+        )
     }
 
     fn log_adapter(&self) {

@@ -11,10 +11,22 @@ pub fn clip_from_camera(k: &Intrinsics) -> Matrix4<f64> {
     let (w, h) = (k.width_px as f64, k.height_px as f64);
     let (n, f) = (k.near_m, k.far_m);
     Matrix4::new(
-        2.0 * k.fx_px / w, 0.0, 2.0 * (k.cx_px + 0.5) / w - 1.0, 0.0,
-        0.0, -2.0 * k.fy_px / h, 1.0 - 2.0 * (k.cy_px + 0.5) / h, 0.0,
-        0.0, 0.0, f / (f - n), -f * n / (f - n),
-        0.0, 0.0, 1.0, 0.0,
+        2.0 * k.fx_px / w,
+        0.0,
+        2.0 * (k.cx_px + 0.5) / w - 1.0,
+        0.0,
+        0.0,
+        -2.0 * k.fy_px / h,
+        1.0 - 2.0 * (k.cy_px + 0.5) / h,
+        0.0,
+        0.0,
+        0.0,
+        f / (f - n),
+        -f * n / (f - n),
+        0.0,
+        0.0,
+        1.0,
+        0.0,
     )
 }
 
@@ -30,16 +42,27 @@ mod tests {
         let clip = clip_from_camera(&cam.intrinsics) * Vector4::new(c.x, c.y, c.z, 1.0);
         let ndc = clip.xyz() / clip.w;
         let k = cam.intrinsics;
-        ((ndc.x + 1.0) / 2.0 * k.width_px as f64, (1.0 - ndc.y) / 2.0 * k.height_px as f64, ndc.z)
+        (
+            (ndc.x + 1.0) / 2.0 * k.width_px as f64,
+            (1.0 - ndc.y) / 2.0 * k.height_px as f64,
+            ndc.z,
+        )
     }
 
     #[test]
     fn matrix_agrees_with_camera_projection_at_pixel_centres() {
         let cam = Camera::homework_top_down();
-        for p in [Point3::new(0.5, 0.0, 0.0), Point3::new(0.3, -0.2, 0.05), Point3::new(0.62, 0.21, 0.2)] {
+        for p in [
+            Point3::new(0.5, 0.0, 0.0),
+            Point3::new(0.3, -0.2, 0.05),
+            Point3::new(0.62, 0.21, 0.2),
+        ] {
             let (px, _) = cam.project(&p).unwrap();
             let (fx, fy, _) = framebuffer(&cam, p);
-            assert!((fx - (px.x + 0.5)).abs() < 1e-9 && (fy - (px.y + 0.5)).abs() < 1e-9, "{p}: {px} vs {fx},{fy}");
+            assert!(
+                (fx - (px.x + 0.5)).abs() < 1e-9 && (fy - (px.y + 0.5)).abs() < 1e-9,
+                "{p}: {px} vs {fx},{fy}"
+            );
         }
     }
 

@@ -4,7 +4,7 @@ use std::collections::HashMap;
 
 use nalgebra::{Matrix4, Vector3};
 
-use super::cache::{GpuCache, Vertex, texture_bind_group};
+use super::cache::{Batch, TextureCache, Vertex, texture_bind_group};
 use super::gpu::{Gpu, RenderError};
 use super::projection::clip_from_camera;
 use super::shaders::SCENE_WGSL;
@@ -17,8 +17,6 @@ const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 const DEPTH_M_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Float;
 const MASK_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Uint;
 const Z_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
-/// Uniform offsets must be multiples of 256 bytes.
-const INSTANCE_STRIDE: u64 = 256;
 /// Light: ambient + directional, from above and a little to the side.
 const LIGHT_DIR_WORLD: [f64; 3] = [0.4, -0.3, 1.0];
 pub const AMBIENT: f32 = 0.45;
@@ -27,18 +25,10 @@ pub const DIFFUSE: f32 = 0.55;
 #[repr(C)]
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
 struct FrameUniform {
+    clip_from_world: [[f32; 4]; 4],
+    camera_from_world: [[f32; 4]; 4],
     light_dir_world: [f32; 4],
     lighting: [f32; 4],
-}
-
-#[repr(C)]
-#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
-struct InstanceUniform {
-    clip_from_mesh: [[f32; 4]; 4],
-    camera_from_mesh: [[f32; 4]; 4],
-    world_rotation_from_mesh: [[f32; 4]; 4],
-    color: [f32; 4],
-    ids: [u32; 4],
 }
 
 /// Colour (RGBA8), depth along the optical axis (m; `far` where nothing was drawn) and mask ids, row-major.
@@ -63,22 +53,41 @@ struct Targets {
 /// The renderer; it never creates a window and works with any [`Gpu`].
 pub struct Renderer {
     gpu: Gpu,
-    pipeline: wgpu::RenderPipeline,
+    /// Two-sided (meshes from files) and back-face culled (closed primitives).
+    pipelines: [wgpu::RenderPipeline; 2],
     frame_buffer: wgpu::Buffer,
     frame_bind_group: wgpu::BindGroup,
-    instance_layout: wgpu::BindGroupLayout,
-    instance_buffer: wgpu::Buffer,
-    instance_bind_group: wgpu::BindGroup,
-    instance_capacity: u64,
     texture_layout: wgpu::BindGroupLayout,
     sampler: wgpu::Sampler,
     white: wgpu::BindGroup,
-    cache: GpuCache,
+    textures: TextureCache,
+    batch: Batch,
+    vertex_buffer: Option<wgpu::Buffer>,
+    index_buffer: Option<wgpu::Buffer>,
     targets: HashMap<(u32, u32), Targets>,
 }
 
 fn to_f32_cols(m: &Matrix4<f64>) -> [[f32; 4]; 4] {
     std::array::from_fn(|c| std::array::from_fn(|r| m[(r, c)] as f32))
+}
+
+/// A buffer of at least `bytes` (grown to the next power of two), reusing `current` when it fits.
+fn ensure_buffer(
+    device: &wgpu::Device,
+    current: &mut Option<wgpu::Buffer>,
+    bytes: u64,
+    usage: wgpu::BufferUsages,
+    label: &str,
+) {
+    if current.as_ref().is_some_and(|b| b.size() >= bytes) {
+        return;
+    }
+    *current = Some(device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size: bytes.next_power_of_two().max(1024),
+        usage: usage | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    }));
 }
 
 impl Renderer {
@@ -88,23 +97,18 @@ impl Renderer {
             label: Some("scene.wgsl"),
             source: wgpu::ShaderSource::Wgsl(SCENE_WGSL.into()),
         });
-        let uniform_entry = |dynamic: bool| wgpu::BindGroupLayoutEntry {
-            binding: 0,
-            visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-            ty: wgpu::BindingType::Buffer {
-                ty: wgpu::BufferBindingType::Uniform,
-                has_dynamic_offset: dynamic,
-                min_binding_size: None,
-            },
-            count: None,
-        };
         let frame_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("frame layout"),
-            entries: &[uniform_entry(false)],
-        });
-        let instance_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("instance layout"),
-            entries: &[uniform_entry(true)],
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            }],
         });
         let texture_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("texture layout"),
@@ -129,12 +133,16 @@ impl Renderer {
         });
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("scene pipeline layout"),
-            bind_group_layouts: &[Some(&frame_layout), Some(&instance_layout), Some(&texture_layout)],
+            bind_group_layouts: &[Some(&frame_layout), Some(&texture_layout)],
             immediate_size: 0,
         });
-        let vertex_attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x2];
-        let plain = |format| Some(wgpu::ColorTargetState { format, blend: None, write_mask: wgpu::ColorWrites::ALL });
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        let vertex_attributes = wgpu::vertex_attr_array![
+            0 => Float32x3, 1 => Float32x3, 2 => Float32x2, 3 => Float32x4, 4 => Uint32x2
+        ];
+        let plain = |format| {
+            Some(wgpu::ColorTargetState { format, blend: None, write_mask: wgpu::ColorWrites::ALL })
+        };
+        let pipeline = |cull_mode| device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some("scene pipeline"),
             layout: Some(&layout),
             vertex: wgpu::VertexState {
@@ -149,8 +157,7 @@ impl Renderer {
             },
             primitive: wgpu::PrimitiveState {
                 topology: wgpu::PrimitiveTopology::TriangleList,
-                // Meshes from files may have either winding; draw both sides.
-                cull_mode: None,
+                cull_mode,
                 ..Default::default()
             },
             depth_stencil: Some(wgpu::DepthStencilState {
@@ -170,6 +177,9 @@ impl Renderer {
             multiview_mask: None,
             cache: None,
         });
+        // Culling halves the rasteriser's work on software adapters; meshes from files may have
+        // either winding, so they are drawn two-sided.
+        let pipelines = [pipeline(None), pipeline(Some(wgpu::Face::Back))];
         let frame_buffer = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("frame uniform"),
             size: std::mem::size_of::<FrameUniform>() as u64,
@@ -189,20 +199,24 @@ impl Renderer {
             min_filter: wgpu::FilterMode::Linear,
             ..Default::default()
         });
-        let white = texture_bind_group(device, &gpu.queue, &texture_layout, &sampler, &Texture::from_rgba(1, 1, vec![255; 4]));
-        let (instance_buffer, instance_bind_group) = Self::instance_storage(device, &instance_layout, 64);
+        let white = texture_bind_group(
+            device,
+            &gpu.queue,
+            &texture_layout,
+            &sampler,
+            &Texture::from_rgba(1, 1, vec![255; 4]),
+        );
         Self {
-            pipeline,
+            pipelines,
             frame_buffer,
             frame_bind_group,
-            instance_layout,
-            instance_buffer,
-            instance_bind_group,
-            instance_capacity: 64,
             texture_layout,
             sampler,
             white,
-            cache: GpuCache::default(),
+            textures: TextureCache::default(),
+            batch: Batch::default(),
+            vertex_buffer: None,
+            index_buffer: None,
             targets: HashMap::new(),
             gpu,
         }
@@ -210,28 +224,6 @@ impl Renderer {
 
     pub fn gpu(&self) -> &Gpu {
         &self.gpu
-    }
-
-    fn instance_storage(device: &wgpu::Device, layout: &wgpu::BindGroupLayout, capacity: u64) -> (wgpu::Buffer, wgpu::BindGroup) {
-        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("instance uniforms"),
-            size: capacity * INSTANCE_STRIDE,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("instance bind group"),
-            layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
-                    buffer: &buffer,
-                    offset: 0,
-                    size: wgpu::BufferSize::new(std::mem::size_of::<InstanceUniform>() as u64),
-                }),
-            }],
-        });
-        (buffer, bind_group)
     }
 
     fn targets(&mut self, width: u32, height: u32) -> &Targets {
@@ -252,7 +244,8 @@ impl Renderer {
             };
             let readable = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC;
             // All three targets have 4 bytes per pixel; rows are padded to 256 bytes for the copy.
-            let padded_row_bytes = (width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+            let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+            let padded_row_bytes = (width * 4).div_ceil(align) * align;
             let readback = |label| {
                 device.create_buffer(&wgpu::BufferDescriptor {
                     label: Some(label),
@@ -267,64 +260,63 @@ impl Renderer {
                 mask: texture("mask target", MASK_FORMAT, readable),
                 z: texture("z buffer", Z_FORMAT, wgpu::TextureUsages::RENDER_ATTACHMENT)
                     .create_view(&wgpu::TextureViewDescriptor::default()),
-                readback: [readback("colour readback"), readback("depth readback"), readback("mask readback")],
+                readback: [
+                    readback("colour readback"),
+                    readback("depth readback"),
+                    readback("mask readback"),
+                ],
                 padded_row_bytes,
             }
         })
     }
 
     /// Renders `snapshot` through `camera` and reads back colour, depth and mask.
-    pub fn render(&mut self, snapshot: &SceneSnapshot, camera: &Camera) -> Result<RenderOutput, RenderError> {
+    pub fn render(
+        &mut self,
+        snapshot: &SceneSnapshot,
+        camera: &Camera,
+    ) -> Result<RenderOutput, RenderError> {
         let k = camera.intrinsics;
         let max = self.gpu.device.limits().max_texture_dimension_2d;
         if k.width_px == 0 || k.height_px == 0 || k.width_px > max || k.height_px > max {
             return Err(RenderError::BadSize { width: k.width_px, height: k.height_px, max });
         }
         let (width, height) = (k.width_px, k.height_px);
+        let device = self.gpu.device.clone();
+        let queue = self.gpu.queue.clone();
 
-        // Uniforms: composed in f64 so depth stays exact to float precision.
+        let camera_from_world = camera.camera_from_world().to_homogeneous();
         let light = Vector3::from(LIGHT_DIR_WORLD).normalize();
         let frame = FrameUniform {
+            clip_from_world: to_f32_cols(&(clip_from_camera(&k) * camera_from_world)),
+            camera_from_world: to_f32_cols(&camera_from_world),
             light_dir_world: [light.x as f32, light.y as f32, light.z as f32, 0.0],
             lighting: [AMBIENT, DIFFUSE, 0.0, 0.0],
         };
-        self.gpu.queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&frame));
-        let count = snapshot.items.len() as u64;
-        if count > self.instance_capacity {
-            let capacity = count.next_power_of_two();
-            let (buffer, group) = Self::instance_storage(&self.gpu.device, &self.instance_layout, capacity);
-            (self.instance_buffer, self.instance_bind_group, self.instance_capacity) = (buffer, group, capacity);
-        }
-        let clip_from_camera = clip_from_camera(&k);
-        let camera_from_world = camera.camera_from_world().to_homogeneous();
-        let mut bytes = vec![0u8; (count * INSTANCE_STRIDE) as usize];
-        for (i, item) in snapshot.items.iter().enumerate() {
-            let world_from_mesh = item.world_from_mesh.to_homogeneous();
-            let camera_from_mesh = camera_from_world * world_from_mesh;
-            let uniform = InstanceUniform {
-                clip_from_mesh: to_f32_cols(&(clip_from_camera * camera_from_mesh)),
-                camera_from_mesh: to_f32_cols(&camera_from_mesh),
-                world_rotation_from_mesh: to_f32_cols(&item.world_from_mesh.rotation.to_homogeneous()),
-                color: item.material.rgba,
-                ids: [item.mask_id, item.material.texture.is_some() as u32, 0, 0],
-            };
-            let at = i * INSTANCE_STRIDE as usize;
-            bytes[at..at + std::mem::size_of::<InstanceUniform>()].copy_from_slice(bytemuck::bytes_of(&uniform));
-        }
-        if !bytes.is_empty() {
-            self.gpu.queue.write_buffer(&self.instance_buffer, 0, &bytes);
-        }
+        queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&frame));
+
+        self.targets(width, height);
+        self.batch.build(snapshot);
         for item in &snapshot.items {
-            self.cache.mesh(&self.gpu.device, &item.mesh);
             if let Some(t) = &item.material.texture {
-                self.cache.texture(&self.gpu.device, &self.gpu.queue, &self.texture_layout, &self.sampler, t);
+                self.textures.ensure(&device, &queue, &self.texture_layout, &self.sampler, t);
             }
         }
-        self.targets(width, height);
-        let targets = &self.targets[&(width, height)];
-        let views = [&targets.color, &targets.depth_m, &targets.mask].map(|t| t.create_view(&Default::default()));
+        let vertex_bytes: &[u8] = bytemuck::cast_slice(&self.batch.vertices);
+        let index_bytes: &[u8] = bytemuck::cast_slice(&self.batch.indices);
+        ensure_buffer(&device, &mut self.vertex_buffer, vertex_bytes.len() as u64, wgpu::BufferUsages::VERTEX, "vertices");
+        ensure_buffer(&device, &mut self.index_buffer, index_bytes.len() as u64, wgpu::BufferUsages::INDEX, "indices");
+        let (vertex_buffer, index_buffer) = (self.vertex_buffer.as_ref().unwrap(), self.index_buffer.as_ref().unwrap());
+        if !vertex_bytes.is_empty() {
+            queue.write_buffer(vertex_buffer, 0, vertex_bytes);
+            queue.write_buffer(index_buffer, 0, index_bytes);
+        }
 
-        let mut encoder = self.gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("render") });
+        let targets = &self.targets[&(width, height)];
+        let views = [&targets.color, &targets.depth_m, &targets.mask]
+            .map(|t| t.create_view(&Default::default()));
+        let mut encoder = device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("render") });
         {
             let attachment = |view, clear: wgpu::Color| {
                 Some(wgpu::RenderPassColorAttachment {
@@ -334,7 +326,8 @@ impl Renderer {
                     ops: wgpu::Operations { load: wgpu::LoadOp::Clear(clear), store: wgpu::StoreOp::Store },
                 })
             };
-            let background = wgpu::Color { r: 0.78, g: 0.82, b: 0.86, a: 1.0 }; // pale sky for free views
+            // A pale sky where nothing is drawn (free views); the far plane in the depth target.
+            let background = wgpu::Color { r: 0.78, g: 0.82, b: 0.86, a: 1.0 };
             let far = wgpu::Color { r: k.far_m, g: 0.0, b: 0.0, a: 0.0 };
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("scene pass"),
@@ -345,30 +338,32 @@ impl Renderer {
                 ],
                 depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                     view: &targets.z,
-                    depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Discard }),
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Discard,
+                    }),
                     stencil_ops: None,
                 }),
                 timestamp_writes: None,
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            pass.set_pipeline(&self.pipeline);
             pass.set_bind_group(0, &self.frame_bind_group, &[]);
-            for (i, item) in snapshot.items.iter().enumerate() {
-                let mesh = &self.cache.meshes[&item.mesh.id];
-                if mesh.index_count == 0 {
-                    continue;
-                }
-                pass.set_bind_group(1, &self.instance_bind_group, &[(i as u64 * INSTANCE_STRIDE) as u32]);
-                let texture = item.material.texture.as_ref().map(|t| &self.cache.textures[&t.id]).unwrap_or(&self.white);
-                pass.set_bind_group(2, texture, &[]);
-                pass.set_vertex_buffer(0, mesh.vertices.slice(..));
-                pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
-                pass.draw_indexed(0..mesh.index_count, 0, 0..1);
+            pass.set_vertex_buffer(0, vertex_buffer.slice(..));
+            pass.set_index_buffer(index_buffer.slice(..), wgpu::IndexFormat::Uint32);
+            // One draw per texture: state changes and draw calls dominate on software adapters.
+            for range in &self.batch.ranges {
+                pass.set_pipeline(&self.pipelines[range.cull_back_faces as usize]);
+                let group =
+                    range.texture.map(|id| &self.textures.textures[&id]).unwrap_or(&self.white);
+                pass.set_bind_group(1, group, &[]);
+                pass.draw_indexed(range.indices.clone(), 0, 0..1);
             }
         }
         let size = wgpu::Extent3d { width, height, depth_or_array_layers: 1 };
-        for (texture, buffer) in [&targets.color, &targets.depth_m, &targets.mask].into_iter().zip(&targets.readback) {
+        for (texture, buffer) in
+            [&targets.color, &targets.depth_m, &targets.mask].into_iter().zip(&targets.readback)
+        {
             encoder.copy_texture_to_buffer(
                 texture.as_image_copy(),
                 wgpu::TexelCopyBufferInfo {
@@ -382,7 +377,7 @@ impl Renderer {
                 size,
             );
         }
-        self.gpu.queue.submit([encoder.finish()]);
+        queue.submit([encoder.finish()]);
 
         let (tx, rx) = std::sync::mpsc::channel();
         for (i, buffer) in targets.readback.iter().enumerate() {
@@ -392,18 +387,23 @@ impl Renderer {
             });
         }
         drop(tx);
-        self.gpu
-            .device
+        device
             .poll(wgpu::PollType::wait_indefinitely())
             .map_err(|e| RenderError::Readback { what: "all", reason: e.to_string() })?;
         const NAMES: [&str; 3] = ["colour", "depth", "mask"];
         for _ in 0..targets.readback.len() {
-            let (i, result) = rx.recv().map_err(|_| RenderError::Readback { what: "all", reason: "map callback never ran".into() })?;
+            let (i, result) = rx.recv().map_err(|_| RenderError::Readback {
+                what: "all",
+                reason: "map callback never ran".into(),
+            })?;
             result.map_err(|e| RenderError::Readback { what: NAMES[i], reason: e.to_string() })?;
         }
         let row = (width * 4) as usize;
         let unpad = |buffer: &wgpu::Buffer, what: &'static str| -> Result<Vec<u8>, RenderError> {
-            let data = buffer.slice(..).get_mapped_range().map_err(|e| RenderError::Readback { what, reason: e.to_string() })?;
+            let data = buffer
+                .slice(..)
+                .get_mapped_range()
+                .map_err(|e| RenderError::Readback { what, reason: e.to_string() })?;
             let mut out = Vec::with_capacity(row * height as usize);
             for r in 0..height as usize {
                 let start = r * targets.padded_row_bytes as usize;
@@ -411,25 +411,49 @@ impl Renderer {
             }
             Ok(out)
         };
-        let rgba = unpad(&targets.readback[0], NAMES[0])?;
-        let depth_m: Vec<f32> = bytemuck::pod_collect_to_vec(&unpad(&targets.readback[1], NAMES[1])?);
-        let mask: Vec<u32> = bytemuck::pod_collect_to_vec(&unpad(&targets.readback[2], NAMES[2])?);
+        let results = (
+            unpad(&targets.readback[0], NAMES[0]),
+            unpad(&targets.readback[1], NAMES[1]),
+            unpad(&targets.readback[2], NAMES[2]),
+        );
         for buffer in &targets.readback {
             buffer.unmap();
         }
+        let rgba = results.0?;
+        let depth_m: Vec<f32> = bytemuck::pod_collect_to_vec(&results.1?);
+        let mask: Vec<u32> = bytemuck::pod_collect_to_vec(&results.2?);
         Ok(RenderOutput { width, height, rgba, depth_m, mask })
     }
 
     /// The camera observation: RGB, depth (m) and instance mask.
-    pub fn observe(&mut self, snapshot: &SceneSnapshot, camera: &Camera) -> Result<Observation, RenderError> {
+    pub fn observe(
+        &mut self,
+        snapshot: &SceneSnapshot,
+        camera: &Camera,
+    ) -> Result<Observation, RenderError> {
         let out = self.render(snapshot, camera)?;
-        let rgb = out.rgba.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect();
-        Ok(Observation { width: out.width, height: out.height, rgb, depth_m: out.depth_m, mask: out.mask })
+        let rgb = out
+            .rgba
+            .chunks_exact(4)
+            .flat_map(|p| [p[0], p[1], p[2]])
+            .collect();
+        Ok(Observation {
+            width: out.width,
+            height: out.height,
+            rgb,
+            depth_m: out.depth_m,
+            mask: out.mask,
+        })
     }
 
     /// A colour image of any size from any camera (e.g. the GUI's orbit view), RGBA8 row-major.
-    pub fn render_view(&mut self, snapshot: &SceneSnapshot, camera: &Camera) -> Result<image::RgbaImage, RenderError> {
+    pub fn render_view(
+        &mut self,
+        snapshot: &SceneSnapshot,
+        camera: &Camera,
+    ) -> Result<image::RgbaImage, RenderError> {
         let out = self.render(snapshot, camera)?;
-        Ok(image::RgbaImage::from_raw(out.width, out.height, out.rgba).expect("readback has width*height*4 bytes"))
+        Ok(image::RgbaImage::from_raw(out.width, out.height, out.rgba)
+            .expect("readback has width*height*4 bytes"))
     }
 }

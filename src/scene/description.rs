@@ -17,7 +17,10 @@ pub struct Material {
 
 impl Material {
     pub fn color(rgba: [f32; 4]) -> Self {
-        Self { rgba, texture: None }
+        Self {
+            rgba,
+            texture: None,
+        }
     }
 }
 
@@ -38,16 +41,76 @@ pub struct MeshPart {
 /// Geometry of a visual or collision element, in the element's frame (metres).
 #[derive(Debug, Clone)]
 pub enum Shape {
-    Box { size_m: Vector3<f64> },
+    Box {
+        size_m: Vector3<f64>,
+    },
     /// Along z, centred.
-    Cylinder { radius_m: f64, length_m: f64 },
-    Sphere { radius_m: f64 },
+    Cylinder {
+        radius_m: f64,
+        length_m: f64,
+    },
+    Sphere {
+        radius_m: f64,
+    },
     /// Along z, centred; `length_m` is the cylindrical part, the total is `length + 2 radius`.
-    Capsule { radius_m: f64, length_m: f64 },
-    Mesh { path: PathBuf, scale: Vector3<f64>, parts: Vec<MeshPart> },
+    Capsule {
+        radius_m: f64,
+        length_m: f64,
+    },
+    Mesh {
+        path: PathBuf,
+        scale: Vector3<f64>,
+        parts: Vec<MeshPart>,
+    },
 }
 
 impl Shape {
+    /// Exact bounds of the shape placed at `pose` (boxes by corners, round shapes analytically, meshes by vertices).
+    pub fn aabb_at(&self, pose: &Isometry3<f64>) -> Aabb {
+        let mut b = Aabb::empty();
+        let centre = Point3::from(pose.translation.vector);
+        let axis = pose.rotation * Vector3::z();
+        // Half extent along world axis i of a z-aligned round shape: |a_i| h + r * (disc or sphere term).
+        let round = |b: &mut Aabb, h: f64, r: f64, capsule: bool| {
+            let half = Vector3::from_fn(|i, _| {
+                let a = axis[i].abs();
+                a * h
+                    + if capsule {
+                        r
+                    } else {
+                        r * (1.0 - a * a).max(0.0).sqrt()
+                    }
+            });
+            b.grow(&(centre - half));
+            b.grow(&(centre + half));
+        };
+        match self {
+            Shape::Box { size_m } => {
+                for i in 0..8 {
+                    let corner = Point3::new(
+                        if i & 1 == 0 { -0.5 } else { 0.5 } * size_m.x,
+                        if i & 2 == 0 { -0.5 } else { 0.5 } * size_m.y,
+                        if i & 4 == 0 { -0.5 } else { 0.5 } * size_m.z,
+                    );
+                    b.grow(&(pose * corner));
+                }
+            }
+            Shape::Cylinder { radius_m, length_m } => {
+                round(&mut b, length_m / 2.0, *radius_m, false)
+            }
+            Shape::Capsule { radius_m, length_m } => round(&mut b, length_m / 2.0, *radius_m, true),
+            Shape::Sphere { radius_m } => round(&mut b, 0.0, *radius_m, true),
+            Shape::Mesh { parts, .. } => {
+                for part in parts {
+                    for p in &part.mesh.positions {
+                        b.grow(&(pose * Point3::new(p[0] as f64, p[1] as f64, p[2] as f64)));
+                    }
+                }
+            }
+        }
+        b
+    }
+
     /// Bounds in the element's frame.
     pub fn aabb(&self) -> Aabb {
         let mut b = Aabb::empty();
@@ -59,9 +122,17 @@ impl Shape {
         };
         match self {
             Shape::Box { size_m } => b = half(size_m / 2.0),
-            Shape::Cylinder { radius_m, length_m } => b = half(Vector3::new(*radius_m, *radius_m, length_m / 2.0)),
+            Shape::Cylinder { radius_m, length_m } => {
+                b = half(Vector3::new(*radius_m, *radius_m, length_m / 2.0))
+            }
             Shape::Sphere { radius_m } => b = half(Vector3::repeat(*radius_m)),
-            Shape::Capsule { radius_m, length_m } => b = half(Vector3::new(*radius_m, *radius_m, length_m / 2.0 + radius_m)),
+            Shape::Capsule { radius_m, length_m } => {
+                b = half(Vector3::new(
+                    *radius_m,
+                    *radius_m,
+                    length_m / 2.0 + radius_m,
+                ))
+            }
             Shape::Mesh { parts, .. } => {
                 for p in parts {
                     b.merge(&p.mesh.aabb());
@@ -178,6 +249,9 @@ impl Model {
     }
     /// Total mass of all links (kg).
     pub fn mass_kg(&self) -> f64 {
-        self.links.iter().filter_map(|l| l.inertial.map(|i| i.mass_kg)).sum()
+        self.links
+            .iter()
+            .filter_map(|l| l.inertial.map(|i| i.mass_kg))
+            .sum()
     }
 }

@@ -12,14 +12,29 @@ pub enum SceneError {
     },
     #[error("malformed URDF {path}: {message}")]
     MalformedUrdf { path: PathBuf, message: String },
-    #[error("URDF {path}, link '{link}': unknown geometry <{element}> (expected box, cylinder, sphere, capsule or mesh)")]
-    UnknownGeometry { path: PathBuf, link: String, element: String },
+    #[error(
+        "URDF {path}, link '{link}': unknown geometry <{element}> (expected box, cylinder, sphere, capsule or mesh)"
+    )]
+    UnknownGeometry {
+        path: PathBuf,
+        link: String,
+        element: String,
+    },
     #[error("URDF {urdf}, link '{link}': mesh file {mesh} does not exist")]
-    MissingMesh { urdf: PathBuf, link: String, mesh: PathBuf },
+    MissingMesh {
+        urdf: PathBuf,
+        link: String,
+        mesh: PathBuf,
+    },
     #[error("mesh {mesh}: texture {texture} does not exist")]
     MissingTexture { mesh: PathBuf, texture: PathBuf },
     #[error("URDF {urdf}, link '{link}': material '{material}': texture {texture} does not exist")]
-    MissingMaterialTexture { urdf: PathBuf, link: String, material: String, texture: PathBuf },
+    MissingMaterialTexture {
+        urdf: PathBuf,
+        link: String,
+        material: String,
+        texture: PathBuf,
+    },
     #[error("cannot decode texture {path}: {message}")]
     BadTexture { path: PathBuf, message: String },
     #[error("mesh {path}: {message}")]

@@ -21,6 +21,9 @@ pub struct TriMesh {
     /// Texture coordinates with v = 0 at the top row of the texture.
     pub uvs: Vec<[f32; 2]>,
     pub indices: Vec<u32>,
+    /// Closed and wound counter-clockwise seen from outside (our primitives), so back faces may be culled.
+    /// Meshes from files make no such promise and are drawn two-sided.
+    pub outward_winding: bool,
 }
 
 /// Axis-aligned bounds (m).
@@ -32,7 +35,10 @@ pub struct Aabb {
 
 impl Aabb {
     pub fn empty() -> Self {
-        Self { min: Point3::new(f64::INFINITY, f64::INFINITY, f64::INFINITY), max: Point3::new(f64::NEG_INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY) }
+        Self {
+            min: Point3::new(f64::INFINITY, f64::INFINITY, f64::INFINITY),
+            max: Point3::new(f64::NEG_INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY),
+        }
     }
     pub fn grow(&mut self, p: &Point3<f64>) {
         self.min = self.min.inf(p);
@@ -55,14 +61,26 @@ impl Aabb {
 
 impl TriMesh {
     /// Builds a mesh; missing normals are computed from the faces (area-weighted, smooth).
-    pub fn new(positions: Vec<[f32; 3]>, mut normals: Vec<[f32; 3]>, mut uvs: Vec<[f32; 2]>, indices: Vec<u32>) -> Arc<Self> {
+    pub fn new(
+        positions: Vec<[f32; 3]>,
+        mut normals: Vec<[f32; 3]>,
+        mut uvs: Vec<[f32; 2]>,
+        indices: Vec<u32>,
+    ) -> Arc<Self> {
         if normals.len() != positions.len() {
             normals = smooth_normals(&positions, &indices);
         }
         if uvs.len() != positions.len() {
             uvs = vec![[0.0, 0.0]; positions.len()];
         }
-        Arc::new(Self { id: MeshId(NEXT_MESH_ID.fetch_add(1, Ordering::Relaxed)), positions, normals, uvs, indices })
+        Arc::new(Self {
+            id: MeshId(NEXT_MESH_ID.fetch_add(1, Ordering::Relaxed)),
+            positions,
+            normals,
+            uvs,
+            indices,
+            outward_winding: false,
+        })
     }
 
     pub fn triangle_count(&self) -> usize {
@@ -79,7 +97,11 @@ impl TriMesh {
 
     /// A copy with every vertex scaled per axis (URDF `<mesh scale>`); normals are transformed by the inverse scale.
     pub fn scaled(&self, scale: [f32; 3]) -> Arc<Self> {
-        let positions = self.positions.iter().map(|p| [p[0] * scale[0], p[1] * scale[1], p[2] * scale[2]]).collect();
+        let positions = self
+            .positions
+            .iter()
+            .map(|p| [p[0] * scale[0], p[1] * scale[1], p[2] * scale[2]])
+            .collect();
         let normals = self
             .normals
             .iter()
@@ -96,7 +118,9 @@ impl TriMesh {
                 tri.swap(1, 2);
             }
         }
-        Self::new(positions, normals, self.uvs.clone(), indices)
+        let mut mesh = Self::new(positions, normals, self.uvs.clone(), indices);
+        Arc::get_mut(&mut mesh).expect("fresh mesh").outward_winding = self.outward_winding;
+        mesh
     }
 
     /// An axis-aligned box centred at the origin.
@@ -104,7 +128,14 @@ impl TriMesh {
         let h = [size[0] / 2.0, size[1] / 2.0, size[2] / 2.0];
         let mut b = Builder::default();
         // Each face: normal axis, sign; the two in-plane axes chosen so (u x v) = outward normal.
-        for (axis, sign) in [(0usize, 1.0f32), (0, -1.0), (1, 1.0), (1, -1.0), (2, 1.0), (2, -1.0)] {
+        for (axis, sign) in [
+            (0usize, 1.0f32),
+            (0, -1.0),
+            (1, 1.0),
+            (1, -1.0),
+            (2, 1.0),
+            (2, -1.0),
+        ] {
             let (ua, va) = ((axis + 1) % 3, (axis + 2) % 3);
             let mut n = [0.0; 3];
             n[axis] = sign;
@@ -147,11 +178,19 @@ impl TriMesh {
             b.push([0.0, 0.0, z], [0.0, 0.0, nz], [0.5, 0.5]);
             for i in 0..=segments {
                 let (s, c) = (2.0 * PI * i as f32 / segments as f32).sin_cos();
-                b.push([radius * c, radius * s, z], [0.0, 0.0, nz], [0.5 + 0.5 * c, 0.5 - 0.5 * s]);
+                b.push(
+                    [radius * c, radius * s, z],
+                    [0.0, 0.0, nz],
+                    [0.5 + 0.5 * c, 0.5 - 0.5 * s],
+                );
             }
             for i in 0..segments {
                 let (p, q) = (centre + 1 + i, centre + 2 + i);
-                if nz > 0.0 { b.tri(centre, p, q) } else { b.tri(centre, q, p) }
+                if nz > 0.0 {
+                    b.tri(centre, p, q)
+                } else {
+                    b.tri(centre, q, p)
+                }
             }
         }
         b.build()
@@ -176,7 +215,11 @@ impl TriMesh {
                 let t = i as f32 / segments as f32;
                 let (s, c) = (2.0 * PI * t).sin_cos();
                 let n = [sp * c, sp * s, cp];
-                b.push([radius * n[0], radius * n[1], radius * n[2] + z_offset], n, [t, r as f32 / rings as f32]);
+                b.push(
+                    [radius * n[0], radius * n[1], radius * n[2] + z_offset],
+                    n,
+                    [t, r as f32 / rings as f32],
+                );
             }
             // A capsule duplicates the equator ring: the second copy starts the lower cap.
             if r == rings / 2 && length > 0.0 {
@@ -256,7 +299,9 @@ impl Builder {
         self.tri(a, c, d);
     }
     fn build(self) -> Arc<TriMesh> {
-        TriMesh::new(self.positions, self.normals, self.uvs, self.indices)
+        let mut mesh = TriMesh::new(self.positions, self.normals, self.uvs, self.indices);
+        Arc::get_mut(&mut mesh).expect("fresh mesh").outward_winding = true;
+        mesh
     }
     fn build_dropping_degenerate(mut self) -> Arc<TriMesh> {
         let p = &self.positions;
@@ -265,7 +310,10 @@ impl Builder {
             .chunks_exact(3)
             .filter(|t| {
                 let a = Vector3::from(p[t[0] as usize]);
-                (Vector3::from(p[t[1] as usize]) - a).cross(&(Vector3::from(p[t[2] as usize]) - a)).norm() > 1e-12
+                (Vector3::from(p[t[1] as usize]) - a)
+                    .cross(&(Vector3::from(p[t[2] as usize]) - a))
+                    .norm()
+                    > 1e-12
             })
             .flatten()
             .copied()
@@ -283,7 +331,8 @@ mod tests {
         m.indices
             .chunks_exact(3)
             .map(|t| {
-                let [a, b, c] = [t[0], t[1], t[2]].map(|i| Vector3::from(m.positions[i as usize]).cast::<f64>());
+                let [a, b, c] = [t[0], t[1], t[2]]
+                    .map(|i| Vector3::from(m.positions[i as usize]).cast::<f64>());
                 a.dot(&b.cross(&c)) / 6.0
             })
             .sum()
@@ -298,15 +347,28 @@ mod tests {
 
         let c = TriMesh::cylinder(0.05, 0.2, 64);
         let exact = std::f64::consts::PI * 0.05f64.powi(2) * 0.2;
-        assert!((volume(&c) - exact).abs() / exact < 0.01, "{} vs {exact}", volume(&c));
+        assert!(
+            (volume(&c) - exact).abs() / exact < 0.01,
+            "{} vs {exact}",
+            volume(&c)
+        );
 
         let sp = TriMesh::sphere(0.1, 32, 64);
         let exact = 4.0 / 3.0 * std::f64::consts::PI * 0.001;
-        assert!((volume(&sp) - exact).abs() / exact < 0.01, "{} vs {exact}", volume(&sp));
+        assert!(
+            (volume(&sp) - exact).abs() / exact < 0.01,
+            "{} vs {exact}",
+            volume(&sp)
+        );
 
         let cap = TriMesh::capsule(0.02, 0.1, 32, 64);
-        let exact = std::f64::consts::PI * 0.0004 * 0.1 + 4.0 / 3.0 * std::f64::consts::PI * 0.02f64.powi(3);
-        assert!((volume(&cap) - exact).abs() / exact < 0.01, "{} vs {exact}", volume(&cap));
+        let exact = std::f64::consts::PI * 0.0004 * 0.1
+            + 4.0 / 3.0 * std::f64::consts::PI * 0.02f64.powi(3);
+        assert!(
+            (volume(&cap) - exact).abs() / exact < 0.01,
+            "{} vs {exact}",
+            volume(&cap)
+        );
         assert!((cap.aabb().size().z - 0.14).abs() < 1e-6);
     }
 

@@ -9,16 +9,31 @@ use super::texture::Texture;
 
 /// Loads a mesh file into parts, scaled per axis.
 pub fn load_mesh_file(path: &Path, scale: [f32; 3]) -> SceneResult<Vec<MeshPart>> {
-    let extension = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
+    let extension = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .unwrap_or("")
+        .to_ascii_lowercase();
     let parts = match extension.as_str() {
         "obj" => load_obj(path)?,
         "stl" => load_stl(path)?,
-        _ => return Err(SceneError::UnsupportedMesh { path: path.to_path_buf(), extension }),
+        _ => {
+            return Err(SceneError::UnsupportedMesh {
+                path: path.to_path_buf(),
+                extension,
+            });
+        }
     };
     if scale == [1.0, 1.0, 1.0] {
         return Ok(parts);
     }
-    Ok(parts.into_iter().map(|p| MeshPart { mesh: p.mesh.scaled(scale), material: p.material }).collect())
+    Ok(parts
+        .into_iter()
+        .map(|p| MeshPart {
+            mesh: p.mesh.scaled(scale),
+            material: p.material,
+        })
+        .collect())
 }
 
 fn load_obj(path: &Path) -> SceneResult<Vec<MeshPart>> {
@@ -28,9 +43,15 @@ fn load_obj(path: &Path) -> SceneResult<Vec<MeshPart>> {
             source: std::io::Error::new(std::io::ErrorKind::NotFound, "no such file"),
         });
     }
-    let options = tobj::LoadOptions { triangulate: true, single_index: true, ..Default::default() };
-    let (models, materials) = tobj::load_obj(path, &options)
-        .map_err(|e| SceneError::BadMesh { path: path.to_path_buf(), message: e.to_string() })?;
+    let options = tobj::LoadOptions {
+        triangulate: true,
+        single_index: true,
+        ..Default::default()
+    };
+    let (models, materials) = tobj::load_obj(path, &options).map_err(|e| SceneError::BadMesh {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })?;
     let materials = match materials {
         Ok(m) => m,
         Err(e) => {
@@ -46,13 +67,19 @@ fn load_obj(path: &Path) -> SceneResult<Vec<MeshPart>> {
             Some(name) if !name.trim().is_empty() => {
                 let texture_path = dir.join(name.trim());
                 if !texture_path.is_file() {
-                    return Err(SceneError::MissingTexture { mesh: path.to_path_buf(), texture: texture_path });
+                    return Err(SceneError::MissingTexture {
+                        mesh: path.to_path_buf(),
+                        texture: texture_path,
+                    });
                 }
                 Some(Texture::load(&texture_path)?)
             }
             _ => None,
         };
-        resolved.push(Some(Material { rgba: [rgb[0], rgb[1], rgb[2], m.dissolve.unwrap_or(1.0)], texture }));
+        resolved.push(Some(Material {
+            rgba: [rgb[0], rgb[1], rgb[2], m.dissolve.unwrap_or(1.0)],
+            texture,
+        }));
     }
     let mut parts = Vec::new();
     for model in models {
@@ -60,40 +87,80 @@ fn load_obj(path: &Path) -> SceneResult<Vec<MeshPart>> {
         if mesh.indices.is_empty() {
             continue;
         }
-        let positions: Vec<[f32; 3]> = mesh.positions.chunks_exact(3).map(|p| [p[0], p[1], p[2]]).collect();
-        if let Some(bad) = mesh.indices.iter().find(|&&i| i as usize >= positions.len()) {
+        let positions: Vec<[f32; 3]> = mesh
+            .positions
+            .chunks_exact(3)
+            .map(|p| [p[0], p[1], p[2]])
+            .collect();
+        if let Some(bad) = mesh
+            .indices
+            .iter()
+            .find(|&&i| i as usize >= positions.len())
+        {
             return Err(SceneError::BadMesh {
                 path: path.to_path_buf(),
-                message: format!("object '{}' has index {bad} but only {} vertices", model.name, positions.len()),
+                message: format!(
+                    "object '{}' has index {bad} but only {} vertices",
+                    model.name,
+                    positions.len()
+                ),
             });
         }
-        let normals: Vec<[f32; 3]> = mesh.normals.chunks_exact(3).map(|n| [n[0], n[1], n[2]]).collect();
+        let normals: Vec<[f32; 3]> = mesh
+            .normals
+            .chunks_exact(3)
+            .map(|n| [n[0], n[1], n[2]])
+            .collect();
         // OBJ's v runs bottom to top; textures are stored top row first.
-        let uvs: Vec<[f32; 2]> = mesh.texcoords.chunks_exact(2).map(|t| [t[0], 1.0 - t[1]]).collect();
-        let material = mesh.material_id.and_then(|i| resolved.get(i).cloned().flatten());
-        parts.push(MeshPart { mesh: TriMesh::new(positions, normals, uvs, mesh.indices.clone()), material });
+        let uvs: Vec<[f32; 2]> = mesh
+            .texcoords
+            .chunks_exact(2)
+            .map(|t| [t[0], 1.0 - t[1]])
+            .collect();
+        let material = mesh
+            .material_id
+            .and_then(|i| resolved.get(i).cloned().flatten());
+        parts.push(MeshPart {
+            mesh: TriMesh::new(positions, normals, uvs, mesh.indices.clone()),
+            material,
+        });
     }
     if parts.is_empty() {
-        return Err(SceneError::BadMesh { path: path.to_path_buf(), message: "no triangles".into() });
+        return Err(SceneError::BadMesh {
+            path: path.to_path_buf(),
+            message: "no triangles".into(),
+        });
     }
     Ok(parts)
 }
 
 fn load_stl(path: &Path) -> SceneResult<Vec<MeshPart>> {
-    let mut file = std::fs::File::open(path).map_err(|source| SceneError::Io { path: path.to_path_buf(), source })?;
-    let stl = stl_io::read_stl(&mut file).map_err(|e| SceneError::BadMesh { path: path.to_path_buf(), message: e.to_string() })?;
+    let mut file = std::fs::File::open(path).map_err(|source| SceneError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let stl = stl_io::read_stl(&mut file).map_err(|e| SceneError::BadMesh {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })?;
     // Flat shading: STL carries one normal per face.
     let mut positions = Vec::with_capacity(stl.faces.len() * 3);
     let mut indices = Vec::with_capacity(stl.faces.len() * 3);
     for face in &stl.faces {
         for &v in &face.vertices {
             let Some(p) = stl.vertices.get(v) else {
-                return Err(SceneError::BadMesh { path: path.to_path_buf(), message: format!("face refers to vertex {v} of {}", stl.vertices.len()) });
+                return Err(SceneError::BadMesh {
+                    path: path.to_path_buf(),
+                    message: format!("face refers to vertex {v} of {}", stl.vertices.len()),
+                });
             };
             indices.push(positions.len() as u32);
             positions.push([p[0], p[1], p[2]]);
         }
     }
     let normals = super::mesh::flat_normals(&positions);
-    Ok(vec![MeshPart { mesh: TriMesh::new(positions, normals, Vec::new(), indices), material: None }])
+    Ok(vec![MeshPart {
+        mesh: TriMesh::new(positions, normals, Vec::new(), indices),
+        material: None,
+    }])
 }

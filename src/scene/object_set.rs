@@ -7,7 +7,13 @@ use super::error::{SceneError, SceneResult};
 use super::urdf::load_urdf;
 
 /// The homework's training objects (split.csv "train").
-pub const TRAIN_OBJECTS: [&str; 5] = ["YcbHammer", "YcbMediumClamp", "YcbMustardBottle", "YcbPowerDrill", "YcbTomatoSoupCan"];
+pub const TRAIN_OBJECTS: [&str; 5] = [
+    "YcbHammer",
+    "YcbMediumClamp",
+    "YcbMustardBottle",
+    "YcbPowerDrill",
+    "YcbTomatoSoupCan",
+];
 /// The homework's test objects (split.csv "test").
 pub const TEST_OBJECTS: [&str; 10] = [
     "YcbBanana",
@@ -57,10 +63,16 @@ impl ObjectSet {
     }
 
     pub fn open(dir: &Path) -> SceneResult<Self> {
-        let entries = std::fs::read_dir(dir).map_err(|source| SceneError::Io { path: dir.to_path_buf(), source })?;
+        let entries = std::fs::read_dir(dir).map_err(|source| SceneError::Io {
+            path: dir.to_path_buf(),
+            source,
+        })?;
         let mut names = Vec::new();
         for entry in entries {
-            let entry = entry.map_err(|source| SceneError::Io { path: dir.to_path_buf(), source })?;
+            let entry = entry.map_err(|source| SceneError::Io {
+                path: dir.to_path_buf(),
+                source,
+            })?;
             if entry.path().join("model.urdf").is_file()
                 && let Some(name) = entry.file_name().to_str()
             {
@@ -69,16 +81,28 @@ impl ObjectSet {
         }
         names.sort();
         if names.is_empty() {
-            return Err(SceneError::ObjectSet { dir: dir.to_path_buf(), message: "no <Name>/model.urdf inside".into() });
+            return Err(SceneError::ObjectSet {
+                dir: dir.to_path_buf(),
+                message: "no <Name>/model.urdf inside".into(),
+            });
         }
-        let split_path = [dir.join("split.csv"), dir.parent().map(|p| p.join("split.csv")).unwrap_or_default()]
-            .into_iter()
-            .find(|p| p.is_file());
+        let split_path = [
+            dir.join("split.csv"),
+            dir.parent()
+                .map(|p| p.join("split.csv"))
+                .unwrap_or_default(),
+        ]
+        .into_iter()
+        .find(|p| p.is_file());
         let split = match split_path {
             Some(p) => parse_split(&p)?,
             None => Vec::new(),
         };
-        Ok(Self { dir: dir.to_path_buf(), names, split })
+        Ok(Self {
+            dir: dir.to_path_buf(),
+            names,
+            split,
+        })
     }
 
     pub fn urdf_path(&self, name: &str) -> PathBuf {
@@ -104,13 +128,20 @@ impl ObjectSet {
             };
             return list.iter().map(|s| s.to_string()).collect();
         }
-        self.split.iter().filter(|(_, s)| *s == split).map(|(n, _)| n.clone()).collect()
+        self.split
+            .iter()
+            .filter(|(_, s)| *s == split)
+            .map(|(n, _)| n.clone())
+            .collect()
     }
 }
 
 /// `split.csv`: one `name,train|test` per line; a header line and blank lines are skipped.
 pub fn parse_split(path: &Path) -> SceneResult<Vec<(String, Split)>> {
-    let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io { path: path.to_path_buf(), source })?;
+    let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
     let mut out = Vec::new();
     for (i, line) in text.lines().enumerate() {
         let line = line.trim();
@@ -125,7 +156,10 @@ pub fn parse_split(path: &Path) -> SceneResult<Vec<(String, Split)>> {
             _ => {
                 return Err(SceneError::ObjectSet {
                     dir: path.to_path_buf(),
-                    message: format!("line {}: expected 'name,train' or 'name,test', got '{line}'", i + 1),
+                    message: format!(
+                        "line {}: expected 'name,train' or 'name,test', got '{line}'",
+                        i + 1
+                    ),
                 });
             }
         };

@@ -1,6 +1,6 @@
 //! Seeded, non-overlapping upright placement of objects on tote 1's floor (a scene without physics).
 
-use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
@@ -8,30 +8,17 @@ use super::description::Model;
 use super::mesh::Aabb;
 use super::workcell::{TOTE_1_CENTRE_M, TOTE_FLOOR_TOP_M, TOTE_OUTER_SIZE_M, TOTE_WALL_M};
 
-/// Bounds of a model's collision geometry (its visuals when it has none) in the root link frame.
+/// Bounds of a model's root-link collision geometry (its visuals when it has none) in the root link frame.
 pub fn model_aabb(model: &Model) -> Aabb {
     let mut b = Aabb::empty();
     let link = &model.links[model.root];
-    let mut add = |pose: &Isometry3<f64>, local: Aabb| {
-        if local.is_empty() {
-            return;
-        }
-        for i in 0..8 {
-            let corner = Point3::new(
-                if i & 1 == 0 { local.min.x } else { local.max.x },
-                if i & 2 == 0 { local.min.y } else { local.max.y },
-                if i & 4 == 0 { local.min.z } else { local.max.z },
-            );
-            b.grow(&(pose * corner));
-        }
-    };
     if link.collisions.is_empty() {
         for v in &link.visuals {
-            add(&v.link_from_visual, v.shape.aabb());
+            b.merge(&v.shape.aabb_at(&v.link_from_visual));
         }
     } else {
         for c in &link.collisions {
-            add(&c.link_from_collision, c.shape.aabb());
+            b.merge(&c.shape.aabb_at(&c.link_from_collision));
         }
     }
     b
@@ -64,7 +51,8 @@ impl Footprint {
     /// Half-length of the rectangle's shadow on a unit axis.
     fn extent_along(&self, axis: [f64; 2]) -> f64 {
         let [u, v] = self.axes();
-        self.half[0] * (u[0] * axis[0] + u[1] * axis[1]).abs() + self.half[1] * (v[0] * axis[0] + v[1] * axis[1]).abs()
+        self.half[0] * (u[0] * axis[0] + u[1] * axis[1]).abs()
+            + self.half[1] * (v[0] * axis[0] + v[1] * axis[1]).abs()
     }
 
     /// Separating-axis test with a clearance `gap`.
@@ -79,7 +67,10 @@ impl Footprint {
 
 /// Poses (world from root link) that stand each object upright on tote 1's floor with a seeded yaw,
 /// its footprint rectangle clear of the walls and of every other object. Larger footprints are placed first.
-pub fn place_upright(models: &[&Model], rng: &mut ChaCha8Rng) -> Result<Vec<Isometry3<f64>>, PlacementError> {
+pub fn place_upright(
+    models: &[&Model],
+    rng: &mut ChaCha8Rng,
+) -> Result<Vec<Isometry3<f64>>, PlacementError> {
     const TRIES: usize = 20_000;
     const GAP_M: f64 = 0.005;
     let hx = TOTE_OUTER_SIZE_M[0] / 2.0 - TOTE_WALL_M - GAP_M;
@@ -99,8 +90,16 @@ pub fn place_upright(models: &[&Model], rng: &mut ChaCha8Rng) -> Result<Vec<Isom
         let mut found = None;
         for _ in 0..TRIES {
             let yaw = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
-            let probe = Footprint { x: 0.0, y: 0.0, half, yaw };
-            let (rx, ry) = (hx - probe.extent_along([1.0, 0.0]), hy - probe.extent_along([0.0, 1.0]));
+            let probe = Footprint {
+                x: 0.0,
+                y: 0.0,
+                half,
+                yaw,
+            };
+            let (rx, ry) = (
+                hx - probe.extent_along([1.0, 0.0]),
+                hy - probe.extent_along([0.0, 1.0]),
+            );
             if rx < 0.0 || ry < 0.0 {
                 continue;
             }
@@ -115,7 +114,11 @@ pub fn place_upright(models: &[&Model], rng: &mut ChaCha8Rng) -> Result<Vec<Isom
             }
         }
         let Some(f) = found else {
-            return Err(PlacementError { index, name: models[index].name.clone(), tries: TRIES });
+            return Err(PlacementError {
+                index,
+                name: models[index].name.clone(),
+                tries: TRIES,
+            });
         };
         placed.push(f);
         let rotation = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), f.yaw);
@@ -135,16 +138,39 @@ mod tests {
 
     #[test]
     fn footprints_overlap_only_when_they_touch() {
-        let a = Footprint { x: 0.0, y: 0.0, half: [0.1, 0.02], yaw: 0.0 };
-        let b = Footprint { x: 0.0, y: 0.05, half: [0.1, 0.02], yaw: 0.0 };
+        let a = Footprint {
+            x: 0.0,
+            y: 0.0,
+            half: [0.1, 0.02],
+            yaw: 0.0,
+        };
+        let b = Footprint {
+            x: 0.0,
+            y: 0.05,
+            half: [0.1, 0.02],
+            yaw: 0.0,
+        };
         assert!(!a.overlaps(&b, 0.005));
         assert!(a.overlaps(&b, 0.02));
         // Rotated a quarter turn, b's long side now reaches a.
-        let c = Footprint { yaw: std::f64::consts::FRAC_PI_2, ..b };
+        let c = Footprint {
+            yaw: std::f64::consts::FRAC_PI_2,
+            ..b
+        };
         assert!(a.overlaps(&c, 0.0));
         // Diagonal neighbours whose axis-aligned boxes overlap but the rotated rectangles do not.
-        let d = Footprint { x: 0.12, y: 0.12, half: [0.1, 0.01], yaw: std::f64::consts::FRAC_PI_4 };
-        let e = Footprint { x: 0.0, y: 0.0, half: [0.1, 0.01], yaw: std::f64::consts::FRAC_PI_4 };
+        let d = Footprint {
+            x: 0.12,
+            y: -0.12,
+            half: [0.1, 0.01],
+            yaw: std::f64::consts::FRAC_PI_4,
+        };
+        let e = Footprint {
+            x: 0.0,
+            y: 0.0,
+            half: [0.1, 0.01],
+            yaw: std::f64::consts::FRAC_PI_4,
+        };
         assert!(!d.overlaps(&e, 0.0));
     }
 }

@@ -22,15 +22,30 @@ pub struct Texture {
 
 impl Texture {
     pub fn from_rgba(width: u32, height: u32, rgba: Vec<u8>) -> Arc<Self> {
-        assert_eq!(rgba.len(), (width * height * 4) as usize, "RGBA buffer size");
-        Arc::new(Self { id: TextureId(NEXT_TEXTURE_ID.fetch_add(1, Ordering::Relaxed)), width, height, rgba })
+        assert_eq!(
+            rgba.len(),
+            (width * height * 4) as usize,
+            "RGBA buffer size"
+        );
+        Arc::new(Self {
+            id: TextureId(NEXT_TEXTURE_ID.fetch_add(1, Ordering::Relaxed)),
+            width,
+            height,
+            rgba,
+        })
     }
 
     /// Loads a PNG texture.
     pub fn load(path: &Path) -> SceneResult<Arc<Self>> {
-        let bytes = std::fs::read(path).map_err(|source| SceneError::Io { path: path.to_path_buf(), source })?;
+        let bytes = std::fs::read(path).map_err(|source| SceneError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
         let image = image::load_from_memory(&bytes)
-            .map_err(|e| SceneError::BadTexture { path: path.to_path_buf(), message: e.to_string() })?
+            .map_err(|e| SceneError::BadTexture {
+                path: path.to_path_buf(),
+                message: e.to_string(),
+            })?
             .to_rgba8();
         let (width, height) = image.dimensions();
         Ok(Self::from_rgba(width, height, image.into_raw()))
@@ -45,6 +60,10 @@ impl Texture {
             }
         }
         let n = (self.width * self.height).max(1) as f64 * 255.0;
-        [(sum[0] / n) as f32, (sum[1] / n) as f32, (sum[2] / n) as f32]
+        [
+            (sum[0] / n) as f32,
+            (sum[1] / n) as f32,
+            (sum[2] / n) as f32,
+        ]
     }
 }

@@ -13,57 +13,115 @@ use super::mesh_file::load_mesh_file;
 use super::texture::Texture;
 
 const KNOWN_GEOMETRY: [&str; 5] = ["box", "cylinder", "sphere", "capsule", "mesh"];
-const CIRCLE_SEGMENTS: u32 = 32;
-const SPHERE_RINGS: u32 = 16;
+const CIRCLE_SEGMENTS: u32 = 24;
+const SPHERE_RINGS: u32 = 12;
 
 /// Loads a URDF file with its meshes and textures.
 pub fn load_urdf(path: &Path) -> SceneResult<Model> {
-    let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io { path: path.to_path_buf(), source })?;
+    let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
     load_urdf_str(&text, path)
 }
 
 /// Loads URDF text; `path` locates relative mesh and texture paths and names the file in errors.
 pub fn load_urdf_str(text: &str, path: &Path) -> SceneResult<Model> {
     let contacts = scan_xml(text, path)?;
-    let robot = urdf_rs::read_from_string(text)
-        .map_err(|e| SceneError::MalformedUrdf { path: path.to_path_buf(), message: e.to_string() })?;
-    let base_dir = path.parent().map(Path::to_path_buf).unwrap_or_else(|| PathBuf::from("."));
-    let named_materials: HashMap<&str, &urdf_rs::Material> =
-        robot.materials.iter().map(|m| (m.name.as_str(), m)).collect();
+    let robot = urdf_rs::read_from_string(text).map_err(|e| SceneError::MalformedUrdf {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })?;
+    let base_dir = path
+        .parent()
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| PathBuf::from("."));
+    let named_materials: HashMap<&str, &urdf_rs::Material> = robot
+        .materials
+        .iter()
+        .map(|m| (m.name.as_str(), m))
+        .collect();
     let mut mesh_cache: HashMap<(PathBuf, [u32; 3]), Vec<MeshPart>> = HashMap::new();
 
     let mut links = Vec::with_capacity(robot.links.len());
     for link in &robot.links {
         let mut visuals = Vec::with_capacity(link.visual.len());
         for visual in &link.visual {
-            let shape = load_shape(&visual.geometry, path, &base_dir, &link.name, &mut mesh_cache)?;
+            let shape = load_shape(
+                &visual.geometry,
+                path,
+                &base_dir,
+                &link.name,
+                &mut mesh_cache,
+            )?;
             let material = match &visual.material {
-                Some(m) => Some(resolve_material(m, &named_materials, path, &base_dir, &link.name)?),
+                Some(m) => Some(resolve_material(
+                    m,
+                    &named_materials,
+                    path,
+                    &base_dir,
+                    &link.name,
+                )?),
                 None => None,
             };
             let render_parts = render_parts(&shape, material.as_ref());
-            visuals.push(Visual { link_from_visual: pose(&visual.origin), shape, material, render_parts });
+            visuals.push(Visual {
+                link_from_visual: pose(&visual.origin),
+                shape,
+                material,
+                render_parts,
+            });
         }
         let mut collisions = Vec::with_capacity(link.collision.len());
         for collision in &link.collision {
-            let shape = load_shape(&collision.geometry, path, &base_dir, &link.name, &mut mesh_cache)?;
-            collisions.push(Collision { link_from_collision: pose(&collision.origin), shape });
+            let shape = load_shape(
+                &collision.geometry,
+                path,
+                &base_dir,
+                &link.name,
+                &mut mesh_cache,
+            )?;
+            collisions.push(Collision {
+                link_from_collision: pose(&collision.origin),
+                shape,
+            });
         }
         let i = &link.inertial;
         let inertial = (i.mass.value > 0.0).then(|| Inertial {
             link_from_com: pose(&i.origin),
             mass_kg: i.mass.value,
-            inertia: [i.inertia.ixx, i.inertia.iyy, i.inertia.izz, i.inertia.ixy, i.inertia.ixz, i.inertia.iyz],
+            inertia: [
+                i.inertia.ixx,
+                i.inertia.iyy,
+                i.inertia.izz,
+                i.inertia.ixy,
+                i.inertia.ixz,
+                i.inertia.iyz,
+            ],
         });
-        let contact = contacts.get(&link.name).copied().unwrap_or(ContactParams { lateral_friction: None, restitution: None });
-        links.push(Link { name: link.name.clone(), visuals, collisions, inertial, contact });
+        let contact = contacts.get(&link.name).copied().unwrap_or(ContactParams {
+            lateral_friction: None,
+            restitution: None,
+        });
+        links.push(Link {
+            name: link.name.clone(),
+            visuals,
+            collisions,
+            inertial,
+            contact,
+        });
     }
 
     let index_of = |name: &str, role: &str, joint: &str| {
-        links.iter().position(|l| l.name == name).ok_or_else(|| SceneError::BadStructure {
-            path: path.to_path_buf(),
-            message: format!("joint '{joint}' names {role} link '{name}', which does not exist"),
-        })
+        links
+            .iter()
+            .position(|l| l.name == name)
+            .ok_or_else(|| SceneError::BadStructure {
+                path: path.to_path_buf(),
+                message: format!(
+                    "joint '{joint}' names {role} link '{name}', which does not exist"
+                ),
+            })
     };
     let mut joints = Vec::with_capacity(robot.joints.len());
     for j in &robot.joints {
@@ -84,12 +142,13 @@ pub fn load_urdf_str(text: &str, path: &Path) -> SceneResult<Model> {
             path: path.to_path_buf(),
             message: format!("joint '{}' has a zero axis", j.name),
         })?;
-        let limits = matches!(kind, JointKind::Revolute | JointKind::Prismatic).then(|| JointLimits {
-            lower: j.limit.lower,
-            upper: j.limit.upper,
-            effort: j.limit.effort,
-            velocity: j.limit.velocity,
-        });
+        let limits =
+            matches!(kind, JointKind::Revolute | JointKind::Prismatic).then(|| JointLimits {
+                lower: j.limit.lower,
+                upper: j.limit.upper,
+                effort: j.limit.effort,
+                velocity: j.limit.velocity,
+            });
         let mimic = j.mimic.as_ref().map(|m| Mimic {
             joint: m.joint.clone(),
             multiplier: m.multiplier.unwrap_or(1.0),
@@ -112,39 +171,61 @@ pub fn load_urdf_str(text: &str, path: &Path) -> SceneResult<Model> {
         {
             return Err(SceneError::BadStructure {
                 path: path.to_path_buf(),
-                message: format!("joint '{}' mimics '{}', which does not exist", j.name, m.joint),
+                message: format!(
+                    "joint '{}' mimics '{}', which does not exist",
+                    j.name, m.joint
+                ),
             });
         }
     }
-    let roots: Vec<usize> = (0..links.len()).filter(|&i| !joints.iter().any(|j| j.child == i)).collect();
+    let roots: Vec<usize> = (0..links.len())
+        .filter(|&i| !joints.iter().any(|j| j.child == i))
+        .collect();
     if roots.len() != 1 {
         return Err(SceneError::BadStructure {
             path: path.to_path_buf(),
             message: format!("expected one root link, found {}", roots.len()),
         });
     }
-    Ok(Model { name: robot.name.clone(), source: path.to_path_buf(), links, joints, root: roots[0] })
+    Ok(Model {
+        name: robot.name.clone(),
+        source: path.to_path_buf(),
+        links,
+        joints,
+        root: roots[0],
+    })
 }
 
 /// Checks the XML and the geometry elements, and reads each link's `<contact>` parameters.
 fn scan_xml(text: &str, path: &Path) -> SceneResult<HashMap<String, ContactParams>> {
-    let doc = roxmltree::Document::parse(text)
-        .map_err(|e| SceneError::MalformedUrdf { path: path.to_path_buf(), message: e.to_string() })?;
+    let doc = roxmltree::Document::parse(text).map_err(|e| SceneError::MalformedUrdf {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })?;
     let root = doc.root_element();
     if root.tag_name().name() != "robot" {
         return Err(SceneError::MalformedUrdf {
             path: path.to_path_buf(),
-            message: format!("root element is <{}>, expected <robot>", root.tag_name().name()),
+            message: format!(
+                "root element is <{}>, expected <robot>",
+                root.tag_name().name()
+            ),
         });
     }
     let mut contacts = HashMap::new();
     for link in root.children().filter(|n| n.has_tag_name("link")) {
         let name = link.attribute("name").unwrap_or("").to_string();
-        for element in link.children().filter(|n| n.has_tag_name("visual") || n.has_tag_name("collision")) {
+        for element in link
+            .children()
+            .filter(|n| n.has_tag_name("visual") || n.has_tag_name("collision"))
+        {
             let Some(geometry) = element.children().find(|n| n.has_tag_name("geometry")) else {
                 return Err(SceneError::MalformedUrdf {
                     path: path.to_path_buf(),
-                    message: format!("link '{name}': <{}> without <geometry>", element.tag_name().name()),
+                    message: format!(
+                        "link '{name}': <{}> without <geometry>",
+                        element.tag_name().name()
+                    ),
                 });
             };
             match geometry.children().find(|n| n.is_element()) {
@@ -166,14 +247,22 @@ fn scan_xml(text: &str, path: &Path) -> SceneResult<HashMap<String, ContactParam
         }
         if let Some(contact) = link.children().find(|n| n.has_tag_name("contact")) {
             let value = |tag: &str| -> SceneResult<Option<f64>> {
-                let Some(node) = contact.children().find(|n| n.has_tag_name(tag)) else { return Ok(None) };
+                let Some(node) = contact.children().find(|n| n.has_tag_name(tag)) else {
+                    return Ok(None);
+                };
                 let raw = node.attribute("value").unwrap_or("");
-                raw.trim().parse::<f64>().map(Some).map_err(|_| SceneError::MalformedUrdf {
-                    path: path.to_path_buf(),
-                    message: format!("link '{name}': <{tag} value=\"{raw}\"> is not a number"),
-                })
+                raw.trim()
+                    .parse::<f64>()
+                    .map(Some)
+                    .map_err(|_| SceneError::MalformedUrdf {
+                        path: path.to_path_buf(),
+                        message: format!("link '{name}': <{tag} value=\"{raw}\"> is not a number"),
+                    })
             };
-            let params = ContactParams { lateral_friction: value("lateral_friction")?, restitution: value("restitution")? };
+            let params = ContactParams {
+                lateral_friction: value("lateral_friction")?,
+                restitution: value("restitution")?,
+            };
             contacts.insert(name, params);
         }
     }
@@ -204,7 +293,11 @@ pub fn resolve_path(filename: &str, base_dir: &Path) -> PathBuf {
     }
     let plain = filename.strip_prefix("file://").unwrap_or(filename);
     let p = Path::new(plain);
-    if p.is_absolute() { p.to_path_buf() } else { base_dir.join(p) }
+    if p.is_absolute() {
+        p.to_path_buf()
+    } else {
+        base_dir.join(p)
+    }
 }
 
 fn load_shape(
@@ -215,14 +308,26 @@ fn load_shape(
     cache: &mut HashMap<(PathBuf, [u32; 3]), Vec<MeshPart>>,
 ) -> SceneResult<Shape> {
     Ok(match geometry {
-        urdf_rs::Geometry::Box { size } => Shape::Box { size_m: Vector3::new(size[0], size[1], size[2]) },
-        urdf_rs::Geometry::Cylinder { radius, length } => Shape::Cylinder { radius_m: *radius, length_m: *length },
+        urdf_rs::Geometry::Box { size } => Shape::Box {
+            size_m: Vector3::new(size[0], size[1], size[2]),
+        },
+        urdf_rs::Geometry::Cylinder { radius, length } => Shape::Cylinder {
+            radius_m: *radius,
+            length_m: *length,
+        },
         urdf_rs::Geometry::Sphere { radius } => Shape::Sphere { radius_m: *radius },
-        urdf_rs::Geometry::Capsule { radius, length } => Shape::Capsule { radius_m: *radius, length_m: *length },
+        urdf_rs::Geometry::Capsule { radius, length } => Shape::Capsule {
+            radius_m: *radius,
+            length_m: *length,
+        },
         urdf_rs::Geometry::Mesh { filename, scale } => {
             let mesh_path = resolve_path(filename, base_dir);
             if !mesh_path.is_file() {
-                return Err(SceneError::MissingMesh { urdf: urdf.to_path_buf(), link: link.to_string(), mesh: mesh_path });
+                return Err(SceneError::MissingMesh {
+                    urdf: urdf.to_path_buf(),
+                    link: link.to_string(),
+                    mesh: mesh_path,
+                });
             }
             let s = scale.map(|s| [s[0], s[1], s[2]]).unwrap_or([1.0; 3]);
             let s32 = [s[0] as f32, s[1] as f32, s[2] as f32];
@@ -235,7 +340,11 @@ fn load_shape(
                     parts
                 }
             };
-            Shape::Mesh { path: mesh_path, scale: Vector3::new(s[0], s[1], s[2]), parts }
+            Shape::Mesh {
+                path: mesh_path,
+                scale: Vector3::new(s[0], s[1], s[2]),
+                parts,
+            }
         }
     })
 }
@@ -249,8 +358,20 @@ fn resolve_material(
 ) -> SceneResult<Material> {
     let global = named.get(m.name.as_str());
     let color = m.color.as_ref().or(global.and_then(|g| g.color.as_ref()));
-    let texture = m.texture.as_ref().or(global.and_then(|g| g.texture.as_ref()));
-    let rgba = color.map(|c| [c.rgba[0] as f32, c.rgba[1] as f32, c.rgba[2] as f32, c.rgba[3] as f32]).unwrap_or([1.0; 4]);
+    let texture = m
+        .texture
+        .as_ref()
+        .or(global.and_then(|g| g.texture.as_ref()));
+    let rgba = color
+        .map(|c| {
+            [
+                c.rgba[0] as f32,
+                c.rgba[1] as f32,
+                c.rgba[2] as f32,
+                c.rgba[3] as f32,
+            ]
+        })
+        .unwrap_or([1.0; 4]);
     let texture = match texture {
         Some(t) if !t.filename.is_empty() => {
             let texture_path = resolve_path(&t.filename, base_dir);
@@ -273,14 +394,34 @@ fn resolve_material(
 /// A mesh part's own (MTL) material wins, tinted by the URDF colour; otherwise the URDF material applies.
 fn render_parts(shape: &Shape, material: Option<&Material>) -> Vec<MeshPart> {
     let base = material.cloned().unwrap_or_default();
-    let one = |mesh: Arc<TriMesh>| vec![MeshPart { mesh, material: Some(base.clone()) }];
+    let one = |mesh: Arc<TriMesh>| {
+        vec![MeshPart {
+            mesh,
+            material: Some(base.clone()),
+        }]
+    };
     match shape {
-        Shape::Box { size_m } => one(TriMesh::cuboid([size_m.x as f32, size_m.y as f32, size_m.z as f32])),
-        Shape::Cylinder { radius_m, length_m } => one(TriMesh::cylinder(*radius_m as f32, *length_m as f32, CIRCLE_SEGMENTS)),
-        Shape::Sphere { radius_m } => one(TriMesh::sphere(*radius_m as f32, SPHERE_RINGS, CIRCLE_SEGMENTS)),
-        Shape::Capsule { radius_m, length_m } => {
-            one(TriMesh::capsule(*radius_m as f32, *length_m as f32, SPHERE_RINGS, CIRCLE_SEGMENTS))
-        }
+        Shape::Box { size_m } => one(TriMesh::cuboid([
+            size_m.x as f32,
+            size_m.y as f32,
+            size_m.z as f32,
+        ])),
+        Shape::Cylinder { radius_m, length_m } => one(TriMesh::cylinder(
+            *radius_m as f32,
+            *length_m as f32,
+            CIRCLE_SEGMENTS,
+        )),
+        Shape::Sphere { radius_m } => one(TriMesh::sphere(
+            *radius_m as f32,
+            SPHERE_RINGS,
+            CIRCLE_SEGMENTS,
+        )),
+        Shape::Capsule { radius_m, length_m } => one(TriMesh::capsule(
+            *radius_m as f32,
+            *length_m as f32,
+            SPHERE_RINGS,
+            CIRCLE_SEGMENTS,
+        )),
         Shape::Mesh { parts, .. } => parts
             .iter()
             .map(|p| {
@@ -292,7 +433,10 @@ fn render_parts(shape: &Shape, material: Option<&Material>) -> Vec<MeshPart> {
                     (Some(own), None) => own.clone(),
                     (None, _) => base.clone(),
                 };
-                MeshPart { mesh: p.mesh.clone(), material: Some(material) }
+                MeshPart {
+                    mesh: p.mesh.clone(),
+                    material: Some(material),
+                }
             })
             .collect(),
     }

@@ -46,7 +46,10 @@ impl Tote {
         let c = self.centre();
         let hx = TOTE_OUTER_SIZE_M[0] / 2.0 - TOTE_WALL_M;
         let hy = TOTE_OUTER_SIZE_M[1] / 2.0 - TOTE_WALL_M;
-        (p.x - c.x).abs() <= hx && (p.y - c.y).abs() <= hy && p.z >= TOTE_FLOOR_TOP_M - 0.005 && p.z <= TOTE_OUTER_SIZE_M[2] + 0.05
+        (p.x - c.x).abs() <= hx
+            && (p.y - c.y).abs() <= hy
+            && p.z >= TOTE_FLOOR_TOP_M - 0.005
+            && p.z <= TOTE_OUTER_SIZE_M[2] + 0.05
     }
 }
 
@@ -73,10 +76,18 @@ impl Workcell {
     pub fn environment_snapshot(&self) -> SceneSnapshot {
         let mut s = SceneSnapshot::default();
         let none = JointPositions::new();
-        s.add_model(&self.ground, &link_poses(&self.ground, &Isometry3::identity(), &none), BACKGROUND_MASK_ID);
+        s.add_model(
+            &self.ground,
+            &link_poses(&self.ground, &Isometry3::identity(), &none),
+            BACKGROUND_MASK_ID,
+        );
         for tote in [Tote::One, Tote::Two] {
             let pose = Isometry3::translation(tote.centre().x, tote.centre().y, tote.centre().z);
-            s.add_model(&self.tote, &link_poses(&self.tote, &pose, &none), BACKGROUND_MASK_ID);
+            s.add_model(
+                &self.tote,
+                &link_poses(&self.tote, &pose, &none),
+                BACKGROUND_MASK_ID,
+            );
         }
         s
     }
@@ -84,17 +95,33 @@ impl Workcell {
     /// The robot at `joints_rad` with the gripper on its flange, each finger open by `finger_m`.
     pub fn robot_snapshot(&self, joints_rad: &[f64; 6], finger_m: f64) -> SceneSnapshot {
         let mut s = SceneSnapshot::default();
-        let robot_poses = link_poses(&self.robot, &Isometry3::identity(), &arm_positions(joints_rad));
+        let robot_poses = link_poses(
+            &self.robot,
+            &Isometry3::identity(),
+            &arm_positions(joints_rad),
+        );
         s.add_model(&self.robot, &robot_poses, BACKGROUND_MASK_ID);
-        let flange = self.robot.link_index(ur5::FLANGE_LINK).map(|i| robot_poses[i]).unwrap_or_else(Isometry3::identity);
+        let flange = self
+            .robot
+            .link_index(ur5::FLANGE_LINK)
+            .map(|i| robot_poses[i])
+            .unwrap_or_else(Isometry3::identity);
         let mut fingers = JointPositions::new();
         fingers.insert("left_finger_joint".into(), finger_m);
-        s.add_model(&self.gripper, &link_poses(&self.gripper, &flange, &fingers), BACKGROUND_MASK_ID);
+        s.add_model(
+            &self.gripper,
+            &link_poses(&self.gripper, &flange, &fingers),
+            BACKGROUND_MASK_ID,
+        );
         s
     }
 }
 
 /// The six UR5 joint values keyed by their URDF names.
 pub fn arm_positions(joints_rad: &[f64; 6]) -> JointPositions {
-    ur5::JOINT_NAMES.iter().zip(joints_rad).map(|(n, q)| (n.to_string(), *q)).collect()
+    ur5::JOINT_NAMES
+        .iter()
+        .zip(joints_rad)
+        .map(|(n, q)| (n.to_string(), *q))
+        .collect()
 }

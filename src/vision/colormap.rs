@@ -12,7 +12,10 @@ pub fn viridis(t: f64) -> [u8; 3] {
 /// Maps values to viridis between `lo` and `hi` (dark = `lo`).
 pub fn viridis_image(values: &[f32], width: u32, height: u32, lo: f32, hi: f32) -> image::RgbImage {
     let span = (hi - lo).max(f32::EPSILON);
-    let pixels = values.iter().flat_map(|v| viridis(((v - lo) / span) as f64)).collect();
+    let pixels = values
+        .iter()
+        .flat_map(|v| viridis(((v - lo) / span) as f64))
+        .collect();
     image::RgbImage::from_raw(width, height, pixels).expect("values has width*height entries")
 }
 
@@ -33,7 +36,10 @@ mod tests {
     fn viridis_runs_dark_purple_to_yellow() {
         let lo = viridis(0.0);
         let hi = viridis(1.0);
-        assert!(lo[2] > lo[1] && (lo[0] as u32 + lo[1] as u32 + lo[2] as u32) < 300, "{lo:?}");
+        assert!(
+            lo[2] > lo[1] && (lo[0] as u32 + lo[1] as u32 + lo[2] as u32) < 300,
+            "{lo:?}"
+        );
         assert!(hi[0] > 200 && hi[1] > 200 && hi[2] < 100, "{hi:?}");
     }
 }

@@ -1,0 +1,96 @@
+//! `pickmap render --headless` writes the observation files; bad arguments fail with a clear message.
+
+mod common;
+
+use std::process::Command;
+
+use pickmap::observation::read_npy_f32;
+
+fn pickmap() -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_pickmap"));
+    c.current_dir(env!("CARGO_MANIFEST_DIR"));
+    c
+}
+
+#[test]
+fn render_writes_rgb_depth_and_mask() {
+    let out = common::temp_dir("cli-render");
+    let status = pickmap()
+        .args([
+            "render",
+            "--headless",
+            "--seed",
+            "3",
+            "--objects",
+            "YcbHammer",
+            "YcbTennisBall",
+            "--view",
+            "160x120",
+            "--out",
+        ])
+        .arg(out.path())
+        .output()
+        .unwrap();
+    assert!(
+        status.status.success(),
+        "{}",
+        String::from_utf8_lossy(&status.stderr)
+    );
+    for name in [
+        "rgb.png",
+        "depth.png",
+        "mask.png",
+        "mask_color.png",
+        "view.png",
+    ] {
+        let img = image::open(out.path().join(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let expected = if name == "view.png" {
+            (160, 120)
+        } else {
+            (128, 128)
+        };
+        assert_eq!((img.width(), img.height()), expected, "{name}");
+    }
+    let (rows, cols, depth) = read_npy_f32(&out.path().join("depth.npy")).unwrap();
+    assert_eq!((rows, cols), (128, 128));
+    assert!(
+        (depth[64 * 128 + 64] - 0.695).abs() < 0.1,
+        "depth near the tote floor or an object"
+    );
+    let mask = image::open(out.path().join("mask.png")).unwrap().to_luma8();
+    let ids: std::collections::BTreeSet<u8> = mask.pixels().map(|p| p[0]).collect();
+    assert_eq!(
+        ids.into_iter().collect::<Vec<_>>(),
+        vec![0, 1, 2],
+        "background and two objects"
+    );
+}
+
+#[test]
+fn unknown_object_and_missing_object_set_are_reported() {
+    let out = common::temp_dir("cli-bad");
+    let r = pickmap()
+        .args(["render", "--headless", "--objects", "YcbUnicorn", "--out"])
+        .arg(out.path())
+        .output()
+        .unwrap();
+    assert!(!r.status.success());
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert!(
+        err.contains("YcbUnicorn") && err.contains("YcbHammer"),
+        "{err}"
+    );
+    let r = pickmap()
+        .args([
+            "render",
+            "--headless",
+            "--object-set",
+            "/no/such/dir",
+            "--out",
+        ])
+        .arg(out.path())
+        .output()
+        .unwrap();
+    assert!(!r.status.success());
+    assert!(String::from_utf8_lossy(&r.stderr).contains("/no/such/dir"));
+}
