@@ -94,3 +94,21 @@ fn unknown_object_and_missing_object_set_are_reported() {
     assert!(!r.status.success());
     assert!(String::from_utf8_lossy(&r.stderr).contains("/no/such/dir"));
 }
+
+#[test]
+fn no_adapter_names_the_package_to_install() {
+    let out = common::temp_dir("cli-no-adapter");
+    // This build compiles only the Vulkan backend: asking for Metal leaves no adapter at all.
+    let r = pickmap()
+        .env("WGPU_BACKEND", "metal")
+        .args(["render", "--headless", "--objects", "YcbHammer", "--out"])
+        .arg(out.path())
+        .output()
+        .unwrap();
+    assert!(!r.status.success());
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert!(
+        err.contains("no GPU adapter") && err.contains("mesa-vulkan-drivers"),
+        "{err}"
+    );
+}

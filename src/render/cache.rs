@@ -45,7 +45,10 @@ impl Batch {
         let mut order: Vec<usize> = (0..snapshot.items.len()).collect();
         let key = |i: usize| {
             let item = &snapshot.items[i];
-            (item.mesh.outward_winding, item.material.texture.as_ref().map(|t| t.id))
+            (
+                item.mesh.outward_winding,
+                item.material.texture.as_ref().map(|t| t.id),
+            )
         };
         order.sort_by_key(|&i| key(i));
         for i in order {
@@ -70,8 +73,14 @@ impl Batch {
             self.indices.extend(mesh.indices.iter().map(|&k| k + base));
             let end = self.indices.len() as u32;
             match self.ranges.last_mut() {
-                Some(r) if r.texture == texture && r.cull_back_faces == cull_back_faces => r.indices.end = end,
-                _ => self.ranges.push(DrawRange { cull_back_faces, texture, indices: start..end }),
+                Some(r) if r.texture == texture && r.cull_back_faces == cull_back_faces => {
+                    r.indices.end = end
+                }
+                _ => self.ranges.push(DrawRange {
+                    cull_back_faces,
+                    texture,
+                    indices: start..end,
+                }),
             }
         }
     }
@@ -131,8 +140,14 @@ pub(crate) fn texture_bind_group(
         label: Some("texture bind group"),
         layout,
         entries: &[
-            wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(&view) },
-            wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::Sampler(sampler) },
+            wgpu::BindGroupEntry {
+                binding: 0,
+                resource: wgpu::BindingResource::TextureView(&view),
+            },
+            wgpu::BindGroupEntry {
+                binding: 1,
+                resource: wgpu::BindingResource::Sampler(sampler),
+            },
         ],
     })
 }

@@ -37,10 +37,11 @@ impl std::fmt::Debug for Gpu {
 
 impl Gpu {
     /// A headless device: no window, no surface. Vulkan only (wgpu's GL backend cannot render to
-    /// R32Float); `WGPU_ADAPTER_NAME` picks an adapter by name.
+    /// R32Float); `WGPU_ADAPTER_NAME` picks an adapter by name, `WGPU_BACKEND` the backends.
     pub fn headless() -> Result<Self, RenderError> {
         let mut descriptor = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
-        descriptor.backends = wgpu::Backends::VULKAN;
+        // `WGPU_BACKEND` may narrow the choice; otherwise Vulkan, the one backend this build compiles.
+        descriptor.backends = wgpu::Backends::from_env().unwrap_or(wgpu::Backends::VULKAN);
         let instance = wgpu::Instance::new(descriptor);
         let options = wgpu::RequestAdapterOptions {
             power_preference: wgpu::PowerPreference::HighPerformance,

@@ -140,43 +140,53 @@ impl Renderer {
             0 => Float32x3, 1 => Float32x3, 2 => Float32x2, 3 => Float32x4, 4 => Uint32x2
         ];
         let plain = |format| {
-            Some(wgpu::ColorTargetState { format, blend: None, write_mask: wgpu::ColorWrites::ALL })
+            Some(wgpu::ColorTargetState {
+                format,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
+            })
         };
-        let pipeline = |cull_mode| device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("scene pipeline"),
-            layout: Some(&layout),
-            vertex: wgpu::VertexState {
-                module: &shader,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[Some(wgpu::VertexBufferLayout {
-                    array_stride: std::mem::size_of::<Vertex>() as u64,
-                    step_mode: wgpu::VertexStepMode::Vertex,
-                    attributes: &vertex_attributes,
-                })],
-            },
-            primitive: wgpu::PrimitiveState {
-                topology: wgpu::PrimitiveTopology::TriangleList,
-                cull_mode,
-                ..Default::default()
-            },
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: Z_FORMAT,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::Less),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
-            multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &shader,
-                entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
-                targets: &[plain(COLOR_FORMAT), plain(DEPTH_M_FORMAT), plain(MASK_FORMAT)],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        let pipeline = |cull_mode| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some("scene pipeline"),
+                layout: Some(&layout),
+                vertex: wgpu::VertexState {
+                    module: &shader,
+                    entry_point: Some("vs_main"),
+                    compilation_options: Default::default(),
+                    buffers: &[Some(wgpu::VertexBufferLayout {
+                        array_stride: std::mem::size_of::<Vertex>() as u64,
+                        step_mode: wgpu::VertexStepMode::Vertex,
+                        attributes: &vertex_attributes,
+                    })],
+                },
+                primitive: wgpu::PrimitiveState {
+                    topology: wgpu::PrimitiveTopology::TriangleList,
+                    cull_mode,
+                    ..Default::default()
+                },
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: Z_FORMAT,
+                    depth_write_enabled: Some(true),
+                    depth_compare: Some(wgpu::CompareFunction::Less),
+                    stencil: Default::default(),
+                    bias: Default::default(),
+                }),
+                multisample: Default::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module: &shader,
+                    entry_point: Some("fs_main"),
+                    compilation_options: Default::default(),
+                    targets: &[
+                        plain(COLOR_FORMAT),
+                        plain(DEPTH_M_FORMAT),
+                        plain(MASK_FORMAT),
+                    ],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
         // Culling halves the rasteriser's work on software adapters; meshes from files may have
         // either winding, so they are drawn two-sided.
         let pipelines = [pipeline(None), pipeline(Some(wgpu::Face::Back))];
@@ -189,7 +199,10 @@ impl Renderer {
         let frame_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("frame bind group"),
             layout: &frame_layout,
-            entries: &[wgpu::BindGroupEntry { binding: 0, resource: frame_buffer.as_entire_binding() }],
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: frame_buffer.as_entire_binding(),
+            }],
         });
         let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("diffuse sampler"),
@@ -229,7 +242,11 @@ impl Renderer {
     fn targets(&mut self, width: u32, height: u32) -> &Targets {
         let device = &self.gpu.device;
         self.targets.entry((width, height)).or_insert_with(|| {
-            let size = wgpu::Extent3d { width, height, depth_or_array_layers: 1 };
+            let size = wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            };
             let texture = |label, format, usage| {
                 device.create_texture(&wgpu::TextureDescriptor {
                     label: Some(label),
@@ -279,7 +296,11 @@ impl Renderer {
         let k = camera.intrinsics;
         let max = self.gpu.device.limits().max_texture_dimension_2d;
         if k.width_px == 0 || k.height_px == 0 || k.width_px > max || k.height_px > max {
-            return Err(RenderError::BadSize { width: k.width_px, height: k.height_px, max });
+            return Err(RenderError::BadSize {
+                width: k.width_px,
+                height: k.height_px,
+                max,
+            });
         }
         let (width, height) = (k.width_px, k.height_px);
         let device = self.gpu.device.clone();
@@ -299,14 +320,30 @@ impl Renderer {
         self.batch.build(snapshot);
         for item in &snapshot.items {
             if let Some(t) = &item.material.texture {
-                self.textures.ensure(&device, &queue, &self.texture_layout, &self.sampler, t);
+                self.textures
+                    .ensure(&device, &queue, &self.texture_layout, &self.sampler, t);
             }
         }
         let vertex_bytes: &[u8] = bytemuck::cast_slice(&self.batch.vertices);
         let index_bytes: &[u8] = bytemuck::cast_slice(&self.batch.indices);
-        ensure_buffer(&device, &mut self.vertex_buffer, vertex_bytes.len() as u64, wgpu::BufferUsages::VERTEX, "vertices");
-        ensure_buffer(&device, &mut self.index_buffer, index_bytes.len() as u64, wgpu::BufferUsages::INDEX, "indices");
-        let (vertex_buffer, index_buffer) = (self.vertex_buffer.as_ref().unwrap(), self.index_buffer.as_ref().unwrap());
+        ensure_buffer(
+            &device,
+            &mut self.vertex_buffer,
+            vertex_bytes.len() as u64,
+            wgpu::BufferUsages::VERTEX,
+            "vertices",
+        );
+        ensure_buffer(
+            &device,
+            &mut self.index_buffer,
+            index_bytes.len() as u64,
+            wgpu::BufferUsages::INDEX,
+            "indices",
+        );
+        let (vertex_buffer, index_buffer) = (
+            self.vertex_buffer.as_ref().unwrap(),
+            self.index_buffer.as_ref().unwrap(),
+        );
         if !vertex_bytes.is_empty() {
             queue.write_buffer(vertex_buffer, 0, vertex_bytes);
             queue.write_buffer(index_buffer, 0, index_bytes);
@@ -315,20 +352,34 @@ impl Renderer {
         let targets = &self.targets[&(width, height)];
         let views = [&targets.color, &targets.depth_m, &targets.mask]
             .map(|t| t.create_view(&Default::default()));
-        let mut encoder = device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("render") });
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("render"),
+        });
         {
             let attachment = |view, clear: wgpu::Color| {
                 Some(wgpu::RenderPassColorAttachment {
                     view,
                     depth_slice: None,
                     resolve_target: None,
-                    ops: wgpu::Operations { load: wgpu::LoadOp::Clear(clear), store: wgpu::StoreOp::Store },
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(clear),
+                        store: wgpu::StoreOp::Store,
+                    },
                 })
             };
             // A pale sky where nothing is drawn (free views); the far plane in the depth target.
-            let background = wgpu::Color { r: 0.78, g: 0.82, b: 0.86, a: 1.0 };
-            let far = wgpu::Color { r: k.far_m, g: 0.0, b: 0.0, a: 0.0 };
+            let background = wgpu::Color {
+                r: 0.78,
+                g: 0.82,
+                b: 0.86,
+                a: 1.0,
+            };
+            let far = wgpu::Color {
+                r: k.far_m,
+                g: 0.0,
+                b: 0.0,
+                a: 0.0,
+            };
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("scene pass"),
                 color_attachments: &[
@@ -354,15 +405,22 @@ impl Renderer {
             // One draw per texture: state changes and draw calls dominate on software adapters.
             for range in &self.batch.ranges {
                 pass.set_pipeline(&self.pipelines[range.cull_back_faces as usize]);
-                let group =
-                    range.texture.map(|id| &self.textures.textures[&id]).unwrap_or(&self.white);
+                let group = range
+                    .texture
+                    .map(|id| &self.textures.textures[&id])
+                    .unwrap_or(&self.white);
                 pass.set_bind_group(1, group, &[]);
                 pass.draw_indexed(range.indices.clone(), 0, 0..1);
             }
         }
-        let size = wgpu::Extent3d { width, height, depth_or_array_layers: 1 };
-        for (texture, buffer) in
-            [&targets.color, &targets.depth_m, &targets.mask].into_iter().zip(&targets.readback)
+        let size = wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        };
+        for (texture, buffer) in [&targets.color, &targets.depth_m, &targets.mask]
+            .into_iter()
+            .zip(&targets.readback)
         {
             encoder.copy_texture_to_buffer(
                 texture.as_image_copy(),
@@ -389,21 +447,30 @@ impl Renderer {
         drop(tx);
         device
             .poll(wgpu::PollType::wait_indefinitely())
-            .map_err(|e| RenderError::Readback { what: "all", reason: e.to_string() })?;
+            .map_err(|e| RenderError::Readback {
+                what: "all",
+                reason: e.to_string(),
+            })?;
         const NAMES: [&str; 3] = ["colour", "depth", "mask"];
         for _ in 0..targets.readback.len() {
             let (i, result) = rx.recv().map_err(|_| RenderError::Readback {
                 what: "all",
                 reason: "map callback never ran".into(),
             })?;
-            result.map_err(|e| RenderError::Readback { what: NAMES[i], reason: e.to_string() })?;
+            result.map_err(|e| RenderError::Readback {
+                what: NAMES[i],
+                reason: e.to_string(),
+            })?;
         }
         let row = (width * 4) as usize;
         let unpad = |buffer: &wgpu::Buffer, what: &'static str| -> Result<Vec<u8>, RenderError> {
             let data = buffer
                 .slice(..)
                 .get_mapped_range()
-                .map_err(|e| RenderError::Readback { what, reason: e.to_string() })?;
+                .map_err(|e| RenderError::Readback {
+                    what,
+                    reason: e.to_string(),
+                })?;
             let mut out = Vec::with_capacity(row * height as usize);
             for r in 0..height as usize {
                 let start = r * targets.padded_row_bytes as usize;
@@ -422,7 +489,13 @@ impl Renderer {
         let rgba = results.0?;
         let depth_m: Vec<f32> = bytemuck::pod_collect_to_vec(&results.1?);
         let mask: Vec<u32> = bytemuck::pod_collect_to_vec(&results.2?);
-        Ok(RenderOutput { width, height, rgba, depth_m, mask })
+        Ok(RenderOutput {
+            width,
+            height,
+            rgba,
+            depth_m,
+            mask,
+        })
     }
 
     /// The camera observation: RGB, depth (m) and instance mask.
