@@ -7,6 +7,8 @@ use anyhow::{Context, Result, bail};
 use clap::{Args, Parser, Subcommand};
 
 use pickmap::camera::{Camera, OrbitCamera};
+use pickmap::grasp::ImageGrasp;
+use pickmap::sim::Sim;
 use pickmap::kinematics::ur5;
 use pickmap::render::{Gpu, Renderer};
 use pickmap::scene::ObjectSet;
@@ -36,6 +38,41 @@ enum Command {
     Bench(BenchCommand),
     /// Print the GPU adapter, the asset folder and the objects of an object set.
     Info(ObjectSetArg),
+    /// Try one image grasp on a seeded scene and print the outcome.
+    Grasp(GraspArgs),
+}
+
+#[derive(Args)]
+struct GraspArgs {
+    /// Scene seed (objects are dropped into tote 1 as the homework does).
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Objects to drop (default: YcbHammer).
+    #[arg(long, num_args = 1.., value_name = "NAME")]
+    objects: Vec<String>,
+    #[command(flatten)]
+    set: ObjectSetArg,
+    /// Image grasp `x,y,angle_deg` (OpenCV pixels, clockwise degrees); default: the oracle's best on object 1.
+    #[arg(long, value_name = "X,Y,ANGLE", value_parser = parse_grasp, allow_hyphen_values = true)]
+    at: Option<ImageGrasp>,
+    /// Also place the held object into tote 2 on success.
+    #[arg(long)]
+    place: bool,
+    /// Write before.png / after.png (camera) and view.png (free view) here.
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+fn parse_grasp(s: &str) -> Result<ImageGrasp, String> {
+    let v: Vec<f64> = s
+        .split(',')
+        .map(|p| p.trim().parse::<f64>().map_err(|_| format!("'{p}' is not a number")))
+        .collect::<Result<_, _>>()?;
+    let [x, y, a] = v[..] else { return Err(format!("expected X,Y,ANGLE, got '{s}'")) };
+    if !(x.is_finite() && y.is_finite() && a.is_finite()) {
+        return Err(format!("grasp '{s}' is not finite"));
+    }
+    Ok(ImageGrasp::new(x, y, a))
 }
 
 #[derive(Subcommand)]
@@ -121,6 +158,7 @@ fn run(cli: Cli) -> Result<()> {
             set,
         })) => bench_render(iterations, seed, &set),
         Some(Command::Info(set)) => info(&set),
+        Some(Command::Grasp(args)) => grasp(args),
         None => {
             if cli.headless {
                 bail!("nothing to do: name a subcommand (see `pickmap --help`)");
@@ -240,6 +278,86 @@ fn info(set: &ObjectSetArg) -> Result<()> {
             if gpu.is_software() { " [software]" } else { "" }
         ),
         Err(e) => println!("GPU adapter: none ({e})"),
+    }
+    Ok(())
+}
+
+fn load_sim(set: &ObjectSet, names: &[String]) -> Result<Sim> {
+    let workcell = pickmap::scene::Workcell::load(&assets_dir()).context("loading the workcell")?;
+    let mut models = Vec::new();
+    for name in names {
+        if !models.iter().any(|m: &pickmap::scene::Model| &m.name == name) {
+            models.push(set.load(name)?);
+        }
+    }
+    Ok(Sim::new(workcell, models)?)
+}
+
+fn grasp(args: GraspArgs) -> Result<()> {
+    let set = args.set.open()?;
+    let names = if args.objects.is_empty() { vec!["YcbHammer".to_string()] } else { object_names(&set, &args.objects)? };
+    let mut sim = load_sim(&set, &names)?;
+    let start = Instant::now();
+    let report = sim.reset(args.seed, &names)?;
+    let spawn_s = start.elapsed().as_secs_f64();
+    let camera = Camera::homework_top_down();
+    let mut renderer = Renderer::new(Gpu::headless()?);
+    let before = renderer.observe(&sim.snapshot(false), &camera)?;
+    let image_grasp = match args.at {
+        Some(g) => g,
+        None => pickmap::oracle::candidates(&before, &camera, 1)
+            .first()
+            .map(|c| c.grasp)
+            .context("the oracle found no grasp on object 1")?,
+    };
+    let depth = before
+        .depth_at(image_grasp.x.round() as i64, image_grasp.y.round() as i64)
+        .with_context(|| format!("grasp pixel ({}, {})", image_grasp.x, image_grasp.y))?;
+    let world_grasp = camera.image_grasp_to_world(&image_grasp, depth as f64)?;
+    let start = Instant::now();
+    let outcome = sim.execute_grasp(&world_grasp);
+    let grasp_s = start.elapsed().as_secs_f64();
+    println!(
+        "seed {}: spawned {} in {:.3} s ({} steps, never rested: {:?}, out of tote: {:?})",
+        args.seed,
+        names.join(", "),
+        spawn_s,
+        report.steps,
+        report.never_rested,
+        report.out_of_tote
+    );
+    println!(
+        "image grasp ({:.1}, {:.1}, {:.1} deg) -> world ({:.4}, {:.4}, {:.4}) yaw {:.1} deg",
+        image_grasp.x,
+        image_grasp.y,
+        image_grasp.angle_deg,
+        world_grasp.position_m.x,
+        world_grasp.position_m.y,
+        world_grasp.position_m.z,
+        world_grasp.yaw_rad.to_degrees()
+    );
+    println!(
+        "grasp: success {} object {:?} reason {:?} opening {:.4} m, {:.2} s simulated in {:.3} s wall",
+        outcome.success, outcome.object, outcome.reason, outcome.opening_m, outcome.sim_time_s, grasp_s
+    );
+    if args.place && outcome.success {
+        let start = Instant::now();
+        let placed = sim.execute_place();
+        println!(
+            "place: object {:?} in tote 2: {} ({:.2} s simulated in {:.3} s wall)",
+            placed.object,
+            placed.in_tote_2,
+            placed.sim_time_s,
+            start.elapsed().as_secs_f64()
+        );
+    }
+    let counts = sim.counts();
+    println!("objects: {} in tote 1, {} in tote 2, {} elsewhere", counts.in_tote_1, counts.in_tote_2, counts.elsewhere);
+    if let Some(out) = args.out {
+        before.save(&out.join("before"))?;
+        renderer.observe(&sim.snapshot(false), &camera)?.save(&out.join("after"))?;
+        let view = renderer.render_view(&sim.snapshot(true), &OrbitCamera::default().camera(640, 480))?;
+        view.save(out.join("view.png"))?;
     }
     Ok(())
 }

@@ -1,6 +1,7 @@
 <?xml version="1.0"?>
 <!-- Parallel-jaw gripper written for pickmap, in the manner of a Robotiq 2F-85.
      Frame: the flange; +z points out of the flange (down when the arm is at home).
+     The palm ends 0.06 m above the tool tip, so the homework's grasp height (5 cm under the top) clears it.
      Each finger slides 0 to 0.0425 m (opening 0 to 0.085 m between the pads); the right finger mimics the left.
      The pads are 0.022 m wide and 0.0375 m tall, centred on the tool tip 0.15 m below the flange;
      a finger frame sits on its pad's inner face. -->
@@ -17,21 +18,21 @@
       <material name="finger_metal"/>
     </visual>
     <visual name="body">
-      <origin xyz="0 0 0.05"/>
-      <geometry><cylinder radius="0.04" length="0.08"/></geometry>
+      <origin xyz="0 0 0.04"/>
+      <geometry><cylinder radius="0.04" length="0.06"/></geometry>
       <material name="gripper_dark"/>
     </visual>
     <visual name="rail">
-      <origin xyz="0 0 0.1"/>
+      <origin xyz="0 0 0.08"/>
       <geometry><box size="0.125 0.03 0.02"/></geometry>
       <material name="gripper_dark"/>
     </visual>
     <collision name="body">
-      <origin xyz="0 0 0.045"/>
-      <geometry><cylinder radius="0.04" length="0.09"/></geometry>
+      <origin xyz="0 0 0.035"/>
+      <geometry><cylinder radius="0.04" length="0.07"/></geometry>
     </collision>
     <collision name="rail">
-      <origin xyz="0 0 0.1"/>
+      <origin xyz="0 0 0.08"/>
       <geometry><box size="0.125 0.03 0.02"/></geometry>
     </collision>
   </link>
@@ -57,8 +58,8 @@
     </contact>
     <inertial><origin xyz="-0.008 0 0.14"/><mass value="0.2"/><inertia ixx="0.00008" ixy="0" ixz="0" iyy="0.00008" iyz="0" izz="0.00002"/></inertial>
     <visual name="bar">
-      <origin xyz="-0.01 0 0.135"/>
-      <geometry><box size="0.008 0.022 0.07"/></geometry>
+      <origin xyz="-0.01 0 0.1244"/>
+      <geometry><box size="0.008 0.022 0.0888"/></geometry>
       <material name="finger_metal"/>
     </visual>
     <visual name="pad">
@@ -67,8 +68,8 @@
       <material name="pad_rubber"/>
     </visual>
     <collision name="bar">
-      <origin xyz="-0.01 0 0.135"/>
-      <geometry><box size="0.008 0.022 0.07"/></geometry>
+      <origin xyz="-0.01 0 0.1244"/>
+      <geometry><box size="0.008 0.022 0.0888"/></geometry>
     </collision>
     <collision name="pad">
       <origin xyz="-0.003 0 0.15"/>
@@ -91,8 +92,8 @@
     </contact>
     <inertial><origin xyz="0.008 0 0.14"/><mass value="0.2"/><inertia ixx="0.00008" ixy="0" ixz="0" iyy="0.00008" iyz="0" izz="0.00002"/></inertial>
     <visual name="bar">
-      <origin xyz="0.01 0 0.135"/>
-      <geometry><box size="0.008 0.022 0.07"/></geometry>
+      <origin xyz="0.01 0 0.1244"/>
+      <geometry><box size="0.008 0.022 0.0888"/></geometry>
       <material name="finger_metal"/>
     </visual>
     <visual name="pad">
@@ -101,8 +102,8 @@
       <material name="pad_rubber"/>
     </visual>
     <collision name="bar">
-      <origin xyz="0.01 0 0.135"/>
-      <geometry><box size="0.008 0.022 0.07"/></geometry>
+      <origin xyz="0.01 0 0.1244"/>
+      <geometry><box size="0.008 0.022 0.0888"/></geometry>
     </collision>
     <collision name="pad">
       <origin xyz="0.003 0 0.15"/>

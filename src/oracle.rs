@@ -1,0 +1,141 @@
+//! Automatic grasp labels from ground truth (the rendered mask and depth): grasps of the kind a person
+//! clicks, across the narrow side of an object's visible top, within the gripper's opening.
+
+use crate::camera::Camera;
+use crate::grasp::{BIN_DEG, ImageGrasp, ROTATION_BINS, bin_angle_deg};
+use crate::observation::Observation;
+
+/// Widest object section the oracle will try to close on (m); the jaw opens 0.085 m.
+pub const MAX_GRASP_WIDTH_M: f64 = 0.075;
+
+/// A proposed grasp with the width it would close across.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Candidate {
+    pub grasp: ImageGrasp,
+    pub width_m: f64,
+    /// Lower is better.
+    pub cost: f64,
+}
+
+/// Pixels of object `mask_id` as (x, y).
+fn object_pixels(obs: &Observation, mask_id: u32) -> Vec<(f64, f64)> {
+    let w = obs.width as usize;
+    obs.mask
+        .iter()
+        .enumerate()
+        .filter(|&(_, &m)| m == mask_id)
+        .map(|(i, _)| ((i % w) as f64, (i / w) as f64))
+        .collect()
+}
+
+/// Angle (degrees, OpenCV: clockwise on screen from +x) of the principal axis of a pixel set.
+fn principal_axis_deg(pixels: &[(f64, f64)], centre: (f64, f64)) -> f64 {
+    let (mut sxx, mut syy, mut sxy) = (0.0, 0.0, 0.0);
+    for &(x, y) in pixels {
+        let (dx, dy) = (x - centre.0, y - centre.1);
+        sxx += dx * dx;
+        syy += dy * dy;
+        sxy += dx * dy;
+    }
+    0.5 * (2.0 * sxy).atan2(sxx - syy).to_degrees()
+}
+
+/// Width (pixels) of the object along `angle_deg` through `point`, over a slab 2 px either side.
+fn width_px(pixels: &[(f64, f64)], point: (f64, f64), angle_deg: f64) -> f64 {
+    let (s, c) = angle_deg.to_radians().sin_cos();
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for &(x, y) in pixels {
+        let (dx, dy) = (x - point.0, y - point.1);
+        let along = dx * c + dy * s;
+        let across = -dx * s + dy * c;
+        if across.abs() <= 2.0 {
+            lo = lo.min(along);
+            hi = hi.max(along);
+        }
+    }
+    if lo > hi { 0.0 } else { hi - lo + 1.0 }
+}
+
+/// Candidate grasps on object `mask_id`, best first: points along the object's long axis, each closing
+/// across it in the nearest rotation bins, kept when the section fits the gripper.
+pub fn candidates(obs: &Observation, camera: &Camera, mask_id: u32) -> Vec<Candidate> {
+    let pixels = object_pixels(obs, mask_id);
+    if pixels.len() < 3 {
+        return Vec::new();
+    }
+    let n = pixels.len() as f64;
+    let centre = (pixels.iter().map(|p| p.0).sum::<f64>() / n, pixels.iter().map(|p| p.1).sum::<f64>() / n);
+    let major = principal_axis_deg(&pixels, centre);
+    let (ms, mc) = major.to_radians().sin_cos();
+    let mut out = Vec::new();
+    for step in [0i32, -1, 1, -2, 2, -3, 3, -4, 4, -6, 6, -8, 8] {
+        // Along the long axis, snapped to the nearest object pixel.
+        let target = (centre.0 + 3.0 * step as f64 * mc, centre.1 + 3.0 * step as f64 * ms);
+        let &(px, py) = pixels
+            .iter()
+            .min_by(|a, b| {
+                let da = (a.0 - target.0).powi(2) + (a.1 - target.1).powi(2);
+                let db = (b.0 - target.0).powi(2) + (b.1 - target.1).powi(2);
+                da.total_cmp(&db)
+            })
+            .expect("pixels is not empty");
+        if (px - target.0).powi(2) + (py - target.1).powi(2) > 9.0 {
+            continue; // off the object (e.g. a bent banana's chord)
+        }
+        let Ok(depth) = obs.depth_at(px as i64, py as i64) else { continue };
+        let metres_per_px = depth as f64 / camera.intrinsics.fx_px;
+        let across = major + 90.0;
+        for offset_bins in [0i32, 1, -1, 2, -2] {
+            let nearest = ((across.rem_euclid(180.0) / BIN_DEG).round() as i32 + offset_bins).rem_euclid(ROTATION_BINS as i32);
+            let angle = bin_angle_deg(nearest as usize);
+            let width_m = width_px(&pixels, (px, py), angle) * metres_per_px;
+            if width_m > MAX_GRASP_WIDTH_M || width_m <= 0.0 {
+                continue;
+            }
+            let misalignment = ((angle - across + 90.0).rem_euclid(180.0) - 90.0).abs();
+            let cost = step.unsigned_abs() as f64 * 1.0 + misalignment / 10.0 + width_m * 20.0;
+            out.push(Candidate { grasp: ImageGrasp::new(px, py, angle), width_m, cost });
+        }
+    }
+    out.sort_by(|a, b| a.cost.total_cmp(&b.cost));
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn bar(angle_deg: f64) -> Observation {
+        // A 40 x 6 px bar centred at (64, 64), long axis at `angle_deg`.
+        let (s, c) = angle_deg.to_radians().sin_cos();
+        let mut mask = vec![0u32; 128 * 128];
+        for y in 0..128 {
+            for x in 0..128 {
+                let (dx, dy) = (x as f64 - 64.0, y as f64 - 64.0);
+                if (dx * c + dy * s).abs() <= 20.0 && (-dx * s + dy * c).abs() <= 3.0 {
+                    mask[y * 128 + x] = 1;
+                }
+            }
+        }
+        Observation { width: 128, height: 128, rgb: vec![0; 128 * 128 * 3], depth_m: vec![0.65; 128 * 128], mask }
+    }
+
+    #[test]
+    fn closes_across_the_long_axis() {
+        let camera = Camera::homework_top_down();
+        for (long_axis, expected_bin) in [(0.0, 4usize), (90.0, 0), (45.0, 6), (135.0, 2)] {
+            let c = candidates(&bar(long_axis), &camera, 1);
+            assert!(!c.is_empty());
+            let best = c[0].grasp;
+            assert_eq!(best.nearest_bin(), expected_bin, "bar at {long_axis}: {best:?}");
+            assert!((best.x - 64.0).abs() <= 1.0 && (best.y - 64.0).abs() <= 1.0, "{best:?}");
+            // 7 px across at 0.65 m depth is about 6 cm.
+            assert!(c[0].width_m < 0.07, "{}", c[0].width_m);
+        }
+    }
+
+    #[test]
+    fn missing_object_gives_no_candidates() {
+        assert!(candidates(&bar(0.0), &Camera::homework_top_down(), 2).is_empty());
+    }
+}

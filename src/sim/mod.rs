@@ -1,0 +1,388 @@
+//! The only module that names rapier: the physics world with totes, objects, the UR5 and its gripper.
+
+mod arm;
+pub mod convert;
+mod gripper;
+mod groups;
+pub mod objects;
+pub mod params;
+mod shapes;
+pub mod task;
+
+use nalgebra::{Isometry3, Point3};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rapier3d::prelude::{ColliderHandle, PhysicsWorld, RigidBodyBuilder};
+
+use self::arm::Arm;
+pub use self::gripper::{FINGER_TRAVEL_M, GripperCommand};
+use self::gripper::Gripper;
+use self::objects::{SimObject, insert_object, spawn_pose};
+use self::params::*;
+use crate::kinematics::chain::{JointPositions, link_poses};
+use crate::kinematics::ur5;
+use crate::scene::snapshot::BACKGROUND_MASK_ID;
+use crate::scene::workcell::Tote;
+use crate::scene::{Model, SceneSnapshot, Workcell};
+
+/// Where objects are.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
+pub struct ObjectCounts {
+    pub in_tote_1: usize,
+    pub in_tote_2: usize,
+    pub elsewhere: usize,
+}
+
+/// What spawning found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpawnReport {
+    /// Names of objects that did not come to rest within the time bound.
+    pub never_rested: Vec<String>,
+    /// Names of objects that ended outside tote 1.
+    pub out_of_tote: Vec<String>,
+    pub steps: u64,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum SimError {
+    #[error("object '{name}' is not among the loaded models ({known})")]
+    UnknownObject { name: String, known: String },
+    #[error("the robot model has no link '{0}'")]
+    MissingLink(String),
+}
+
+/// The simulated workcell. Every reset rebuilds the world from scratch, so a seed alone fixes the result.
+pub struct Sim {
+    world: PhysicsWorld,
+    workcell: Workcell,
+    models: Vec<Model>,
+    objects: Vec<SimObject>,
+    arm: Arm,
+    gripper: Gripper,
+    flange_link: usize,
+    steps: u64,
+}
+
+fn new_world() -> PhysicsWorld {
+    let mut world = PhysicsWorld::new();
+    world.gravity = rapier3d::math::Vector::new(0.0, 0.0, -9.81);
+    let p = &mut world.integration_parameters;
+    p.dt = DT_S as f32;
+    p.num_solver_iterations = SOLVER_ITERATIONS;
+    // Stale recycled contacts let pads sink or stick.
+    p.contact_recycling = false;
+    p.contact_softness.natural_frequency = CONTACT_NATURAL_FREQUENCY_HZ;
+    world
+}
+
+impl Sim {
+    /// A simulator over `workcell` that can spawn any of `models` (objects, by their URDF name).
+    pub fn new(workcell: Workcell, models: Vec<Model>) -> Result<Self, SimError> {
+        let flange_link = workcell
+            .robot
+            .link_index(ur5::FLANGE_LINK)
+            .ok_or_else(|| SimError::MissingLink(ur5::FLANGE_LINK.into()))?;
+        let (world, arm, gripper) = Self::build_static(&workcell, flange_link);
+        Ok(Self { world, workcell, models, objects: Vec::new(), arm, gripper, flange_link, steps: 0 })
+    }
+
+    fn build_static(workcell: &Workcell, flange_link: usize) -> (PhysicsWorld, Arm, Gripper) {
+        let mut world = new_world();
+        let none = JointPositions::new();
+        let mut fixed = |model: &Model, pose: Isometry3<f64>| {
+            let poses = link_poses(model, &pose, &none);
+            for (link, link_pose) in model.links.iter().zip(&poses) {
+                let link_shapes = shapes::link_shapes(link);
+                if link_shapes.is_empty() {
+                    continue;
+                }
+                let body = world.insert_body(RigidBodyBuilder::fixed().pose(convert::pose(link_pose)));
+                let friction = link.contact.lateral_friction.unwrap_or(0.8);
+                for c in shapes::colliders_with_mass(&link_shapes, 1.0, friction, 0.0) {
+                    world.insert_collider(c.collision_groups(groups::fixed()), Some(body));
+                }
+            }
+        };
+        fixed(&workcell.ground, Isometry3::identity());
+        for tote in [Tote::One, Tote::Two] {
+            let c = tote.centre();
+            fixed(&workcell.tote, Isometry3::translation(c.x, c.y, c.z));
+        }
+        let arm = Arm::build(&mut world, &workcell.robot, ur5::HOME_JOINTS_RAD, flange_link);
+        let flange = link_poses(&workcell.robot, &Isometry3::identity(), &crate::scene::workcell::arm_positions(&ur5::HOME_JOINTS_RAD))
+            [flange_link];
+        let gripper = Gripper::build(&mut world, &workcell.gripper, &flange);
+        (world, arm, gripper)
+    }
+
+    /// Rebuilds the world and drops `names` into tote 1 one at a time with `seed`, settling after each.
+    pub fn reset(&mut self, seed: u64, names: &[String]) -> Result<SpawnReport, SimError> {
+        let mut indices = Vec::with_capacity(names.len());
+        for name in names {
+            let i = self.models.iter().position(|m| &m.name == name).ok_or_else(|| SimError::UnknownObject {
+                name: name.clone(),
+                known: self.models.iter().map(|m| m.name.as_str()).collect::<Vec<_>>().join(", "),
+            })?;
+            indices.push(i);
+        }
+        let (world, arm, gripper) = Self::build_static(&self.workcell, self.flange_link);
+        (self.world, self.arm, self.gripper) = (world, arm, gripper);
+        self.objects.clear();
+        self.steps = 0;
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let mut never_rested = Vec::new();
+        for (k, &model) in indices.iter().enumerate() {
+            let pose = spawn_pose(&mut rng);
+            let (body, colliders) = insert_object(&mut self.world, &self.models[model], &pose);
+            self.objects.push(SimObject {
+                name: self.models[model].name.clone(),
+                mask_id: k as u32 + 1,
+                body,
+                colliders,
+                model,
+            });
+            if !self.settle(SETTLE_ONE_MAX_S) {
+                never_rested.push(self.models[model].name.clone());
+            }
+        }
+        if !self.settle(SETTLE_ALL_MAX_S) {
+            for o in &self.objects {
+                if !self.is_at_rest(o) && !never_rested.contains(&o.name) {
+                    never_rested.push(o.name.clone());
+                }
+            }
+        }
+        for name in &never_rested {
+            tracing::warn!(object = %name, seed, "object did not come to rest while spawning");
+        }
+        let out_of_tote = self
+            .objects
+            .iter()
+            .filter(|o| !Tote::One.contains(&self.object_position(o)))
+            .map(|o| o.name.clone())
+            .collect();
+        Ok(SpawnReport { never_rested, out_of_tote, steps: self.steps })
+    }
+
+    /// Removes every object.
+    pub fn remove_objects(&mut self) {
+        for o in self.objects.drain(..) {
+            self.world.remove_body_with_colliders(o.body, true);
+        }
+    }
+
+    fn is_at_rest(&self, o: &SimObject) -> bool {
+        let Some(b) = self.world.bodies.get(o.body) else { return true };
+        b.is_sleeping()
+            || (b.linvel().length() as f64) < REST_LINEAR_M_S && (b.angvel().length() as f64) < REST_ANGULAR_RAD_S
+    }
+
+    /// Steps until every object is at rest for a short while; false if `max_s` ran out first.
+    pub fn settle(&mut self, max_s: f64) -> bool {
+        let max_steps = (max_s / DT_S).ceil() as u64;
+        let needed = (0.1 / DT_S) as u32; // at rest for 0.1 s
+        let mut calm = 0;
+        for _ in 0..max_steps {
+            self.step();
+            if self.objects.iter().all(|o| self.is_at_rest(o)) {
+                calm += 1;
+                if calm >= needed {
+                    return true;
+                }
+            } else {
+                calm = 0;
+            }
+        }
+        false
+    }
+
+    /// One physics step: the arm and palm move to their targets, the fingers follow their motors.
+    pub fn step(&mut self) {
+        self.gripper.control(&mut self.world);
+        self.world.step();
+        self.steps += 1;
+    }
+
+    /// Sets the arm's joint target for the next step (the palm follows the flange).
+    pub fn drive_arm(&mut self, joints_rad: [f64; 6]) {
+        let flange = self.arm.drive(&mut self.world, &self.workcell.robot, joints_rad);
+        self.gripper.drive(&mut self.world, &flange);
+    }
+
+    pub fn set_gripper(&mut self, command: GripperCommand) {
+        self.gripper.command = command;
+    }
+
+    pub fn arm_joints(&self) -> [f64; 6] {
+        self.arm.joints_rad
+    }
+
+    pub fn gripper_opening_m(&self) -> f64 {
+        self.gripper.opening_m(&self.world)
+    }
+
+    pub fn gripper_speed_m_s(&self) -> f64 {
+        self.gripper.leader_speed_m_s(&self.world)
+    }
+
+    /// Distance from the flange to the tool tip (pad centres), m.
+    pub fn tool_tip_m(&self) -> f64 {
+        self.gripper.tool_tip_m
+    }
+
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    pub fn time_s(&self) -> f64 {
+        self.steps as f64 * DT_S
+    }
+
+    pub fn objects(&self) -> &[SimObject] {
+        &self.objects
+    }
+
+    pub fn workcell(&self) -> &Workcell {
+        &self.workcell
+    }
+
+    pub fn object_pose(&self, o: &SimObject) -> Isometry3<f64> {
+        self.world.bodies.get(o.body).map(|b| convert::to_isometry(b.position())).unwrap_or_else(Isometry3::identity)
+    }
+
+    pub fn object_position(&self, o: &SimObject) -> Point3<f64> {
+        Point3::from(self.object_pose(o).translation.vector)
+    }
+
+    /// Raw bits of every object's pose (for determinism checks): x, y, z, qx, qy, qz, qw as f32 bits.
+    pub fn pose_bits(&self) -> Vec<[u32; 7]> {
+        self.objects
+            .iter()
+            .map(|o| {
+                let b = &self.world.bodies[o.body];
+                let (t, q) = (b.translation(), b.rotation());
+                [t.x, t.y, t.z, q.x, q.y, q.z, q.w].map(f32::to_bits)
+            })
+            .collect()
+    }
+
+    pub fn counts(&self) -> ObjectCounts {
+        let mut c = ObjectCounts::default();
+        for o in &self.objects {
+            let p = self.object_position(o);
+            if Tote::One.contains(&p) {
+                c.in_tote_1 += 1;
+            } else if Tote::Two.contains(&p) {
+                c.in_tote_2 += 1;
+            } else {
+                c.elsewhere += 1;
+            }
+        }
+        c
+    }
+
+    /// Lowest point of an object's colliders (m), from their world bounding boxes.
+    pub fn object_min_z(&self, o: &SimObject) -> f64 {
+        o.colliders
+            .iter()
+            .filter_map(|&c| self.world.colliders.get(c))
+            .map(|c| c.compute_aabb().mins.z as f64)
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// Whether any object pose or velocity is not finite.
+    pub fn has_nan(&self) -> bool {
+        self.objects.iter().any(|o| {
+            let b = &self.world.bodies[o.body];
+            !(b.translation().is_finite() && b.rotation().is_finite() && b.linvel().is_finite())
+        })
+    }
+
+    /// The object held between the pads, if any: touching both fingers.
+    pub fn object_between_pads(&self) -> Option<usize> {
+        let touching = |o: &SimObject, fingers: &[ColliderHandle]| {
+            o.colliders.iter().any(|&oc| {
+                fingers.iter().any(|&fc| {
+                    self.world.narrow_phase.contact_pair(oc, fc).is_some_and(|p| p.has_any_active_contact())
+                })
+            })
+        };
+        self.objects.iter().position(|o| {
+            touching(o, &self.gripper.finger_colliders[0]) && touching(o, &self.gripper.finger_colliders[1])
+        })
+    }
+
+    /// Human-readable list of finger-object contacts (finger, finger part, object part, points, impulse), for debugging.
+    pub fn finger_contact_report(&self) -> String {
+        let mut out = String::new();
+        for (k, j) in self.gripper.joint_handles().iter().enumerate() {
+            if let Some(joint) = self.world.impulse_joints.get(*j) {
+                out += &format!("joint {k} impulses {:?}\n", joint.impulses);
+            }
+        }
+        for (k, fingers) in self.gripper.finger_colliders.iter().enumerate() {
+            for (fi, &fc) in fingers.iter().enumerate() {
+                for pair in self.world.narrow_phase.contact_pairs_with(fc) {
+                    if pair.total_impulse_magnitude() > 1e-4 {
+                        let other = if pair.collider1 == fc { pair.collider2 } else { pair.collider1 };
+                        let parent = self.world.colliders.get(other).and_then(|c| c.parent());
+                        let z = parent.and_then(|b| self.world.bodies.get(b)).map(|b| b.translation().z);
+                        out += &format!("finger {k} part {fi} pushes collider {other:?} of body at z {z:?}: impulse {:.4}\n", pair.total_impulse_magnitude());
+                    }
+                }
+                for o in &self.objects {
+                    for (oi, &oc) in o.colliders.iter().enumerate() {
+                        if let Some(pair) = self.world.narrow_phase.contact_pair(oc, fc) {
+                            let points: usize = pair.manifolds().iter().map(|m| m.points.len()).sum();
+                            out += &format!(
+                                "finger {k} part {fi} - {} part {oi}: active {} points {points} impulse {:.3}\n",
+                                o.name,
+                                pair.has_any_active_contact(),
+                                pair.total_impulse_magnitude()
+                            );
+                        }
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// Whether the palm or an arm link touches an object (a collision during a move).
+    pub fn arm_touches_object(&self) -> bool {
+        let arm: Vec<ColliderHandle> =
+            self.arm.colliders(&self.world).into_iter().chain(self.gripper.palm_colliders.iter().copied()).collect();
+        self.objects.iter().any(|o| {
+            o.colliders.iter().any(|&oc| {
+                arm.iter().any(|&ac| self.world.narrow_phase.contact_pair(oc, ac).is_some_and(|p| p.has_any_active_contact()))
+            })
+        })
+    }
+
+    /// Plain data for the renderer: ground, totes and objects, plus the robot and gripper if asked.
+    pub fn snapshot(&self, with_robot: bool) -> SceneSnapshot {
+        let mut s = self.workcell.environment_snapshot();
+        let none = JointPositions::new();
+        for o in &self.objects {
+            let model = &self.models[o.model];
+            s.add_model(model, &link_poses(model, &self.object_pose(o), &none), o.mask_id);
+        }
+        if with_robot {
+            let robot = &self.workcell.robot;
+            let robot_poses = link_poses(robot, &Isometry3::identity(), &crate::scene::workcell::arm_positions(&self.arm.joints_rad));
+            s.add_model(robot, &robot_poses, BACKGROUND_MASK_ID);
+            // The gripper from its bodies' actual poses.
+            let gripper = &self.workcell.gripper;
+            let palm = self.world.bodies.get(self.gripper.palm).map(|b| convert::to_isometry(b.position())).unwrap_or_else(Isometry3::identity);
+            let mut poses = link_poses(gripper, &palm, &JointPositions::new());
+            let fingers = self.gripper.finger_poses(&self.world);
+            for (k, name) in ["left_finger_joint", "right_finger_joint"].iter().enumerate() {
+                if let Some(j) = gripper.joint_index(name) {
+                    poses[gripper.joints[j].child] = fingers[k];
+                }
+            }
+            s.add_model(gripper, &poses, BACKGROUND_MASK_ID);
+        }
+        s
+    }
+}

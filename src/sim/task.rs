@@ -1,0 +1,342 @@
+//! Grasp and place sequences as step-able tasks (the GUI steps them frame by frame; headless runs them out).
+
+use std::collections::VecDeque;
+
+use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
+use serde::Serialize;
+
+use super::params::*;
+use super::{GripperCommand, Sim};
+use crate::grasp::WorldGrasp;
+use crate::kinematics::trajectory::{JointMove, Trapezoid};
+use crate::kinematics::ur5::{self, Unreachable};
+use crate::scene::workcell::{TOTE_FLOOR_TOP_M, Tote};
+
+/// Height of the approach and lift above the grasp (m), as in the homework.
+pub const APPROACH_HEIGHT_M: f64 = 0.3;
+/// Half the pad height (m): the tool tip is the pad centre.
+pub const PAD_HALF_HEIGHT_M: f64 = 0.0375 / 2.0;
+/// The tool tip never goes lower than this, so the pads stay clear of the tote floor (m).
+pub const MIN_TOOL_TIP_Z_M: f64 = TOTE_FLOOR_TOP_M + PAD_HALF_HEIGHT_M + 0.003;
+/// A held object must be this high at home to count (m).
+pub const HELD_HEIGHT_M: f64 = 0.3;
+/// Fully closed below this opening (m).
+pub const CLOSED_OPENING_M: f64 = 0.002;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Phase {
+    Open,
+    MoveAbove,
+    Descend,
+    Close,
+    Lift,
+    GoHome,
+    MoveToPlace,
+    Release,
+    Return,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FailureReason {
+    /// The fingers closed on nothing.
+    Missed,
+    /// Something was between the pads after closing but not at home.
+    Slipped,
+    /// No joint solution for the grasp or approach pose.
+    Unreachable,
+    /// The arm or palm hit an object on the way down, and the grasp failed.
+    Collision,
+}
+
+/// The result of a grasp attempt.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct GraspOutcome {
+    pub success: bool,
+    /// Name of the object held at home.
+    pub object: Option<String>,
+    pub reason: Option<FailureReason>,
+    pub opening_m: f64,
+    pub sim_time_s: f64,
+}
+
+/// The result of a place: whether the held object ended in tote 2.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PlaceOutcome {
+    pub object: Option<String>,
+    pub in_tote_2: bool,
+    pub sim_time_s: f64,
+}
+
+enum Segment {
+    Gripper { command: GripperCommand, min_s: f64, max_s: f64 },
+    Joints(JointMove<6>),
+    /// Straight tool-tip line between two flange poses (world frame).
+    Line { from: Isometry3<f64>, to: Isometry3<f64>, profile: Trapezoid },
+    Hold { s: f64 },
+}
+
+impl Segment {
+    fn line(from: Isometry3<f64>, to: Isometry3<f64>) -> Self {
+        let d = (to.translation.vector - from.translation.vector).norm();
+        Segment::Line { from, to, profile: Trapezoid::new(d, LINEAR_SPEED_M_S, LINEAR_ACCELERATION_M_S2) }
+    }
+}
+
+/// What one step of a task reports.
+#[derive(Debug, Clone, PartialEq)]
+pub enum TaskStatus<T> {
+    Running(Phase),
+    Finished(T),
+}
+
+enum Kind {
+    Grasp,
+    Place,
+}
+
+/// A running grasp or place sequence.
+pub struct Task {
+    kind: Kind,
+    segments: VecDeque<(Phase, Segment)>,
+    elapsed_s: f64,
+    calm_s: f64,
+    last_opening_m: Option<f64>,
+    start_time_s: f64,
+    touched_on_descent: bool,
+    held_after_close: Option<usize>,
+    held_at_start: Option<usize>,
+    unreachable: Option<Unreachable>,
+}
+
+/// World pose of the flange that puts the tool tip at `tip` with the fingers closing along `yaw_rad`.
+pub fn flange_for_tool_tip(tip: &nalgebra::Point3<f64>, yaw_rad: f64, tool_tip_m: f64) -> Isometry3<f64> {
+    let x = Vector3::new(yaw_rad.cos(), yaw_rad.sin(), 0.0);
+    let z = Vector3::new(0.0, 0.0, -1.0);
+    let y = z.cross(&x);
+    let rotation = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[x, y, z])));
+    Isometry3::from_parts(Translation3::new(tip.x, tip.y, tip.z + tool_tip_m), rotation)
+}
+
+fn solve(world_from_flange: &Isometry3<f64>, seed: &[f64; 6]) -> Result<[f64; 6], Unreachable> {
+    ur5::inverse_kinematics(&(ur5::world_from_base().inverse() * world_from_flange), seed)
+}
+
+impl Task {
+    /// Plans the homework grasp: open, above (+0.3 m), descend, close, lift (+0.3 m), home. Errors when
+    /// the approach or grasp pose has no joint solution.
+    pub fn grasp(sim: &Sim, grasp: &WorldGrasp) -> Result<Self, Unreachable> {
+        let mut tip = grasp.position_m;
+        tip.z = tip.z.max(MIN_TOOL_TIP_Z_M);
+        // The jaw is symmetric: turn the wrist the shorter way.
+        let current = ur5::world_from_flange(&sim.arm_joints());
+        let current_x = current.rotation * Vector3::x();
+        let current_yaw = current_x.y.atan2(current_x.x);
+        let mut yaw = grasp.yaw_rad;
+        let wrap = |a: f64| (a + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI) - std::f64::consts::PI;
+        if wrap(yaw - current_yaw).abs() > std::f64::consts::FRAC_PI_2 {
+            yaw += std::f64::consts::PI;
+        }
+        let at_grasp = flange_for_tool_tip(&tip, yaw, sim.tool_tip_m());
+        let above = Isometry3::from_parts(
+            Translation3::from(at_grasp.translation.vector + Vector3::new(0.0, 0.0, APPROACH_HEIGHT_M)),
+            at_grasp.rotation,
+        );
+        let q_above = solve(&above, &sim.arm_joints())?;
+        solve(&at_grasp, &q_above)?;
+        let mut segments = VecDeque::new();
+        segments.push_back((Phase::Open, Segment::Gripper { command: GripperCommand::Open, min_s: 0.05, max_s: 0.6 }));
+        segments.push_back((Phase::MoveAbove, Segment::Joints(JointMove::new(sim.arm_joints(), q_above, JOINT_SPEED_RAD_S, JOINT_ACCELERATION_RAD_S2))));
+        segments.push_back((Phase::Descend, Segment::line(above, at_grasp)));
+        segments.push_back((Phase::Close, Segment::Gripper { command: GripperCommand::Close, min_s: 0.1, max_s: 1.2 }));
+        segments.push_back((Phase::Lift, Segment::line(at_grasp, above)));
+        // The return home is planned when the lift ends (its start is wherever the arm is then).
+        Ok(Self::new(Kind::Grasp, segments, sim))
+    }
+
+    /// Plans the homework place: above tote 2, open, home.
+    pub fn place(sim: &Sim) -> Self {
+        let mut segments = VecDeque::new();
+        segments.push_back((Phase::MoveToPlace, Segment::Joints(JointMove::new(sim.arm_joints(), ur5::PLACE_JOINTS_RAD, JOINT_SPEED_RAD_S, JOINT_ACCELERATION_RAD_S2))));
+        segments.push_back((Phase::Release, Segment::Gripper { command: GripperCommand::Open, min_s: 0.1, max_s: 0.6 }));
+        segments.push_back((Phase::Release, Segment::Hold { s: 0.5 }));
+        segments.push_back((Phase::Return, Segment::Joints(JointMove::new(ur5::PLACE_JOINTS_RAD, ur5::HOME_JOINTS_RAD, JOINT_SPEED_RAD_S, JOINT_ACCELERATION_RAD_S2))));
+        let mut task = Self::new(Kind::Place, segments, sim);
+        task.held_at_start = sim.object_between_pads();
+        task
+    }
+
+    fn new(kind: Kind, segments: VecDeque<(Phase, Segment)>, sim: &Sim) -> Self {
+        Self {
+            kind,
+            segments,
+            elapsed_s: 0.0,
+            calm_s: 0.0,
+            last_opening_m: None,
+            start_time_s: sim.time_s(),
+            touched_on_descent: false,
+            held_after_close: None,
+            held_at_start: None,
+            unreachable: None,
+        }
+    }
+
+    /// Advances the task by one physics step.
+    pub fn step(&mut self, sim: &mut Sim) -> TaskStatus<TaskResult> {
+        let Some((phase, segment)) = self.segments.front() else {
+            return TaskStatus::Finished(self.finish(sim));
+        };
+        let phase = *phase;
+        let t = self.elapsed_s + DT_S;
+        let done = match segment {
+            Segment::Gripper { command, min_s, max_s } => {
+                sim.set_gripper(*command);
+                sim.drive_arm(sim.arm_joints());
+                // Stalled when the opening stops changing (the fingers may still shove the object sideways).
+                let opening = sim.gripper_opening_m();
+                let still = self.last_opening_m.is_some_and(|o| ((opening - o) / DT_S).abs() < 0.005);
+                self.last_opening_m = Some(opening);
+                self.calm_s = if still { self.calm_s + DT_S } else { 0.0 };
+                t >= *max_s || (t >= *min_s && self.calm_s >= 0.05)
+            }
+            Segment::Joints(m) => {
+                sim.drive_arm(m.sample(t));
+                t >= m.duration_s()
+            }
+            Segment::Line { from, to, profile } => {
+                let s = profile.fraction(t);
+                let target = Isometry3::from_parts(
+                    Translation3::from(from.translation.vector.lerp(&to.translation.vector, s)),
+                    from.rotation.slerp(&to.rotation, s),
+                );
+                match solve(&target, &sim.arm_joints()) {
+                    Ok(q) => sim.drive_arm(q),
+                    Err(e) => {
+                        self.unreachable = Some(e);
+                        self.segments.clear();
+                        return TaskStatus::Finished(self.finish(sim));
+                    }
+                }
+                t >= profile.duration_s()
+            }
+            Segment::Hold { s } => {
+                sim.drive_arm(sim.arm_joints());
+                t >= *s
+            }
+        };
+        sim.step();
+        if phase == Phase::Descend && sim.arm_touches_object() {
+            self.touched_on_descent = true;
+        }
+        self.elapsed_s = t;
+        if done {
+            tracing::debug!(
+                ?phase,
+                t_s = t,
+                opening_m = sim.gripper_opening_m(),
+                flange = ?ur5::world_from_flange(&sim.arm_joints()).translation.vector.as_slice(),
+                held = ?sim.object_between_pads(),
+                objects = ?sim.objects().iter().map(|o| sim.object_position(o).coords.as_slice().to_vec()).collect::<Vec<_>>(),
+                "phase done"
+            );
+            tracing::trace!("contacts:\n{}", sim.finger_contact_report());
+            self.elapsed_s = 0.0;
+            self.calm_s = 0.0;
+            self.last_opening_m = None;
+            self.segments.pop_front();
+            match phase {
+                Phase::Close => self.held_after_close = sim.object_between_pads(),
+                Phase::Lift => {
+                    let home = JointMove::new(sim.arm_joints(), ur5::HOME_JOINTS_RAD, JOINT_SPEED_RAD_S, JOINT_ACCELERATION_RAD_S2);
+                    self.segments.push_back((Phase::GoHome, Segment::Joints(home)));
+                }
+                _ => {}
+            }
+        }
+        if self.segments.is_empty() { TaskStatus::Finished(self.finish(sim)) } else { TaskStatus::Running(phase) }
+    }
+
+    fn finish(&mut self, sim: &Sim) -> TaskResult {
+        let sim_time_s = sim.time_s() - self.start_time_s;
+        match self.kind {
+            Kind::Grasp => {
+                let opening_m = sim.gripper_opening_m();
+                if self.unreachable.is_some() {
+                    return TaskResult::Grasp(GraspOutcome { success: false, object: None, reason: Some(FailureReason::Unreachable), opening_m, sim_time_s });
+                }
+                let held = sim.object_between_pads().filter(|&i| sim.object_position(&sim.objects()[i]).z > HELD_HEIGHT_M);
+                let success = opening_m > CLOSED_OPENING_M && held.is_some();
+                let reason = if success {
+                    None
+                } else if self.touched_on_descent {
+                    Some(FailureReason::Collision)
+                } else if self.held_after_close.is_some() {
+                    Some(FailureReason::Slipped)
+                } else {
+                    Some(FailureReason::Missed)
+                };
+                TaskResult::Grasp(GraspOutcome {
+                    success,
+                    object: held.map(|i| sim.objects()[i].name.clone()),
+                    reason,
+                    opening_m,
+                    sim_time_s,
+                })
+            }
+            Kind::Place => {
+                let object = self.held_at_start.map(|i| sim.objects()[i].name.clone());
+                let in_tote_2 = self.held_at_start.is_some_and(|i| Tote::Two.contains(&sim.object_position(&sim.objects()[i])));
+                TaskResult::Place(PlaceOutcome { object, in_tote_2, sim_time_s })
+            }
+        }
+    }
+
+    /// Runs the task to its end.
+    pub fn run(mut self, sim: &mut Sim) -> TaskResult {
+        // Bounded: no sequence here takes a minute of simulated time.
+        for _ in 0..(60.0 / DT_S) as usize {
+            if let TaskStatus::Finished(r) = self.step(sim) {
+                return r;
+            }
+        }
+        self.finish(sim)
+    }
+}
+
+/// The end of a task.
+#[derive(Debug, Clone, PartialEq)]
+pub enum TaskResult {
+    Grasp(GraspOutcome),
+    Place(PlaceOutcome),
+}
+
+impl Sim {
+    /// Runs the homework grasp sequence headless. Unreachable poses are an outcome, not an error.
+    pub fn execute_grasp(&mut self, grasp: &WorldGrasp) -> GraspOutcome {
+        match Task::grasp(self, grasp) {
+            Ok(task) => match task.run(self) {
+                TaskResult::Grasp(g) => g,
+                TaskResult::Place(_) => unreachable!("a grasp task ends with a grasp outcome"),
+            },
+            Err(e) => {
+                tracing::debug!("{e}");
+                GraspOutcome {
+                    success: false,
+                    object: None,
+                    reason: Some(FailureReason::Unreachable),
+                    opening_m: self.gripper_opening_m(),
+                    sim_time_s: 0.0,
+                }
+            }
+        }
+    }
+
+    /// Runs the homework place sequence headless.
+    pub fn execute_place(&mut self) -> PlaceOutcome {
+        match Task::place(self).run(self) {
+            TaskResult::Place(p) => p,
+            TaskResult::Grasp(_) => unreachable!("a place task ends with a place outcome"),
+        }
+    }
+}
