@@ -210,7 +210,8 @@ impl Camera {
     /// [`Camera::unproject`] with checks: the pixel must lie in the image and the depth must be usable.
     pub fn pixel_to_world(&self, x: f64, y: f64, depth_m: f64) -> Result<Point3<f64>, CameraError> {
         self.check_pixel(x, y)?;
-        if !depth_m.is_finite() || depth_m <= 0.0 {
+        // The far plane is where nothing was drawn: no surface to grasp there.
+        if !depth_m.is_finite() || depth_m <= 0.0 || depth_m >= self.intrinsics.far_m {
             return Err(CameraError::BadDepth { x, y, depth_m });
         }
         Ok(self.unproject(Point2::new(x, y), depth_m))

@@ -21,8 +21,10 @@
 //! names wgpu), [`observation`] and [`vision`].
 
 pub mod camera;
+pub mod dataset;
 pub mod grasp;
 pub mod kinematics;
+pub mod labeling;
 pub mod observation;
 pub mod oracle;
 pub mod render;

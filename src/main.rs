@@ -8,12 +8,12 @@ use clap::{Args, Parser, Subcommand};
 
 use pickmap::camera::{Camera, OrbitCamera};
 use pickmap::grasp::ImageGrasp;
-use pickmap::sim::Sim;
 use pickmap::kinematics::ur5;
 use pickmap::render::{Gpu, Renderer};
 use pickmap::scene::ObjectSet;
 use pickmap::scene::object_set::assets_dir;
 use pickmap::scene_setup::StaticScene;
+use pickmap::sim::Sim;
 
 #[derive(Parser)]
 #[command(
@@ -40,6 +40,26 @@ enum Command {
     Info(ObjectSetArg),
     /// Try one image grasp on a seeded scene and print the outcome.
     Grasp(GraspArgs),
+    /// Make grasp labels in the homework format (--headless: the oracle labels them).
+    Label(LabelArgs),
+}
+
+#[derive(Args)]
+struct LabelArgs {
+    /// Objects to label (default: the set's training split).
+    #[arg(long, num_args = 1.., value_name = "NAME")]
+    objects: Vec<String>,
+    #[command(flatten)]
+    set: ObjectSetArg,
+    /// Labels per object.
+    #[arg(long, default_value_t = 12)]
+    per_object: usize,
+    /// Output folder (labels.json and <Name>_<i>_rgb.png).
+    #[arg(long, default_value = "data/labels")]
+    out: PathBuf,
+    /// Oracle candidates tried on one scene before it is skipped.
+    #[arg(long, default_value_t = 12)]
+    max_tries: usize,
 }
 
 #[derive(Args)]
@@ -66,9 +86,15 @@ struct GraspArgs {
 fn parse_grasp(s: &str) -> Result<ImageGrasp, String> {
     let v: Vec<f64> = s
         .split(',')
-        .map(|p| p.trim().parse::<f64>().map_err(|_| format!("'{p}' is not a number")))
+        .map(|p| {
+            p.trim()
+                .parse::<f64>()
+                .map_err(|_| format!("'{p}' is not a number"))
+        })
         .collect::<Result<_, _>>()?;
-    let [x, y, a] = v[..] else { return Err(format!("expected X,Y,ANGLE, got '{s}'")) };
+    let [x, y, a] = v[..] else {
+        return Err(format!("expected X,Y,ANGLE, got '{s}'"));
+    };
     if !(x.is_finite() && y.is_finite() && a.is_finite()) {
         return Err(format!("grasp '{s}' is not finite"));
     }
@@ -78,6 +104,24 @@ fn parse_grasp(s: &str) -> Result<ImageGrasp, String> {
 #[derive(Subcommand)]
 enum BenchCommand {
     /// Median time of one 128x128 observation render + readback (RGB, depth, mask).
+    /// The oracle empties the bin: all objects, 25 attempts, place on success, for each seed.
+    OracleEmptyBin {
+        #[arg(long, num_args = 1.., default_values_t = [10000000u64, 1, 2, 3, 4])]
+        seeds: Vec<u64>,
+        #[arg(long, default_value_t = 25)]
+        attempts: usize,
+        #[command(flatten)]
+        set: ObjectSetArg,
+    },
+    /// Physics steps per second with 15 resting objects, and the median wall time of a pick-and-place.
+    Sim {
+        #[arg(long, default_value_t = 10)]
+        attempts: usize,
+        #[arg(long, default_value_t = 10000000)]
+        seed: u64,
+        #[command(flatten)]
+        set: ObjectSetArg,
+    },
     Render {
         #[arg(long, default_value_t = 200)]
         iterations: usize,
@@ -159,6 +203,24 @@ fn run(cli: Cli) -> Result<()> {
         })) => bench_render(iterations, seed, &set),
         Some(Command::Info(set)) => info(&set),
         Some(Command::Grasp(args)) => grasp(args),
+        Some(Command::Label(args)) => {
+            if !cli.headless {
+                bail!(
+                    "the labeling GUI is not part of this build yet; run `pickmap label --headless` for oracle labels"
+                );
+            }
+            label(args)
+        }
+        Some(Command::Bench(BenchCommand::Sim {
+            attempts,
+            seed,
+            set,
+        })) => bench_sim(attempts, seed, &set),
+        Some(Command::Bench(BenchCommand::OracleEmptyBin {
+            seeds,
+            attempts,
+            set,
+        })) => oracle_empty_bin(&seeds, attempts, &set),
         None => {
             if cli.headless {
                 bail!("nothing to do: name a subcommand (see `pickmap --help`)");
@@ -286,7 +348,10 @@ fn load_sim(set: &ObjectSet, names: &[String]) -> Result<Sim> {
     let workcell = pickmap::scene::Workcell::load(&assets_dir()).context("loading the workcell")?;
     let mut models = Vec::new();
     for name in names {
-        if !models.iter().any(|m: &pickmap::scene::Model| &m.name == name) {
+        if !models
+            .iter()
+            .any(|m: &pickmap::scene::Model| &m.name == name)
+        {
             models.push(set.load(name)?);
         }
     }
@@ -295,7 +360,11 @@ fn load_sim(set: &ObjectSet, names: &[String]) -> Result<Sim> {
 
 fn grasp(args: GraspArgs) -> Result<()> {
     let set = args.set.open()?;
-    let names = if args.objects.is_empty() { vec!["YcbHammer".to_string()] } else { object_names(&set, &args.objects)? };
+    let names = if args.objects.is_empty() {
+        vec!["YcbHammer".to_string()]
+    } else {
+        object_names(&set, &args.objects)?
+    };
     let mut sim = load_sim(&set, &names)?;
     let start = Instant::now();
     let report = sim.reset(args.seed, &names)?;
@@ -338,7 +407,12 @@ fn grasp(args: GraspArgs) -> Result<()> {
     );
     println!(
         "grasp: success {} object {:?} reason {:?} opening {:.4} m, {:.2} s simulated in {:.3} s wall",
-        outcome.success, outcome.object, outcome.reason, outcome.opening_m, outcome.sim_time_s, grasp_s
+        outcome.success,
+        outcome.object,
+        outcome.reason,
+        outcome.opening_m,
+        outcome.sim_time_s,
+        grasp_s
     );
     if args.place && outcome.success {
         let start = Instant::now();
@@ -352,12 +426,226 @@ fn grasp(args: GraspArgs) -> Result<()> {
         );
     }
     let counts = sim.counts();
-    println!("objects: {} in tote 1, {} in tote 2, {} elsewhere", counts.in_tote_1, counts.in_tote_2, counts.elsewhere);
+    println!(
+        "objects: {} in tote 1, {} in tote 2, {} elsewhere",
+        counts.in_tote_1, counts.in_tote_2, counts.elsewhere
+    );
     if let Some(out) = args.out {
         before.save(&out.join("before"))?;
-        renderer.observe(&sim.snapshot(false), &camera)?.save(&out.join("after"))?;
-        let view = renderer.render_view(&sim.snapshot(true), &OrbitCamera::default().camera(640, 480))?;
+        renderer
+            .observe(&sim.snapshot(false), &camera)?
+            .save(&out.join("after"))?;
+        let view = renderer.render_view(
+            &sim.snapshot(true),
+            &OrbitCamera::default().camera(640, 480),
+        )?;
         view.save(out.join("view.png"))?;
     }
+    Ok(())
+}
+
+fn label(args: LabelArgs) -> Result<()> {
+    use pickmap::labeling::{LabelingConfig, label_with_oracle};
+    use pickmap::scene::object_set::Split;
+    let set = args.set.open()?;
+    let objects = if args.objects.is_empty() {
+        set.names_in(Split::Train)
+    } else {
+        object_names(&set, &args.objects)?
+    };
+    let mut sim = load_sim(&set, &objects)?;
+    let mut renderer = Renderer::new(Gpu::headless()?);
+    let config = LabelingConfig {
+        objects: objects.clone(),
+        per_object: args.per_object,
+        out_dir: args.out.clone(),
+        max_tries: args.max_tries,
+        max_skips: 5,
+    };
+    let start = Instant::now();
+    let stats = label_with_oracle(&mut sim, &mut renderer, &config, |r| {
+        let n = objects.iter().position(|o| o == &r.object).unwrap_or(0) + 1;
+        println!(
+            "{} {}/{} - object {} of {}: seed {} {} after {} tr{}",
+            r.object,
+            r.label_index + 1,
+            args.per_object,
+            n,
+            objects.len(),
+            r.seed,
+            if r.success { "labeled" } else { "skipped" },
+            r.tries,
+            if r.tries == 1 { "y" } else { "ies" }
+        );
+    })?;
+    println!(
+        "\n{:<18} {:>6} {:>4} {:>7} {:>10} {:>8} {:>7} {:>7} {:>6} {:>6}",
+        "object",
+        "labels",
+        "new",
+        "scenes",
+        "first-try",
+        "attempts",
+        "missed",
+        "slipped",
+        "unreach",
+        "collis"
+    );
+    let (mut scenes, mut first) = (0, 0);
+    for s in &stats {
+        scenes += s.scenes;
+        first += s.first_try_successes;
+        println!(
+            "{:<18} {:>6} {:>4} {:>7} {:>10} {:>8} {:>7} {:>7} {:>6} {:>6}",
+            s.name,
+            s.labels,
+            s.new_labels,
+            s.scenes,
+            s.first_try_successes,
+            s.attempts,
+            s.missed,
+            s.slipped,
+            s.unreachable,
+            s.collision
+        );
+    }
+    if scenes > 0 {
+        println!(
+            "first-try success {first}/{scenes} = {:.1}%; {:.1} s wall",
+            100.0 * first as f64 / scenes as f64,
+            start.elapsed().as_secs_f64()
+        );
+    }
+    let summary = args.out.join("labeling_stats.json");
+    std::fs::write(&summary, serde_json::to_string_pretty(&stats)?)
+        .with_context(|| format!("writing {}", summary.display()))?;
+    Ok(())
+}
+
+fn bench_sim(attempts: usize, seed: u64, set: &ObjectSetArg) -> Result<()> {
+    let set = set.open()?;
+    let names = set.names.clone();
+    let mut sim = load_sim(&set, &names)?;
+    let start = Instant::now();
+    sim.reset(seed, &names)?;
+    println!(
+        "spawn and settle of {} objects: {:.3} s wall, {} steps",
+        names.len(),
+        start.elapsed().as_secs_f64(),
+        sim.steps()
+    );
+    // Physics rate with the pile at rest and the arm holding still.
+    let n = 2400;
+    let start = Instant::now();
+    for _ in 0..n {
+        sim.drive_arm(sim.arm_joints());
+        sim.step();
+    }
+    let rate = n as f64 / start.elapsed().as_secs_f64();
+    println!(
+        "physics with {} objects at rest: {:.0} steps/s ({:.1}x real time at 240 Hz)",
+        names.len(),
+        rate,
+        rate / 240.0
+    );
+    let camera = Camera::homework_top_down();
+    let mut renderer = Renderer::new(Gpu::headless()?);
+    let mut times = Vec::new();
+    let mut successes = 0;
+    for k in 0..attempts {
+        let obs = renderer.observe(&sim.snapshot(false), &camera)?;
+        let start = Instant::now();
+        let mut failures = vec![0usize; names.len() + 1];
+        let Some((id, c)) = pickmap::oracle::next_pick(&obs, &camera, &failures) else {
+            break;
+        };
+        let depth = obs.depth_at(c.grasp.x.round() as i64, c.grasp.y.round() as i64)?;
+        let world = camera.image_grasp_to_world(&c.grasp, depth as f64)?;
+        let outcome = sim.execute_grasp(&world);
+        if outcome.success {
+            sim.execute_place();
+            successes += 1;
+        } else {
+            failures[id as usize] += 1;
+        }
+        let _ = k;
+        times.push(start.elapsed().as_secs_f64());
+        let _ = k;
+    }
+    times.sort_by(f64::total_cmp);
+    if !times.is_empty() {
+        println!(
+            "pick-and-place attempts with the full tote: median {:.3} s wall (min {:.3}, max {:.3}) over {} attempts, {} successful; the reference PyBullet system needed about 15 s",
+            times[times.len() / 2],
+            times[0],
+            times[times.len() - 1],
+            times.len(),
+            successes
+        );
+    }
+    Ok(())
+}
+
+/// Empties tote 1 with the oracle in the homework's empty-bin protocol and prints what is left.
+fn oracle_empty_bin(seeds: &[u64], attempts: usize, set: &ObjectSetArg) -> Result<()> {
+    let set = set.open()?;
+    let names = set.names.clone();
+    let mut sim = load_sim(&set, &names)?;
+    let camera = Camera::homework_top_down();
+    let mut renderer = Renderer::new(Gpu::headless()?);
+    let (mut total_left, mut lifts, mut arrived) = (0usize, 0usize, 0usize);
+    for &seed in seeds {
+        let start = Instant::now();
+        sim.reset(seed, &names)?;
+        let mut failures = vec![0usize; names.len() + 1];
+        let mut used = 0;
+        for _ in 0..attempts {
+            let obs = renderer.observe(&sim.snapshot(false), &camera)?;
+            let Some((id, c)) = pickmap::oracle::next_pick(&obs, &camera, &failures) else {
+                break;
+            };
+            used += 1;
+            let depth = obs.depth_at(c.grasp.x.round() as i64, c.grasp.y.round() as i64)?;
+            let world = camera.image_grasp_to_world(&c.grasp, depth as f64)?;
+            let outcome = sim.execute_grasp(&world);
+            if outcome.success {
+                lifts += 1;
+                let placed = sim.execute_place();
+                if placed.in_tote_2 {
+                    arrived += 1;
+                } else if let Some(name) = &placed.object {
+                    let o = sim
+                        .objects()
+                        .iter()
+                        .find(|o| &o.name == name)
+                        .expect("placed object exists");
+                    tracing::warn!(object = %name, at = ?sim.object_position(o).coords.as_slice(), "placed object did not land in tote 2");
+                }
+            } else {
+                failures[id as usize] += 1;
+            }
+        }
+        let counts = sim.counts();
+        total_left += counts.in_tote_1;
+        let left: Vec<&str> = sim
+            .objects()
+            .iter()
+            .filter(|o| pickmap::scene::workcell::Tote::One.contains(&sim.object_position(o)))
+            .map(|o| o.name.as_str())
+            .collect();
+        println!(
+            "seed {seed}: {} left in tote 1, {} in tote 2, {} elsewhere after {used} attempts ({:.1} s wall); left: {}",
+            counts.in_tote_1,
+            counts.in_tote_2,
+            counts.elsewhere,
+            start.elapsed().as_secs_f64(),
+            left.join(", ")
+        );
+    }
+    println!(
+        "mean objects left {:.2} over {} seeds; transport: {arrived}/{lifts} successful lifts arrived in tote 2",
+        total_left as f64 / seeds.len().max(1) as f64,
+        seeds.len()
+    );
     Ok(())
 }

@@ -5,8 +5,23 @@ use crate::camera::Camera;
 use crate::grasp::{BIN_DEG, ImageGrasp, ROTATION_BINS, bin_angle_deg};
 use crate::observation::Observation;
 
-/// Widest object section the oracle will try to close on (m); the jaw opens 0.085 m.
+/// Widest object section the oracle will try to close on (m); the jaw opens 0.085 m, and wider objects
+/// (the 0.079 m chips can) jam between the open fingers when released.
 pub const MAX_GRASP_WIDTH_M: f64 = 0.075;
+/// Pixels within this depth of the object's nearest point count as its top (m); the sides that
+/// perspective shows below the top are left out of widths.
+pub const TOP_BAND_M: f64 = 0.025;
+
+/// Gripper footprint the oracle keeps clear (m): the palm's lowest part (the finger rail) sits this far
+/// above the tool tip, is this long along the closing axis and this wide across it; the open fingers
+/// come down this far from the centre, this wide.
+pub const PALM_ABOVE_TIP_M: f64 = 0.06;
+pub const RAIL_LENGTH_M: f64 = 0.125;
+pub const RAIL_WIDTH_M: f64 = 0.03;
+pub const FINGER_INNER_M: f64 = 0.0425;
+pub const FINGER_OUTER_M: f64 = 0.0565;
+pub const FINGER_WIDTH_M: f64 = 0.022;
+pub const PAD_HALF_HEIGHT_M: f64 = 0.01875;
 
 /// A proposed grasp with the width it would close across.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -17,14 +32,19 @@ pub struct Candidate {
     pub cost: f64,
 }
 
-/// Pixels of object `mask_id` as (x, y).
-fn object_pixels(obs: &Observation, mask_id: u32) -> Vec<(f64, f64)> {
+/// Pixels of object `mask_id` as (x, y), keeping only its top band (see [`TOP_BAND_M`]).
+fn object_top_pixels(obs: &Observation, mask_id: u32) -> Vec<(f64, f64)> {
     let w = obs.width as usize;
-    obs.mask
+    let ids: Vec<usize> = (0..obs.mask.len())
+        .filter(|&i| obs.mask[i] == mask_id)
+        .collect();
+    let nearest = ids
         .iter()
-        .enumerate()
-        .filter(|&(_, &m)| m == mask_id)
-        .map(|(i, _)| ((i % w) as f64, (i / w) as f64))
+        .map(|&i| obs.depth_m[i])
+        .fold(f32::INFINITY, f32::min) as f64;
+    ids.into_iter()
+        .filter(|&i| (obs.depth_m[i] as f64) <= nearest + TOP_BAND_M)
+        .map(|i| ((i % w) as f64, (i / w) as f64))
         .collect()
 }
 
@@ -59,18 +79,24 @@ fn width_px(pixels: &[(f64, f64)], point: (f64, f64), angle_deg: f64) -> f64 {
 /// Candidate grasps on object `mask_id`, best first: points along the object's long axis, each closing
 /// across it in the nearest rotation bins, kept when the section fits the gripper.
 pub fn candidates(obs: &Observation, camera: &Camera, mask_id: u32) -> Vec<Candidate> {
-    let pixels = object_pixels(obs, mask_id);
+    let pixels = object_top_pixels(obs, mask_id);
     if pixels.len() < 3 {
         return Vec::new();
     }
     let n = pixels.len() as f64;
-    let centre = (pixels.iter().map(|p| p.0).sum::<f64>() / n, pixels.iter().map(|p| p.1).sum::<f64>() / n);
+    let centre = (
+        pixels.iter().map(|p| p.0).sum::<f64>() / n,
+        pixels.iter().map(|p| p.1).sum::<f64>() / n,
+    );
     let major = principal_axis_deg(&pixels, centre);
     let (ms, mc) = major.to_radians().sin_cos();
     let mut out = Vec::new();
     for step in [0i32, -1, 1, -2, 2, -3, 3, -4, 4, -6, 6, -8, 8] {
         // Along the long axis, snapped to the nearest object pixel.
-        let target = (centre.0 + 3.0 * step as f64 * mc, centre.1 + 3.0 * step as f64 * ms);
+        let target = (
+            centre.0 + 3.0 * step as f64 * mc,
+            centre.1 + 3.0 * step as f64 * ms,
+        );
         let &(px, py) = pixels
             .iter()
             .min_by(|a, b| {
@@ -82,23 +108,115 @@ pub fn candidates(obs: &Observation, camera: &Camera, mask_id: u32) -> Vec<Candi
         if (px - target.0).powi(2) + (py - target.1).powi(2) > 9.0 {
             continue; // off the object (e.g. a bent banana's chord)
         }
-        let Ok(depth) = obs.depth_at(px as i64, py as i64) else { continue };
+        let Ok(depth) = obs.depth_at(px as i64, py as i64) else {
+            continue;
+        };
         let metres_per_px = depth as f64 / camera.intrinsics.fx_px;
         let across = major + 90.0;
         for offset_bins in [0i32, 1, -1, 2, -2] {
-            let nearest = ((across.rem_euclid(180.0) / BIN_DEG).round() as i32 + offset_bins).rem_euclid(ROTATION_BINS as i32);
+            let nearest = ((across.rem_euclid(180.0) / BIN_DEG).round() as i32 + offset_bins)
+                .rem_euclid(ROTATION_BINS as i32);
             let angle = bin_angle_deg(nearest as usize);
             let width_m = width_px(&pixels, (px, py), angle) * metres_per_px;
             if width_m > MAX_GRASP_WIDTH_M || width_m <= 0.0 {
                 continue;
             }
+            if !clear_of_gripper(obs, camera, (px, py), angle, depth as f64) {
+                continue;
+            }
             let misalignment = ((angle - across + 90.0).rem_euclid(180.0) - 90.0).abs();
             let cost = step.unsigned_abs() as f64 * 1.0 + misalignment / 10.0 + width_m * 20.0;
-            out.push(Candidate { grasp: ImageGrasp::new(px, py, angle), width_m, cost });
+            out.push(Candidate {
+                grasp: ImageGrasp::new(px, py, angle),
+                width_m,
+                cost,
+            });
         }
     }
     out.sort_by(|a, b| a.cost.total_cmp(&b.cost));
     out
+}
+
+/// The oracle's next pick in a cluttered tote: among objects with a feasible candidate, those it failed
+/// on least come first, then the one whose top is highest (least likely to be buried); on an object that
+/// failed `k` times it takes its `k`-th candidate. `failures[id]` counts failures on mask id `id`.
+pub fn next_pick(
+    obs: &Observation,
+    camera: &Camera,
+    failures: &[usize],
+) -> Option<(u32, Candidate)> {
+    let ids: std::collections::BTreeSet<u32> =
+        obs.mask.iter().copied().filter(|&m| m != 0).collect();
+    let mut best: Option<(usize, f32, u32, Candidate)> = None;
+    for id in ids {
+        let list = candidates(obs, camera, id);
+        if list.is_empty() {
+            continue;
+        }
+        let failed = failures.get(id as usize).copied().unwrap_or(0);
+        let top = (0..obs.mask.len())
+            .filter(|&i| obs.mask[i] == id)
+            .map(|i| obs.depth_m[i])
+            .fold(f32::INFINITY, f32::min);
+        let pick = list[failed % list.len()];
+        let better = match &best {
+            None => true,
+            Some((f, t, _, _)) => failed < *f || (failed == *f && top < *t),
+        };
+        if better {
+            best = Some((failed, top, id, pick));
+        }
+    }
+    best.map(|(_, _, id, c)| (id, c))
+}
+
+/// Whether the descending gripper clears everything the depth image shows: nothing under the palm rail
+/// reaches it, and nothing where the open fingers come down stands above the pads' lower edge.
+pub fn clear_of_gripper(
+    obs: &Observation,
+    camera: &Camera,
+    pixel: (f64, f64),
+    angle_deg: f64,
+    depth_m: f64,
+) -> bool {
+    let Ok(surface) = camera.pixel_to_world(pixel.0, pixel.1, depth_m) else {
+        return false;
+    };
+    let tip_z = (surface.z - crate::camera::GRASP_DEPTH_BELOW_SURFACE_M)
+        .max(crate::camera::MIN_GRASP_HEIGHT_M)
+        .max(crate::scene::workcell::TOTE_FLOOR_TOP_M + PAD_HALF_HEIGHT_M + 0.003);
+    let palm_bottom = tip_z + PALM_ABOVE_TIP_M - 0.005;
+    let finger_bottom = tip_z - PAD_HALF_HEIGHT_M + 0.01;
+    let (s, c) = angle_deg.to_radians().sin_cos();
+    // Closing axis in the world is the image direction mapped by the camera: work in the image plane,
+    // with metres per pixel at the grasp depth.
+    let m_per_px = depth_m / camera.intrinsics.fx_px;
+    let reach_px = (RAIL_LENGTH_M / 2.0 / m_per_px).ceil() as i64 + 1;
+    let (x0, y0) = (pixel.0.round() as i64, pixel.1.round() as i64);
+    for dy in -reach_px..=reach_px {
+        for dx in -reach_px..=reach_px {
+            let (x, y) = (x0 + dx, y0 + dy);
+            let (Ok(d), Ok(_)) = (obs.depth_at(x, y), obs.mask_at(x, y)) else {
+                continue;
+            };
+            let along = (dx as f64 * c + dy as f64 * s) * m_per_px;
+            let across = (-dx as f64 * s + dy as f64 * c) * m_per_px;
+            let Ok(p) = camera.pixel_to_world(x as f64, y as f64, d as f64) else {
+                continue;
+            };
+            let under_rail =
+                along.abs() <= RAIL_LENGTH_M / 2.0 && across.abs() <= RAIL_WIDTH_M / 2.0;
+            if under_rail && p.z > palm_bottom {
+                return false;
+            }
+            let under_finger = (FINGER_INNER_M..=FINGER_OUTER_M).contains(&along.abs())
+                && across.abs() <= FINGER_WIDTH_M / 2.0;
+            if under_finger && p.z > finger_bottom {
+                return false;
+            }
+        }
+    }
+    true
 }
 
 #[cfg(test)]
@@ -117,7 +235,18 @@ mod tests {
                 }
             }
         }
-        Observation { width: 128, height: 128, rgb: vec![0; 128 * 128 * 3], depth_m: vec![0.65; 128 * 128], mask }
+        // The bar stands 5 cm proud of a floor at depth 0.695.
+        let depth_m = mask
+            .iter()
+            .map(|&m| if m == 1 { 0.645 } else { 0.695 })
+            .collect();
+        Observation {
+            width: 128,
+            height: 128,
+            rgb: vec![0; 128 * 128 * 3],
+            depth_m,
+            mask,
+        }
     }
 
     #[test]
@@ -127,10 +256,19 @@ mod tests {
             let c = candidates(&bar(long_axis), &camera, 1);
             assert!(!c.is_empty());
             let best = c[0].grasp;
-            assert_eq!(best.nearest_bin(), expected_bin, "bar at {long_axis}: {best:?}");
-            assert!((best.x - 64.0).abs() <= 1.0 && (best.y - 64.0).abs() <= 1.0, "{best:?}");
-            // 7 px across at 0.65 m depth is about 6 cm.
+            assert_eq!(
+                best.nearest_bin(),
+                expected_bin,
+                "bar at {long_axis}: {best:?}"
+            );
+            assert!(
+                (best.x - 64.0).abs() <= 1.0 && (best.y - 64.0).abs() <= 1.0,
+                "{best:?}"
+            );
+            // 7 px across at 0.645 m depth is about 6 cm.
             assert!(c[0].width_m < 0.07, "{}", c[0].width_m);
+            // A bar 41 px long is about 0.35 m: never closed along its length.
+            assert!(c.iter().all(|k| k.width_m < MAX_GRASP_WIDTH_M));
         }
     }
 

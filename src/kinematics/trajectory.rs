@@ -23,7 +23,13 @@ impl Trapezoid {
         } else {
             ((distance / max_acceleration).sqrt(), 0.0)
         };
-        Self { distance, max_velocity, max_acceleration, ramp_s, cruise_s }
+        Self {
+            distance,
+            max_velocity,
+            max_acceleration,
+            ramp_s,
+            cruise_s,
+        }
     }
 
     pub fn duration_s(&self) -> f64 {
@@ -61,8 +67,14 @@ pub struct JointMove<const N: usize> {
 
 impl<const N: usize> JointMove<N> {
     pub fn new(start: [f64; N], goal: [f64; N], max_velocity: f64, max_acceleration: f64) -> Self {
-        let largest = (0..N).map(|i| (goal[i] - start[i]).abs()).fold(0.0, f64::max);
-        Self { start, goal, profile: Trapezoid::new(largest, max_velocity, max_acceleration) }
+        let largest = (0..N)
+            .map(|i| (goal[i] - start[i]).abs())
+            .fold(0.0, f64::max);
+        Self {
+            start,
+            goal,
+            profile: Trapezoid::new(largest, max_velocity, max_acceleration),
+        }
     }
 
     pub fn duration_s(&self) -> f64 {

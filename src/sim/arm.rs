@@ -16,7 +16,12 @@ pub struct Arm {
 }
 
 impl Arm {
-    pub fn build(world: &mut PhysicsWorld, robot: &Model, joints_rad: [f64; 6], flange_link: usize) -> Self {
+    pub fn build(
+        world: &mut PhysicsWorld,
+        robot: &Model,
+        joints_rad: [f64; 6],
+        flange_link: usize,
+    ) -> Self {
         let poses = link_poses(robot, &Isometry3::identity(), &arm_positions(&joints_rad));
         let mut bodies = Vec::new();
         for (i, link) in robot.links.iter().enumerate() {
@@ -24,18 +29,31 @@ impl Arm {
             if link_shapes.is_empty() {
                 continue;
             }
-            let builder = if i == robot.root { RigidBodyBuilder::fixed() } else { RigidBodyBuilder::kinematic_position_based() };
+            let builder = if i == robot.root {
+                RigidBodyBuilder::fixed()
+            } else {
+                RigidBodyBuilder::kinematic_position_based()
+            };
             let body = world.insert_body(builder.pose(convert::pose(&poses[i])));
             for collider in shapes::colliders_with_mass(&link_shapes, 1.0, 0.5, 0.0) {
                 world.insert_collider(collider.collision_groups(groups::arm()), Some(body));
             }
             bodies.push((i, body));
         }
-        Self { bodies, joints_rad, flange_link }
+        Self {
+            bodies,
+            joints_rad,
+            flange_link,
+        }
     }
 
     /// Moves every link body to the pose of `joints_rad` by the end of the next step.
-    pub fn drive(&mut self, world: &mut PhysicsWorld, robot: &Model, joints_rad: [f64; 6]) -> Isometry3<f64> {
+    pub fn drive(
+        &mut self,
+        world: &mut PhysicsWorld,
+        robot: &Model,
+        joints_rad: [f64; 6],
+    ) -> Isometry3<f64> {
         self.joints_rad = joints_rad;
         let poses = link_poses(robot, &Isometry3::identity(), &arm_positions(&joints_rad));
         for &(i, handle) in &self.bodies {
@@ -50,6 +68,10 @@ impl Arm {
     }
 
     pub fn colliders(&self, world: &PhysicsWorld) -> Vec<rapier3d::prelude::ColliderHandle> {
-        self.bodies.iter().filter_map(|&(_, b)| world.bodies.get(b)).flat_map(|b| b.colliders().to_vec()).collect()
+        self.bodies
+            .iter()
+            .filter_map(|&(_, b)| world.bodies.get(b))
+            .flat_map(|b| b.colliders().to_vec())
+            .collect()
     }
 }

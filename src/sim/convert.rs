@@ -32,7 +32,9 @@ pub fn to_isometry(p: &Pose) -> Isometry3<f64> {
     let q = p.rotation;
     Isometry3::from_parts(
         Translation3::from(to_vector3(p.translation)),
-        UnitQuaternion::from_quaternion(Quaternion::new(q.w as f64, q.x as f64, q.y as f64, q.z as f64)),
+        UnitQuaternion::from_quaternion(Quaternion::new(
+            q.w as f64, q.x as f64, q.y as f64, q.z as f64,
+        )),
     )
 }
 

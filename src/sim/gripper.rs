@@ -3,8 +3,8 @@
 
 use nalgebra::{Isometry3, Vector3};
 use rapier3d::prelude::{
-    CoefficientCombineRule, ColliderHandle, ImpulseJointHandle, JointAxis, MotorModel, PhysicsWorld, PrismaticJointBuilder,
-    RigidBodyBuilder, RigidBodyHandle,
+    CoefficientCombineRule, ColliderHandle, ImpulseJointHandle, JointAxis, MotorModel,
+    PhysicsWorld, PrismaticJointBuilder, RigidBodyBuilder, RigidBodyHandle,
 };
 
 use super::params::*;
@@ -39,17 +39,33 @@ pub struct Gripper {
 
 impl Gripper {
     /// Builds the gripper open, with its palm at `world_from_flange`.
-    pub fn build(world: &mut PhysicsWorld, model: &Model, world_from_flange: &Isometry3<f64>) -> Self {
-        let index = |name: &str| model.joint_index(name).expect("gripper URDF has left/right finger joints");
+    pub fn build(
+        world: &mut PhysicsWorld,
+        model: &Model,
+        world_from_flange: &Isometry3<f64>,
+    ) -> Self {
+        let index = |name: &str| {
+            model
+                .joint_index(name)
+                .expect("gripper URDF has left/right finger joints")
+        };
         let joints_urdf = [index("left_finger_joint"), index("right_finger_joint")];
         let mut open = JointPositions::new();
         open.insert("left_finger_joint".into(), FINGER_TRAVEL_M);
         let poses = link_poses(model, world_from_flange, &open);
 
-        let palm = world.insert_body(RigidBodyBuilder::kinematic_position_based().pose(convert::pose(world_from_flange)));
+        let palm = world.insert_body(
+            RigidBodyBuilder::kinematic_position_based().pose(convert::pose(world_from_flange)),
+        );
         let mut palm_colliders = Vec::new();
-        for c in shapes::colliders_with_mass(&shapes::link_shapes(&model.links[model.root]), 0.5, 0.5, 0.0) {
-            palm_colliders.push(world.insert_collider(c.collision_groups(groups::arm()), Some(palm)));
+        for c in shapes::colliders_with_mass(
+            &shapes::link_shapes(&model.links[model.root]),
+            0.5,
+            0.5,
+            0.0,
+        ) {
+            palm_colliders
+                .push(world.insert_collider(c.collision_groups(groups::arm()), Some(palm)));
         }
         let mut fingers = [palm; 2];
         let mut joints = [ImpulseJointHandle::invalid(); 2];
@@ -59,10 +75,19 @@ impl Gripper {
             let joint = &model.joints[j];
             let link = joint.child;
             let body = world.insert_body(
-                RigidBodyBuilder::dynamic().pose(convert::pose(&poses[link])).can_sleep(false),
+                RigidBodyBuilder::dynamic()
+                    .pose(convert::pose(&poses[link]))
+                    .can_sleep(false),
             );
-            for c in shapes::colliders_with_mass(&shapes::link_shapes(&model.links[link]), FINGER_MASS_KG, PAD_FRICTION, 0.0) {
-                let c = c.friction_combine_rule(CoefficientCombineRule::Max).collision_groups(groups::finger());
+            for c in shapes::colliders_with_mass(
+                &shapes::link_shapes(&model.links[link]),
+                FINGER_MASS_KG,
+                PAD_FRICTION,
+                0.0,
+            ) {
+                let c = c
+                    .friction_combine_rule(CoefficientCombineRule::Max)
+                    .collision_groups(groups::finger());
                 finger_colliders[k].push(world.insert_collider(c, Some(body)));
             }
             // Joint frame: anchored at the joint origin in the palm, at the finger's own origin.
@@ -76,9 +101,13 @@ impl Gripper {
                 .motor_model(MotorModel::ForceBased)
                 .contacts_enabled(false);
             builder = if k == 0 {
-                builder.motor_position(FINGER_TRAVEL_M as f32, LEADER_STIFFNESS, LEADER_DAMPING).motor_max_force(GRIP_FORCE_N)
+                builder
+                    .motor_position(FINGER_TRAVEL_M as f32, LEADER_STIFFNESS, LEADER_DAMPING)
+                    .motor_max_force(GRIP_FORCE_N)
             } else {
-                builder.motor_position(FINGER_TRAVEL_M as f32, MIMIC_STIFFNESS, MIMIC_DAMPING).motor_max_force(4.0 * GRIP_FORCE_N)
+                builder
+                    .motor_position(FINGER_TRAVEL_M as f32, MIMIC_STIFFNESS, MIMIC_DAMPING)
+                    .motor_max_force(4.0 * GRIP_FORCE_N)
             };
             joints[k] = world.insert_impulse_joint(palm, body, builder);
             fingers[k] = body;
@@ -103,16 +132,15 @@ impl Gripper {
 
     /// Travel of finger `k` from the centre (m), derived from the palm and finger poses.
     pub fn finger_travel_m(&self, world: &PhysicsWorld, k: usize) -> f64 {
-        let (Some(palm), Some(finger)) = (world.bodies.get(self.palm), world.bodies.get(self.fingers[k])) else {
+        let (Some(palm), Some(finger)) = (
+            world.bodies.get(self.palm),
+            world.bodies.get(self.fingers[k]),
+        ) else {
             return 0.0;
         };
         let palm_pose = convert::to_isometry(palm.position());
         let offset = convert::to_vector3(finger.translation()) - palm_pose.translation.vector;
         offset.dot(&(palm_pose.rotation * self.axes[k]))
-    }
-
-    pub fn joint_handles(&self) -> [ImpulseJointHandle; 2] {
-        self.joints
     }
 
     /// Distance between the pads (m).
@@ -122,7 +150,10 @@ impl Gripper {
 
     /// Finger speed along its axis (m/s), for stall detection.
     pub fn leader_speed_m_s(&self, world: &PhysicsWorld) -> f64 {
-        let (Some(palm), Some(finger)) = (world.bodies.get(self.palm), world.bodies.get(self.fingers[0])) else {
+        let (Some(palm), Some(finger)) = (
+            world.bodies.get(self.palm),
+            world.bodies.get(self.fingers[0]),
+        ) else {
             return 0.0;
         };
         let palm_pose = convert::to_isometry(palm.position());
@@ -141,10 +172,16 @@ impl Gripper {
             GripperCommand::Close => (self.target_travel_m - step).max(0.0),
         };
         if let Some(j) = world.impulse_joints.get_mut(self.joints[0], true) {
-            j.data.set_motor_position(JointAxis::LinX, self.target_travel_m as f32, LEADER_STIFFNESS, LEADER_DAMPING);
+            j.data.set_motor_position(
+                JointAxis::LinX,
+                self.target_travel_m as f32,
+                LEADER_STIFFNESS,
+                LEADER_DAMPING,
+            );
         }
         if let Some(j) = world.impulse_joints.get_mut(self.joints[1], true) {
-            j.data.set_motor_position(JointAxis::LinX, leader, MIMIC_STIFFNESS, MIMIC_DAMPING);
+            j.data
+                .set_motor_position(JointAxis::LinX, leader, MIMIC_STIFFNESS, MIMIC_DAMPING);
         }
     }
 
@@ -157,6 +194,12 @@ impl Gripper {
 
     /// World poses of the finger bodies.
     pub fn finger_poses(&self, world: &PhysicsWorld) -> [Isometry3<f64>; 2] {
-        self.fingers.map(|f| world.bodies.get(f).map(|b| convert::to_isometry(b.position())).unwrap_or_else(Isometry3::identity))
+        self.fingers.map(|f| {
+            world
+                .bodies
+                .get(f)
+                .map(|b| convert::to_isometry(b.position()))
+                .unwrap_or_else(Isometry3::identity)
+        })
     }
 }

@@ -15,8 +15,8 @@ use rand_chacha::ChaCha8Rng;
 use rapier3d::prelude::{ColliderHandle, PhysicsWorld, RigidBodyBuilder};
 
 use self::arm::Arm;
-pub use self::gripper::{FINGER_TRAVEL_M, GripperCommand};
 use self::gripper::Gripper;
+pub use self::gripper::{FINGER_TRAVEL_M, GripperCommand};
 use self::objects::{SimObject, insert_object, spawn_pose};
 use self::params::*;
 use crate::kinematics::chain::{JointPositions, link_poses};
@@ -83,7 +83,16 @@ impl Sim {
             .link_index(ur5::FLANGE_LINK)
             .ok_or_else(|| SimError::MissingLink(ur5::FLANGE_LINK.into()))?;
         let (world, arm, gripper) = Self::build_static(&workcell, flange_link);
-        Ok(Self { world, workcell, models, objects: Vec::new(), arm, gripper, flange_link, steps: 0 })
+        Ok(Self {
+            world,
+            workcell,
+            models,
+            objects: Vec::new(),
+            arm,
+            gripper,
+            flange_link,
+            steps: 0,
+        })
     }
 
     fn build_static(workcell: &Workcell, flange_link: usize) -> (PhysicsWorld, Arm, Gripper) {
@@ -96,7 +105,8 @@ impl Sim {
                 if link_shapes.is_empty() {
                     continue;
                 }
-                let body = world.insert_body(RigidBodyBuilder::fixed().pose(convert::pose(link_pose)));
+                let body =
+                    world.insert_body(RigidBodyBuilder::fixed().pose(convert::pose(link_pose)));
                 let friction = link.contact.lateral_friction.unwrap_or(0.8);
                 for c in shapes::colliders_with_mass(&link_shapes, 1.0, friction, 0.0) {
                     world.insert_collider(c.collision_groups(groups::fixed()), Some(body));
@@ -108,9 +118,17 @@ impl Sim {
             let c = tote.centre();
             fixed(&workcell.tote, Isometry3::translation(c.x, c.y, c.z));
         }
-        let arm = Arm::build(&mut world, &workcell.robot, ur5::HOME_JOINTS_RAD, flange_link);
-        let flange = link_poses(&workcell.robot, &Isometry3::identity(), &crate::scene::workcell::arm_positions(&ur5::HOME_JOINTS_RAD))
-            [flange_link];
+        let arm = Arm::build(
+            &mut world,
+            &workcell.robot,
+            ur5::HOME_JOINTS_RAD,
+            flange_link,
+        );
+        let flange = link_poses(
+            &workcell.robot,
+            &Isometry3::identity(),
+            &crate::scene::workcell::arm_positions(&ur5::HOME_JOINTS_RAD),
+        )[flange_link];
         let gripper = Gripper::build(&mut world, &workcell.gripper, &flange);
         (world, arm, gripper)
     }
@@ -119,10 +137,19 @@ impl Sim {
     pub fn reset(&mut self, seed: u64, names: &[String]) -> Result<SpawnReport, SimError> {
         let mut indices = Vec::with_capacity(names.len());
         for name in names {
-            let i = self.models.iter().position(|m| &m.name == name).ok_or_else(|| SimError::UnknownObject {
-                name: name.clone(),
-                known: self.models.iter().map(|m| m.name.as_str()).collect::<Vec<_>>().join(", "),
-            })?;
+            let i = self
+                .models
+                .iter()
+                .position(|m| &m.name == name)
+                .ok_or_else(|| SimError::UnknownObject {
+                    name: name.clone(),
+                    known: self
+                        .models
+                        .iter()
+                        .map(|m| m.name.as_str())
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                })?;
             indices.push(i);
         }
         let (world, arm, gripper) = Self::build_static(&self.workcell, self.flange_link);
@@ -130,7 +157,6 @@ impl Sim {
         self.objects.clear();
         self.steps = 0;
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        let mut never_rested = Vec::new();
         for (k, &model) in indices.iter().enumerate() {
             let pose = spawn_pose(&mut rng);
             let (body, colliders) = insert_object(&mut self.world, &self.models[model], &pose);
@@ -141,16 +167,18 @@ impl Sim {
                 colliders,
                 model,
             });
-            if !self.settle(SETTLE_ONE_MAX_S) {
-                never_rested.push(self.models[model].name.clone());
-            }
+            self.settle(SETTLE_ONE_MAX_S);
         }
-        if !self.settle(SETTLE_ALL_MAX_S) {
-            for o in &self.objects {
-                if !self.is_at_rest(o) && !never_rested.contains(&o.name) {
-                    never_rested.push(o.name.clone());
-                }
-            }
+        self.settle(SETTLE_ALL_MAX_S);
+        let never_rested: Vec<String> = self
+            .objects
+            .iter()
+            .filter(|o| !self.is_at_rest(o))
+            .map(|o| o.name.clone())
+            .collect();
+        for o in self.objects.iter().filter(|o| !self.is_at_rest(o)) {
+            let b = &self.world.bodies[o.body];
+            tracing::debug!(object = %o.name, linvel = b.linvel().length(), angvel = b.angvel().length(), "still moving");
         }
         for name in &never_rested {
             tracing::warn!(object = %name, seed, "object did not come to rest while spawning");
@@ -161,7 +189,11 @@ impl Sim {
             .filter(|o| !Tote::One.contains(&self.object_position(o)))
             .map(|o| o.name.clone())
             .collect();
-        Ok(SpawnReport { never_rested, out_of_tote, steps: self.steps })
+        Ok(SpawnReport {
+            never_rested,
+            out_of_tote,
+            steps: self.steps,
+        })
     }
 
     /// Removes every object.
@@ -172,9 +204,12 @@ impl Sim {
     }
 
     fn is_at_rest(&self, o: &SimObject) -> bool {
-        let Some(b) = self.world.bodies.get(o.body) else { return true };
+        let Some(b) = self.world.bodies.get(o.body) else {
+            return true;
+        };
         b.is_sleeping()
-            || (b.linvel().length() as f64) < REST_LINEAR_M_S && (b.angvel().length() as f64) < REST_ANGULAR_RAD_S
+            || (b.linvel().length() as f64) < REST_LINEAR_M_S
+                && (b.angvel().length() as f64) < REST_ANGULAR_RAD_S
     }
 
     /// Steps until every object is at rest for a short while; false if `max_s` ran out first.
@@ -205,7 +240,9 @@ impl Sim {
 
     /// Sets the arm's joint target for the next step (the palm follows the flange).
     pub fn drive_arm(&mut self, joints_rad: [f64; 6]) {
-        let flange = self.arm.drive(&mut self.world, &self.workcell.robot, joints_rad);
+        let flange = self
+            .arm
+            .drive(&mut self.world, &self.workcell.robot, joints_rad);
         self.gripper.drive(&mut self.world, &flange);
     }
 
@@ -247,7 +284,11 @@ impl Sim {
     }
 
     pub fn object_pose(&self, o: &SimObject) -> Isometry3<f64> {
-        self.world.bodies.get(o.body).map(|b| convert::to_isometry(b.position())).unwrap_or_else(Isometry3::identity)
+        self.world
+            .bodies
+            .get(o.body)
+            .map(|b| convert::to_isometry(b.position()))
+            .unwrap_or_else(Isometry3::identity)
     }
 
     pub fn object_position(&self, o: &SimObject) -> Point3<f64> {
@@ -303,37 +344,46 @@ impl Sim {
         let touching = |o: &SimObject, fingers: &[ColliderHandle]| {
             o.colliders.iter().any(|&oc| {
                 fingers.iter().any(|&fc| {
-                    self.world.narrow_phase.contact_pair(oc, fc).is_some_and(|p| p.has_any_active_contact())
+                    self.world
+                        .narrow_phase
+                        .contact_pair(oc, fc)
+                        .is_some_and(|p| p.has_any_active_contact())
                 })
             })
         };
         self.objects.iter().position(|o| {
-            touching(o, &self.gripper.finger_colliders[0]) && touching(o, &self.gripper.finger_colliders[1])
+            touching(o, &self.gripper.finger_colliders[0])
+                && touching(o, &self.gripper.finger_colliders[1])
         })
     }
 
     /// Human-readable list of finger-object contacts (finger, finger part, object part, points, impulse), for debugging.
     pub fn finger_contact_report(&self) -> String {
         let mut out = String::new();
-        for (k, j) in self.gripper.joint_handles().iter().enumerate() {
-            if let Some(joint) = self.world.impulse_joints.get(*j) {
-                out += &format!("joint {k} impulses {:?}\n", joint.impulses);
-            }
-        }
         for (k, fingers) in self.gripper.finger_colliders.iter().enumerate() {
             for (fi, &fc) in fingers.iter().enumerate() {
                 for pair in self.world.narrow_phase.contact_pairs_with(fc) {
                     if pair.total_impulse_magnitude() > 1e-4 {
-                        let other = if pair.collider1 == fc { pair.collider2 } else { pair.collider1 };
+                        let other = if pair.collider1 == fc {
+                            pair.collider2
+                        } else {
+                            pair.collider1
+                        };
                         let parent = self.world.colliders.get(other).and_then(|c| c.parent());
-                        let z = parent.and_then(|b| self.world.bodies.get(b)).map(|b| b.translation().z);
-                        out += &format!("finger {k} part {fi} pushes collider {other:?} of body at z {z:?}: impulse {:.4}\n", pair.total_impulse_magnitude());
+                        let z = parent
+                            .and_then(|b| self.world.bodies.get(b))
+                            .map(|b| b.translation().z);
+                        out += &format!(
+                            "finger {k} part {fi} pushes collider {other:?} of body at z {z:?}: impulse {:.4}\n",
+                            pair.total_impulse_magnitude()
+                        );
                     }
                 }
                 for o in &self.objects {
                     for (oi, &oc) in o.colliders.iter().enumerate() {
                         if let Some(pair) = self.world.narrow_phase.contact_pair(oc, fc) {
-                            let points: usize = pair.manifolds().iter().map(|m| m.points.len()).sum();
+                            let points: usize =
+                                pair.manifolds().iter().map(|m| m.points.len()).sum();
                             out += &format!(
                                 "finger {k} part {fi} - {} part {oi}: active {} points {points} impulse {:.3}\n",
                                 o.name,
@@ -350,11 +400,20 @@ impl Sim {
 
     /// Whether the palm or an arm link touches an object (a collision during a move).
     pub fn arm_touches_object(&self) -> bool {
-        let arm: Vec<ColliderHandle> =
-            self.arm.colliders(&self.world).into_iter().chain(self.gripper.palm_colliders.iter().copied()).collect();
+        let arm: Vec<ColliderHandle> = self
+            .arm
+            .colliders(&self.world)
+            .into_iter()
+            .chain(self.gripper.palm_colliders.iter().copied())
+            .collect();
         self.objects.iter().any(|o| {
             o.colliders.iter().any(|&oc| {
-                arm.iter().any(|&ac| self.world.narrow_phase.contact_pair(oc, ac).is_some_and(|p| p.has_any_active_contact()))
+                arm.iter().any(|&ac| {
+                    self.world
+                        .narrow_phase
+                        .contact_pair(oc, ac)
+                        .is_some_and(|p| p.has_any_active_contact())
+                })
             })
         })
     }
@@ -365,18 +424,34 @@ impl Sim {
         let none = JointPositions::new();
         for o in &self.objects {
             let model = &self.models[o.model];
-            s.add_model(model, &link_poses(model, &self.object_pose(o), &none), o.mask_id);
+            s.add_model(
+                model,
+                &link_poses(model, &self.object_pose(o), &none),
+                o.mask_id,
+            );
         }
         if with_robot {
             let robot = &self.workcell.robot;
-            let robot_poses = link_poses(robot, &Isometry3::identity(), &crate::scene::workcell::arm_positions(&self.arm.joints_rad));
+            let robot_poses = link_poses(
+                robot,
+                &Isometry3::identity(),
+                &crate::scene::workcell::arm_positions(&self.arm.joints_rad),
+            );
             s.add_model(robot, &robot_poses, BACKGROUND_MASK_ID);
             // The gripper from its bodies' actual poses.
             let gripper = &self.workcell.gripper;
-            let palm = self.world.bodies.get(self.gripper.palm).map(|b| convert::to_isometry(b.position())).unwrap_or_else(Isometry3::identity);
+            let palm = self
+                .world
+                .bodies
+                .get(self.gripper.palm)
+                .map(|b| convert::to_isometry(b.position()))
+                .unwrap_or_else(Isometry3::identity);
             let mut poses = link_poses(gripper, &palm, &JointPositions::new());
             let fingers = self.gripper.finger_poses(&self.world);
-            for (k, name) in ["left_finger_joint", "right_finger_joint"].iter().enumerate() {
+            for (k, name) in ["left_finger_joint", "right_finger_joint"]
+                .iter()
+                .enumerate()
+            {
                 if let Some(j) = gripper.joint_index(name) {
                     poses[gripper.joints[j].child] = fingers[k];
                 }

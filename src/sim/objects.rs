@@ -5,6 +5,7 @@ use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 use rapier3d::prelude::{ColliderHandle, PhysicsWorld, RigidBodyBuilder, RigidBodyHandle};
 
+use super::params::OBJECT_ANGULAR_DAMPING;
 use super::{convert, groups, shapes};
 use crate::scene::Model;
 use crate::scene::workcell::{SPAWN_X_M, SPAWN_Y_M};
@@ -33,19 +34,33 @@ pub fn spawn_pose(rng: &mut ChaCha8Rng) -> Isometry3<f64> {
     let roll = rng.random_range(-PI..PI);
     let pitch = rng.random_range(-PI..PI);
     let yaw = rng.random_range(-PI..PI);
-    Isometry3::from_parts(Translation3::new(x, y, z), UnitQuaternion::from_euler_angles(roll, pitch, yaw))
+    Isometry3::from_parts(
+        Translation3::new(x, y, z),
+        UnitQuaternion::from_euler_angles(roll, pitch, yaw),
+    )
 }
 
 /// Inserts `model` as a dynamic body at `pose` with its URDF mass, friction and restitution.
-pub fn insert_object(world: &mut PhysicsWorld, model: &Model, pose: &Isometry3<f64>) -> (RigidBodyHandle, Vec<ColliderHandle>) {
+pub fn insert_object(
+    world: &mut PhysicsWorld,
+    model: &Model,
+    pose: &Isometry3<f64>,
+) -> (RigidBodyHandle, Vec<ColliderHandle>) {
     let link = &model.links[model.root];
-    let body = world.insert_body(RigidBodyBuilder::dynamic().pose(convert::pose(pose)).ccd_enabled(true));
+    // Rapier has no rolling resistance: a little angular damping stops cans rolling forever.
+    let body = world.insert_body(
+        RigidBodyBuilder::dynamic()
+            .pose(convert::pose(pose))
+            .ccd_enabled(true)
+            .angular_damping(OBJECT_ANGULAR_DAMPING),
+    );
     let mass = model.mass_kg().max(0.01);
     let friction = link.contact.lateral_friction.unwrap_or(0.8);
     let restitution = link.contact.restitution.unwrap_or(0.0);
-    let colliders = shapes::colliders_with_mass(&shapes::link_shapes(link), mass, friction, restitution)
-        .into_iter()
-        .map(|c| world.insert_collider(c.collision_groups(groups::object()), Some(body)))
-        .collect();
+    let colliders =
+        shapes::colliders_with_mass(&shapes::link_shapes(link), mass, friction, restitution)
+            .into_iter()
+            .map(|c| world.insert_collider(c.collision_groups(groups::object()), Some(body)))
+            .collect();
     (body, colliders)
 }

@@ -24,11 +24,16 @@ pub const JOINT_ACCELERATION_RAD_S2: f64 = 10.0;
 pub const LINEAR_SPEED_M_S: f64 = 1.0;
 pub const LINEAR_ACCELERATION_M_S2: f64 = 4.0;
 /// An object is at rest below these speeds (m/s, rad/s).
-pub const REST_LINEAR_M_S: f64 = 0.005;
-pub const REST_ANGULAR_RAD_S: f64 = 0.05;
+pub const REST_LINEAR_M_S: f64 = 0.01;
+pub const REST_ANGULAR_RAD_S: f64 = 0.1;
 /// Longest settling of one dropped object, and of the whole pile, before a warning (s).
 pub const SETTLE_ONE_MAX_S: f64 = 3.0;
 pub const SETTLE_ALL_MAX_S: f64 = 5.0;
 /// Leader finger position servo (N/m, N s/m); with the force limit it closes at a bounded speed and grips at GRIP_FORCE_N.
 pub const LEADER_STIFFNESS: f32 = 5_000.0;
 pub const LEADER_DAMPING: f32 = 100.0;
+/// Joint speed and acceleration while carrying an object to tote 2 (rad/s, rad/s^2).
+pub const CARRY_SPEED_RAD_S: f64 = 2.0;
+pub const CARRY_ACCELERATION_RAD_S2: f64 = 3.0;
+/// Angular damping of objects (1/s), standing in for rolling resistance.
+pub const OBJECT_ANGULAR_DAMPING: f32 = 0.5;

@@ -17,24 +17,36 @@ pub fn link_shapes(link: &Link) -> Vec<(Isometry3<f64>, SharedShape)> {
         match &c.shape {
             Shape::Box { size_m } => out.push((
                 pose,
-                SharedShape::cuboid(size_m.x as f32 / 2.0, size_m.y as f32 / 2.0, size_m.z as f32 / 2.0),
+                SharedShape::cuboid(
+                    size_m.x as f32 / 2.0,
+                    size_m.y as f32 / 2.0,
+                    size_m.z as f32 / 2.0,
+                ),
             )),
             Shape::Sphere { radius_m } => out.push((pose, SharedShape::ball(*radius_m as f32))),
             Shape::Cylinder { radius_m, length_m } => out.push((
                 pose * Isometry3::from_parts(Default::default(), z_from_y),
                 SharedShape::cylinder(*length_m as f32 / 2.0, *radius_m as f32),
             )),
-            Shape::Capsule { radius_m, length_m } => {
-                out.push((pose, SharedShape::capsule_z(*length_m as f32 / 2.0, *radius_m as f32)))
-            }
+            Shape::Capsule { radius_m, length_m } => out.push((
+                pose,
+                SharedShape::capsule_z(*length_m as f32 / 2.0, *radius_m as f32),
+            )),
             Shape::Mesh { parts, .. } => {
                 for part in parts {
-                    let points: Vec<_> =
-                        part.mesh.positions.iter().map(|p| rapier3d::math::Vector::new(p[0], p[1], p[2])).collect();
+                    let points: Vec<_> = part
+                        .mesh
+                        .positions
+                        .iter()
+                        .map(|p| rapier3d::math::Vector::new(p[0], p[1], p[2]))
+                        .collect();
                     if let Some(hull) = SharedShape::convex_hull(&points) {
                         out.push((pose, hull));
                     } else {
-                        tracing::warn!(part = part.mesh.id.0, "collision mesh part has no convex hull; skipped");
+                        tracing::warn!(
+                            part = part.mesh.id.0,
+                            "collision mesh part has no convex hull; skipped"
+                        );
                     }
                 }
             }
@@ -55,7 +67,11 @@ pub fn colliders_with_mass(
     friction: f64,
     restitution: f64,
 ) -> Vec<ColliderBuilder> {
-    let total: f64 = shapes.iter().map(|(_, s)| volume(s)).sum::<f64>().max(1e-12);
+    let total: f64 = shapes
+        .iter()
+        .map(|(_, s)| volume(s))
+        .sum::<f64>()
+        .max(1e-12);
     let density = (mass_kg / total) as f32;
     shapes
         .iter()

@@ -70,17 +70,31 @@ pub struct PlaceOutcome {
 }
 
 enum Segment {
-    Gripper { command: GripperCommand, min_s: f64, max_s: f64 },
+    Gripper {
+        command: GripperCommand,
+        min_s: f64,
+        max_s: f64,
+    },
     Joints(JointMove<6>),
     /// Straight tool-tip line between two flange poses (world frame).
-    Line { from: Isometry3<f64>, to: Isometry3<f64>, profile: Trapezoid },
-    Hold { s: f64 },
+    Line {
+        from: Isometry3<f64>,
+        to: Isometry3<f64>,
+        profile: Trapezoid,
+    },
+    Hold {
+        s: f64,
+    },
 }
 
 impl Segment {
     fn line(from: Isometry3<f64>, to: Isometry3<f64>) -> Self {
         let d = (to.translation.vector - from.translation.vector).norm();
-        Segment::Line { from, to, profile: Trapezoid::new(d, LINEAR_SPEED_M_S, LINEAR_ACCELERATION_M_S2) }
+        Segment::Line {
+            from,
+            to,
+            profile: Trapezoid::new(d, LINEAR_SPEED_M_S, LINEAR_ACCELERATION_M_S2),
+        }
     }
 }
 
@@ -111,16 +125,28 @@ pub struct Task {
 }
 
 /// World pose of the flange that puts the tool tip at `tip` with the fingers closing along `yaw_rad`.
-pub fn flange_for_tool_tip(tip: &nalgebra::Point3<f64>, yaw_rad: f64, tool_tip_m: f64) -> Isometry3<f64> {
+pub fn flange_for_tool_tip(
+    tip: &nalgebra::Point3<f64>,
+    yaw_rad: f64,
+    tool_tip_m: f64,
+) -> Isometry3<f64> {
     let x = Vector3::new(yaw_rad.cos(), yaw_rad.sin(), 0.0);
     let z = Vector3::new(0.0, 0.0, -1.0);
     let y = z.cross(&x);
-    let rotation = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[x, y, z])));
-    Isometry3::from_parts(Translation3::new(tip.x, tip.y, tip.z + tool_tip_m), rotation)
+    let rotation = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(
+        Matrix3::from_columns(&[x, y, z]),
+    ));
+    Isometry3::from_parts(
+        Translation3::new(tip.x, tip.y, tip.z + tool_tip_m),
+        rotation,
+    )
 }
 
 fn solve(world_from_flange: &Isometry3<f64>, seed: &[f64; 6]) -> Result<[f64; 6], Unreachable> {
-    ur5::inverse_kinematics(&(ur5::world_from_base().inverse() * world_from_flange), seed)
+    ur5::inverse_kinematics(
+        &(ur5::world_from_base().inverse() * world_from_flange),
+        seed,
+    )
 }
 
 impl Task {
@@ -134,22 +160,48 @@ impl Task {
         let current_x = current.rotation * Vector3::x();
         let current_yaw = current_x.y.atan2(current_x.x);
         let mut yaw = grasp.yaw_rad;
-        let wrap = |a: f64| (a + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI) - std::f64::consts::PI;
+        let wrap = |a: f64| {
+            (a + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI) - std::f64::consts::PI
+        };
         if wrap(yaw - current_yaw).abs() > std::f64::consts::FRAC_PI_2 {
             yaw += std::f64::consts::PI;
         }
         let at_grasp = flange_for_tool_tip(&tip, yaw, sim.tool_tip_m());
         let above = Isometry3::from_parts(
-            Translation3::from(at_grasp.translation.vector + Vector3::new(0.0, 0.0, APPROACH_HEIGHT_M)),
+            Translation3::from(
+                at_grasp.translation.vector + Vector3::new(0.0, 0.0, APPROACH_HEIGHT_M),
+            ),
             at_grasp.rotation,
         );
         let q_above = solve(&above, &sim.arm_joints())?;
         solve(&at_grasp, &q_above)?;
         let mut segments = VecDeque::new();
-        segments.push_back((Phase::Open, Segment::Gripper { command: GripperCommand::Open, min_s: 0.05, max_s: 0.6 }));
-        segments.push_back((Phase::MoveAbove, Segment::Joints(JointMove::new(sim.arm_joints(), q_above, JOINT_SPEED_RAD_S, JOINT_ACCELERATION_RAD_S2))));
+        segments.push_back((
+            Phase::Open,
+            Segment::Gripper {
+                command: GripperCommand::Open,
+                min_s: 0.05,
+                max_s: 0.6,
+            },
+        ));
+        segments.push_back((
+            Phase::MoveAbove,
+            Segment::Joints(JointMove::new(
+                sim.arm_joints(),
+                q_above,
+                JOINT_SPEED_RAD_S,
+                JOINT_ACCELERATION_RAD_S2,
+            )),
+        ));
         segments.push_back((Phase::Descend, Segment::line(above, at_grasp)));
-        segments.push_back((Phase::Close, Segment::Gripper { command: GripperCommand::Close, min_s: 0.1, max_s: 1.2 }));
+        segments.push_back((
+            Phase::Close,
+            Segment::Gripper {
+                command: GripperCommand::Close,
+                min_s: 0.1,
+                max_s: 1.2,
+            },
+        ));
         segments.push_back((Phase::Lift, Segment::line(at_grasp, above)));
         // The return home is planned when the lift ends (its start is wherever the arm is then).
         Ok(Self::new(Kind::Grasp, segments, sim))
@@ -158,10 +210,34 @@ impl Task {
     /// Plans the homework place: above tote 2, open, home.
     pub fn place(sim: &Sim) -> Self {
         let mut segments = VecDeque::new();
-        segments.push_back((Phase::MoveToPlace, Segment::Joints(JointMove::new(sim.arm_joints(), ur5::PLACE_JOINTS_RAD, JOINT_SPEED_RAD_S, JOINT_ACCELERATION_RAD_S2))));
-        segments.push_back((Phase::Release, Segment::Gripper { command: GripperCommand::Open, min_s: 0.1, max_s: 0.6 }));
+        // Carrying: gentler than empty moves, so long objects held off-centre do not swing out.
+        segments.push_back((
+            Phase::MoveToPlace,
+            Segment::Joints(JointMove::new(
+                sim.arm_joints(),
+                ur5::PLACE_JOINTS_RAD,
+                CARRY_SPEED_RAD_S,
+                CARRY_ACCELERATION_RAD_S2,
+            )),
+        ));
+        segments.push_back((
+            Phase::Release,
+            Segment::Gripper {
+                command: GripperCommand::Open,
+                min_s: 0.1,
+                max_s: 0.6,
+            },
+        ));
         segments.push_back((Phase::Release, Segment::Hold { s: 0.5 }));
-        segments.push_back((Phase::Return, Segment::Joints(JointMove::new(ur5::PLACE_JOINTS_RAD, ur5::HOME_JOINTS_RAD, JOINT_SPEED_RAD_S, JOINT_ACCELERATION_RAD_S2))));
+        segments.push_back((
+            Phase::Return,
+            Segment::Joints(JointMove::new(
+                ur5::PLACE_JOINTS_RAD,
+                ur5::HOME_JOINTS_RAD,
+                JOINT_SPEED_RAD_S,
+                JOINT_ACCELERATION_RAD_S2,
+            )),
+        ));
         let mut task = Self::new(Kind::Place, segments, sim);
         task.held_at_start = sim.object_between_pads();
         task
@@ -190,12 +266,18 @@ impl Task {
         let phase = *phase;
         let t = self.elapsed_s + DT_S;
         let done = match segment {
-            Segment::Gripper { command, min_s, max_s } => {
+            Segment::Gripper {
+                command,
+                min_s,
+                max_s,
+            } => {
                 sim.set_gripper(*command);
                 sim.drive_arm(sim.arm_joints());
                 // Stalled when the opening stops changing (the fingers may still shove the object sideways).
                 let opening = sim.gripper_opening_m();
-                let still = self.last_opening_m.is_some_and(|o| ((opening - o) / DT_S).abs() < 0.005);
+                let still = self
+                    .last_opening_m
+                    .is_some_and(|o| ((opening - o) / DT_S).abs() < 0.005);
                 self.last_opening_m = Some(opening);
                 self.calm_s = if still { self.calm_s + DT_S } else { 0.0 };
                 t >= *max_s || (t >= *min_s && self.calm_s >= 0.05)
@@ -248,13 +330,23 @@ impl Task {
             match phase {
                 Phase::Close => self.held_after_close = sim.object_between_pads(),
                 Phase::Lift => {
-                    let home = JointMove::new(sim.arm_joints(), ur5::HOME_JOINTS_RAD, JOINT_SPEED_RAD_S, JOINT_ACCELERATION_RAD_S2);
-                    self.segments.push_back((Phase::GoHome, Segment::Joints(home)));
+                    let home = JointMove::new(
+                        sim.arm_joints(),
+                        ur5::HOME_JOINTS_RAD,
+                        JOINT_SPEED_RAD_S,
+                        JOINT_ACCELERATION_RAD_S2,
+                    );
+                    self.segments
+                        .push_back((Phase::GoHome, Segment::Joints(home)));
                 }
                 _ => {}
             }
         }
-        if self.segments.is_empty() { TaskStatus::Finished(self.finish(sim)) } else { TaskStatus::Running(phase) }
+        if self.segments.is_empty() {
+            TaskStatus::Finished(self.finish(sim))
+        } else {
+            TaskStatus::Running(phase)
+        }
     }
 
     fn finish(&mut self, sim: &Sim) -> TaskResult {
@@ -263,9 +355,17 @@ impl Task {
             Kind::Grasp => {
                 let opening_m = sim.gripper_opening_m();
                 if self.unreachable.is_some() {
-                    return TaskResult::Grasp(GraspOutcome { success: false, object: None, reason: Some(FailureReason::Unreachable), opening_m, sim_time_s });
+                    return TaskResult::Grasp(GraspOutcome {
+                        success: false,
+                        object: None,
+                        reason: Some(FailureReason::Unreachable),
+                        opening_m,
+                        sim_time_s,
+                    });
                 }
-                let held = sim.object_between_pads().filter(|&i| sim.object_position(&sim.objects()[i]).z > HELD_HEIGHT_M);
+                let held = sim
+                    .object_between_pads()
+                    .filter(|&i| sim.object_position(&sim.objects()[i]).z > HELD_HEIGHT_M);
                 let success = opening_m > CLOSED_OPENING_M && held.is_some();
                 let reason = if success {
                     None
@@ -286,8 +386,14 @@ impl Task {
             }
             Kind::Place => {
                 let object = self.held_at_start.map(|i| sim.objects()[i].name.clone());
-                let in_tote_2 = self.held_at_start.is_some_and(|i| Tote::Two.contains(&sim.object_position(&sim.objects()[i])));
-                TaskResult::Place(PlaceOutcome { object, in_tote_2, sim_time_s })
+                let in_tote_2 = self
+                    .held_at_start
+                    .is_some_and(|i| Tote::Two.contains(&sim.object_position(&sim.objects()[i])));
+                TaskResult::Place(PlaceOutcome {
+                    object,
+                    in_tote_2,
+                    sim_time_s,
+                })
             }
         }
     }

@@ -1,0 +1,190 @@
+//! `labels.json` (`{"YcbHammer": [[x, y, angle_deg], ...], ...}`) and `<Name>_<i>_rgb.png`, written atomically.
+
+use std::collections::BTreeMap;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use crate::grasp::ImageGrasp;
+
+pub const LABELS_FILE: &str = "labels.json";
+
+#[derive(Debug, thiserror::Error)]
+pub enum LabelsError {
+    #[error("cannot read {path}: {source}")]
+    Read {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error(
+        "{path} is not a labels file ({message}); expected {{\"Name\": [[x, y, angle_deg], ...]}}"
+    )]
+    Malformed { path: PathBuf, message: String },
+    #[error("{path}: label {index} of {object} is not finite: {value:?}")]
+    NotFinite {
+        path: PathBuf,
+        object: String,
+        index: usize,
+        value: [f64; 3],
+    },
+    #[error("cannot write {path}: {source}")]
+    Write {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("cannot write image {path}: {message}")]
+    Image { path: PathBuf, message: String },
+}
+
+/// Labels per object, in the order they were made.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Labels {
+    pub by_object: BTreeMap<String, Vec<ImageGrasp>>,
+}
+
+/// Name of the image of label `index` of `object`.
+pub fn image_name(object: &str, index: usize) -> String {
+    format!("{object}_{index}_rgb.png")
+}
+
+impl Labels {
+    /// Reads `<dir>/labels.json`; a missing file is an empty label set (a fresh start).
+    pub fn load(dir: &Path) -> Result<Self, LabelsError> {
+        let path = dir.join(LABELS_FILE);
+        let text = match std::fs::read_to_string(&path) {
+            Ok(t) => t,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Self::default()),
+            Err(source) => return Err(LabelsError::Read { path, source }),
+        };
+        let raw: BTreeMap<String, Vec<[f64; 3]>> =
+            serde_json::from_str(&text).map_err(|e| LabelsError::Malformed {
+                path: path.clone(),
+                message: e.to_string(),
+            })?;
+        let mut by_object = BTreeMap::new();
+        for (object, list) in raw {
+            let mut grasps = Vec::with_capacity(list.len());
+            for (index, value) in list.into_iter().enumerate() {
+                if !value.iter().all(|v| v.is_finite()) {
+                    return Err(LabelsError::NotFinite {
+                        path: path.clone(),
+                        object: object.clone(),
+                        index,
+                        value,
+                    });
+                }
+                grasps.push(ImageGrasp::new(value[0], value[1], value[2]));
+            }
+            by_object.insert(object, grasps);
+        }
+        Ok(Self { by_object })
+    }
+
+    pub fn count(&self, object: &str) -> usize {
+        self.by_object.get(object).map_or(0, Vec::len)
+    }
+
+    pub fn total(&self) -> usize {
+        self.by_object.values().map(Vec::len).sum()
+    }
+
+    pub fn to_json(&self) -> String {
+        let raw: BTreeMap<&str, Vec<[f64; 3]>> = self
+            .by_object
+            .iter()
+            .map(|(k, v)| {
+                (
+                    k.as_str(),
+                    v.iter().map(|g| [g.x, g.y, g.angle_deg]).collect(),
+                )
+            })
+            .collect();
+        serde_json::to_string_pretty(&raw).expect("labels serialise")
+    }
+
+    /// Writes `<dir>/labels.json` atomically (temporary file, then rename).
+    pub fn save(&self, dir: &Path) -> Result<PathBuf, LabelsError> {
+        let path = dir.join(LABELS_FILE);
+        write_atomic(&path, self.to_json().as_bytes())?;
+        Ok(path)
+    }
+}
+
+/// Writes `bytes` to `path` through a temporary file in the same folder and a rename, so a crash never
+/// leaves a half-written file where user work was.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), LabelsError> {
+    let dir = path.parent().unwrap_or(Path::new("."));
+    std::fs::create_dir_all(dir).map_err(|source| LabelsError::Write {
+        path: dir.to_path_buf(),
+        source,
+    })?;
+    let tmp = path.with_extension(format!("tmp-{}", std::process::id()));
+    let result = (|| {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)
+    })();
+    result.map_err(|source| {
+        let _ = std::fs::remove_file(&tmp);
+        LabelsError::Write {
+            path: path.to_path_buf(),
+            source,
+        }
+    })
+}
+
+/// Writes an RGB image atomically as PNG.
+pub fn save_png_atomic(path: &Path, image: &image::RgbImage) -> Result<(), LabelsError> {
+    let mut bytes = Vec::new();
+    image
+        .write_to(
+            &mut std::io::Cursor::new(&mut bytes),
+            image::ImageFormat::Png,
+        )
+        .map_err(|e| LabelsError::Image {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+    write_atomic(path, &bytes)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn round_trip_and_homework_integers() {
+        let dir = std::env::temp_dir().join(format!("pickmap-labels-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        assert_eq!(
+            Labels::load(&dir).unwrap().total(),
+            0,
+            "missing file is empty"
+        );
+        let mut labels = Labels::default();
+        labels.by_object.insert(
+            "YcbHammer".into(),
+            vec![
+                ImageGrasp::new(32.0, 70.0, 22.5),
+                ImageGrasp::new(1.0, 2.0, 157.5),
+            ],
+        );
+        labels.save(&dir).unwrap();
+        assert_eq!(Labels::load(&dir).unwrap(), labels);
+        // The homework writes integer pixels; they load too.
+        std::fs::write(
+            dir.join(LABELS_FILE),
+            r#"{"YcbPowerDrill": [[10, 20, 45]]}"#,
+        )
+        .unwrap();
+        let l = Labels::load(&dir).unwrap();
+        assert_eq!(
+            l.by_object["YcbPowerDrill"],
+            vec![ImageGrasp::new(10.0, 20.0, 45.0)]
+        );
+        std::fs::write(dir.join(LABELS_FILE), r#"{"YcbPowerDrill": [[10, 20]]}"#).unwrap();
+        let err = Labels::load(&dir).unwrap_err().to_string();
+        assert!(err.contains("labels.json"), "{err}");
+        std::fs::remove_dir_all(&dir).ok();
+    }
+}

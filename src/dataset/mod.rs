@@ -1,0 +1,3 @@
+//! Datasets on disk: the homework's labels format.
+
+pub mod labels;

@@ -1,0 +1,181 @@
+//! Oracle labeling (headless): the homework's labeling loop with the oracle in the person's place.
+//!
+//! Label `i` of object `n` (its index in the object list) comes from the scene with seed `n*100 + i`;
+//! a failed grasp resets the same scene and tries the oracle's next candidate. Only successes are saved,
+//! each at once and atomically; existing labels are resumed. A scene whose candidates all fail is skipped
+//! (logged) and the next seed is used for that label.
+
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+
+use crate::camera::Camera;
+use crate::dataset::labels::{Labels, LabelsError, image_name, save_png_atomic};
+use crate::oracle;
+use crate::render::{RenderError, Renderer};
+use crate::sim::task::FailureReason;
+use crate::sim::{Sim, SimError};
+
+#[derive(Debug, Clone)]
+pub struct LabelingConfig {
+    pub objects: Vec<String>,
+    pub per_object: usize,
+    pub out_dir: PathBuf,
+    /// Candidates tried on one scene before it is skipped.
+    pub max_tries: usize,
+    /// Scenes skipped before the object is given up.
+    pub max_skips: usize,
+}
+
+/// Per-object counts of a labeling run.
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct ObjectLabelStats {
+    pub name: String,
+    /// Labels on disk at the end.
+    pub labels: usize,
+    /// Labels made in this run.
+    pub new_labels: usize,
+    /// Scenes attempted in this run.
+    pub scenes: usize,
+    /// Scenes whose first grasp succeeded.
+    pub first_try_successes: usize,
+    pub attempts: usize,
+    pub skipped_scenes: Vec<u64>,
+    pub missed: usize,
+    pub slipped: usize,
+    pub unreachable: usize,
+    pub collision: usize,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum LabelingError {
+    #[error(transparent)]
+    Labels(#[from] LabelsError),
+    #[error(transparent)]
+    Sim(#[from] SimError),
+    #[error(transparent)]
+    Render(#[from] RenderError),
+    #[error(transparent)]
+    Camera(#[from] crate::camera::CameraError),
+    #[error(transparent)]
+    Observation(#[from] crate::observation::ObservationError),
+}
+
+/// One labeled or failed scene, for progress reports.
+#[derive(Debug, Clone)]
+pub struct SceneReport {
+    pub object: String,
+    pub label_index: usize,
+    pub seed: u64,
+    pub tries: usize,
+    pub success: bool,
+}
+
+/// Runs oracle labeling; `progress` hears about every scene.
+pub fn label_with_oracle(
+    sim: &mut Sim,
+    renderer: &mut Renderer,
+    config: &LabelingConfig,
+    mut progress: impl FnMut(&SceneReport),
+) -> Result<Vec<ObjectLabelStats>, LabelingError> {
+    let camera = Camera::homework_top_down();
+    let mut labels = Labels::load(&config.out_dir)?;
+    let mut all_stats = Vec::new();
+    for (n, name) in config.objects.iter().enumerate() {
+        let mut stats = ObjectLabelStats {
+            name: name.clone(),
+            ..Default::default()
+        };
+        let mut scene_index = labels.count(name);
+        while labels.count(name) < config.per_object
+            && stats.skipped_scenes.len() <= config.max_skips
+        {
+            let label_index = labels.count(name);
+            let seed = (n * 100 + scene_index) as u64;
+            scene_index += 1;
+            stats.scenes += 1;
+            let (success, tries) = label_scene(
+                sim,
+                renderer,
+                &camera,
+                name,
+                seed,
+                config,
+                &mut stats,
+                |rgb| {
+                    let path = config.out_dir.join(image_name(name, label_index));
+                    save_png_atomic(&path, rgb)
+                },
+                &mut labels,
+            )?;
+            if !success {
+                stats.skipped_scenes.push(seed);
+                tracing::warn!(object = %name, seed, "no oracle candidate succeeded on this scene; skipping it");
+            }
+            progress(&SceneReport {
+                object: name.clone(),
+                label_index,
+                seed,
+                tries,
+                success,
+            });
+        }
+        stats.labels = labels.count(name);
+        all_stats.push(stats);
+    }
+    Ok(all_stats)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn label_scene(
+    sim: &mut Sim,
+    renderer: &mut Renderer,
+    camera: &Camera,
+    name: &str,
+    seed: u64,
+    config: &LabelingConfig,
+    stats: &mut ObjectLabelStats,
+    save_image: impl Fn(&image::RgbImage) -> Result<(), LabelsError>,
+    labels: &mut Labels,
+) -> Result<(bool, usize), LabelingError> {
+    sim.reset(seed, &[name.to_string()])?;
+    let observation = renderer.observe(&sim.snapshot(false), camera)?;
+    let candidates = oracle::candidates(&observation, camera, 1);
+    for (k, candidate) in candidates.iter().take(config.max_tries).enumerate() {
+        if k > 0 {
+            sim.reset(seed, &[name.to_string()])?; // the same scene again
+        }
+        stats.attempts += 1;
+        let g = candidate.grasp;
+        let depth = observation.depth_at(g.x.round() as i64, g.y.round() as i64)?;
+        let world = camera.image_grasp_to_world(&g, depth as f64)?;
+        let outcome = sim.execute_grasp(&world);
+        if outcome.success && outcome.object.as_deref() == Some(name) {
+            if k == 0 {
+                stats.first_try_successes += 1;
+            }
+            save_image(&observation.rgb_image())?;
+            labels
+                .by_object
+                .entry(name.to_string())
+                .or_default()
+                .push(g);
+            labels.save(&config.out_dir)?;
+            stats.new_labels += 1;
+            return Ok((true, k + 1));
+        }
+        match outcome.reason {
+            Some(FailureReason::Missed) => stats.missed += 1,
+            Some(FailureReason::Slipped) => stats.slipped += 1,
+            Some(FailureReason::Unreachable) => stats.unreachable += 1,
+            Some(FailureReason::Collision) => stats.collision += 1,
+            None => stats.missed += 1, // held something else
+        }
+    }
+    Ok((false, candidates.len().min(config.max_tries)))
+}
+
+/// The default labels folder of the homework layout.
+pub fn default_labels_dir() -> &'static Path {
+    Path::new("data/labels")
+}

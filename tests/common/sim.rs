@@ -1,0 +1,44 @@
+//! Simulator helpers for the tests.
+#![allow(dead_code)]
+
+use pickmap::camera::Camera;
+use pickmap::grasp::WorldGrasp;
+use pickmap::observation::Observation;
+use pickmap::render::Renderer;
+use pickmap::scene::{ObjectSet, Workcell};
+use pickmap::sim::Sim;
+
+pub fn object_set() -> ObjectSet {
+    ObjectSet::open(&super::assets().join("objects")).unwrap()
+}
+
+/// A simulator that can spawn `names`.
+pub fn sim_with(names: &[&str]) -> Sim {
+    let set = object_set();
+    let models = names.iter().map(|n| set.load(n).unwrap()).collect();
+    Sim::new(Workcell::load(&super::assets()).unwrap(), models).unwrap()
+}
+
+pub fn names(list: &[&str]) -> Vec<String> {
+    list.iter().map(|s| s.to_string()).collect()
+}
+
+/// The oracle's best grasp on object `mask_id` as a world grasp, with the observation it came from.
+pub fn oracle_world_grasp(
+    sim: &Sim,
+    renderer: &mut Renderer,
+    mask_id: u32,
+) -> Option<(WorldGrasp, Observation)> {
+    let camera = Camera::homework_top_down();
+    let obs = renderer.observe(&sim.snapshot(false), &camera).unwrap();
+    let c = pickmap::oracle::candidates(&obs, &camera, mask_id)
+        .first()
+        .copied()?;
+    let depth = obs
+        .depth_at(c.grasp.x.round() as i64, c.grasp.y.round() as i64)
+        .unwrap();
+    Some((
+        camera.image_grasp_to_world(&c.grasp, depth as f64).unwrap(),
+        obs,
+    ))
+}
