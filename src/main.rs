@@ -550,12 +550,12 @@ fn bench_sim(attempts: usize, seed: u64, set: &ObjectSetArg) -> Result<()> {
     );
     let camera = Camera::homework_top_down();
     let mut renderer = Renderer::new(Gpu::headless()?);
-    let mut times = Vec::new();
-    let mut successes = 0;
-    for k in 0..attempts {
+    let mut attempt_times = Vec::new();
+    let mut cycle_times = Vec::new();
+    let mut failures = vec![0usize; names.len() + 1];
+    for _ in 0..attempts {
         let obs = renderer.observe(&sim.snapshot(false), &camera)?;
         let start = Instant::now();
-        let mut failures = vec![0usize; names.len() + 1];
         let Some((id, c)) = pickmap::oracle::next_pick(&obs, &camera, &failures) else {
             break;
         };
@@ -564,25 +564,23 @@ fn bench_sim(attempts: usize, seed: u64, set: &ObjectSetArg) -> Result<()> {
         let outcome = sim.execute_grasp(&world);
         if outcome.success {
             sim.execute_place();
-            successes += 1;
+            cycle_times.push(start.elapsed().as_secs_f64());
         } else {
             failures[id as usize] += 1;
         }
-        let _ = k;
-        times.push(start.elapsed().as_secs_f64());
-        let _ = k;
+        attempt_times.push(start.elapsed().as_secs_f64());
     }
-    times.sort_by(f64::total_cmp);
-    if !times.is_empty() {
-        println!(
-            "pick-and-place attempts with the full tote: median {:.3} s wall (min {:.3}, max {:.3}) over {} attempts, {} successful; the reference PyBullet system needed about 15 s",
-            times[times.len() / 2],
-            times[0],
-            times[times.len() - 1],
-            times.len(),
-            successes
-        );
-    }
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
+    };
+    let n_attempts = attempt_times.len();
+    let n_cycles = cycle_times.len();
+    println!(
+        "full tote: median {:.3} s wall per successful pick-and-place (grasp + place, {n_cycles} cycles), {:.3} s per attempt ({n_attempts} attempts); the reference PyBullet system needed about 15 s",
+        median(&mut cycle_times),
+        median(&mut attempt_times),
+    );
     Ok(())
 }
 
@@ -602,6 +600,11 @@ fn oracle_empty_bin(seeds: &[u64], attempts: usize, set: &ObjectSetArg) -> Resul
         for _ in 0..attempts {
             let obs = renderer.observe(&sim.snapshot(false), &camera)?;
             let Some((id, c)) = pickmap::oracle::next_pick(&obs, &camera, &failures) else {
+                for o in sim.objects() {
+                    let pixels = obs.mask.iter().filter(|&&m| m == o.mask_id).count();
+                    let n = pickmap::oracle::candidates_with(&obs, &camera, o.mask_id, false).len();
+                    tracing::debug!(object = %o.name, pixels, candidates_without_clearance = n, "no pick left");
+                }
                 break;
             };
             used += 1;

@@ -22,6 +22,9 @@ pub const FINGER_INNER_M: f64 = 0.0425;
 pub const FINGER_OUTER_M: f64 = 0.0565;
 pub const FINGER_WIDTH_M: f64 = 0.022;
 pub const PAD_HALF_HEIGHT_M: f64 = 0.01875;
+/// The palm body above the rail: radius, and height of its lower face above the tool tip (m).
+pub const PALM_RADIUS_M: f64 = 0.04;
+pub const PALM_BODY_ABOVE_TIP_M: f64 = 0.08;
 
 /// A proposed grasp with the width it would close across.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -34,6 +37,11 @@ pub struct Candidate {
 
 /// Pixels of object `mask_id` as (x, y), keeping only its top band (see [`TOP_BAND_M`]).
 fn object_top_pixels(obs: &Observation, mask_id: u32) -> Vec<(f64, f64)> {
+    object_top_pixels_within(obs, mask_id, TOP_BAND_M)
+}
+
+/// Pixels of object `mask_id` no deeper than `band_m` below its nearest point.
+fn object_top_pixels_within(obs: &Observation, mask_id: u32, band_m: f64) -> Vec<(f64, f64)> {
     let w = obs.width as usize;
     let ids: Vec<usize> = (0..obs.mask.len())
         .filter(|&i| obs.mask[i] == mask_id)
@@ -43,7 +51,7 @@ fn object_top_pixels(obs: &Observation, mask_id: u32) -> Vec<(f64, f64)> {
         .map(|&i| obs.depth_m[i])
         .fold(f32::INFINITY, f32::min) as f64;
     ids.into_iter()
-        .filter(|&i| (obs.depth_m[i] as f64) <= nearest + TOP_BAND_M)
+        .filter(|&i| (obs.depth_m[i] as f64) <= nearest + band_m)
         .map(|i| ((i % w) as f64, (i / w) as f64))
         .collect()
 }
@@ -79,6 +87,18 @@ fn width_px(pixels: &[(f64, f64)], point: (f64, f64), angle_deg: f64) -> f64 {
 /// Candidate grasps on object `mask_id`, best first: points along the object's long axis, each closing
 /// across it in the nearest rotation bins, kept when the section fits the gripper.
 pub fn candidates(obs: &Observation, camera: &Camera, mask_id: u32) -> Vec<Candidate> {
+    candidates_with(obs, camera, mask_id, true)
+}
+
+/// [`candidates`], optionally without the gripper-clearance check (a last resort in clutter, where the
+/// fingers may shove neighbours aside).
+pub fn candidates_with(
+    obs: &Observation,
+    camera: &Camera,
+    mask_id: u32,
+    check_clearance: bool,
+) -> Vec<Candidate> {
+    let whole = object_top_pixels_within(obs, mask_id, f64::INFINITY);
     let pixels = object_top_pixels(obs, mask_id);
     if pixels.len() < 3 {
         return Vec::new();
@@ -121,7 +141,14 @@ pub fn candidates(obs: &Observation, camera: &Camera, mask_id: u32) -> Vec<Candi
             if width_m > MAX_GRASP_WIDTH_M || width_m <= 0.0 {
                 continue;
             }
-            if !clear_of_gripper(obs, camera, (px, py), angle, depth as f64) {
+            // The whole silhouette (sides in perspective, about a pixel each) must fit the open jaw too:
+            // a lying can whose top band is narrow can still be too fat to let go of.
+            if width_px(&whole, (px, py), angle) * metres_per_px
+                > MAX_GRASP_WIDTH_M + 2.0 * metres_per_px
+            {
+                continue;
+            }
+            if check_clearance && !clear_of_gripper(obs, camera, (px, py), angle, depth as f64) {
                 continue;
             }
             let misalignment = ((angle - across + 90.0).rem_euclid(180.0) - 90.0).abs();
@@ -140,16 +167,27 @@ pub fn candidates(obs: &Observation, camera: &Camera, mask_id: u32) -> Vec<Candi
 /// The oracle's next pick in a cluttered tote: among objects with a feasible candidate, those it failed
 /// on least come first, then the one whose top is highest (least likely to be buried); on an object that
 /// failed `k` times it takes its `k`-th candidate. `failures[id]` counts failures on mask id `id`.
+/// When no grasp clears the gripper, it tries again without the clearance check.
 pub fn next_pick(
     obs: &Observation,
     camera: &Camera,
     failures: &[usize],
 ) -> Option<(u32, Candidate)> {
+    next_pick_with(obs, camera, failures, true)
+        .or_else(|| next_pick_with(obs, camera, failures, false))
+}
+
+fn next_pick_with(
+    obs: &Observation,
+    camera: &Camera,
+    failures: &[usize],
+    check_clearance: bool,
+) -> Option<(u32, Candidate)> {
     let ids: std::collections::BTreeSet<u32> =
         obs.mask.iter().copied().filter(|&m| m != 0).collect();
     let mut best: Option<(usize, f32, u32, Candidate)> = None;
     for id in ids {
-        let list = candidates(obs, camera, id);
+        let list = candidates_with(obs, camera, id, check_clearance);
         if list.is_empty() {
             continue;
         }

@@ -33,7 +33,7 @@ pub const SETTLE_ALL_MAX_S: f64 = 5.0;
 pub const LEADER_STIFFNESS: f32 = 5_000.0;
 pub const LEADER_DAMPING: f32 = 100.0;
 /// Joint speed and acceleration while carrying an object to tote 2 (rad/s, rad/s^2).
-pub const CARRY_SPEED_RAD_S: f64 = 2.0;
-pub const CARRY_ACCELERATION_RAD_S2: f64 = 3.0;
+pub const CARRY_SPEED_RAD_S: f64 = 1.5;
+pub const CARRY_ACCELERATION_RAD_S2: f64 = 1.5;
 /// Angular damping of objects (1/s), standing in for rolling resistance.
 pub const OBJECT_ANGULAR_DAMPING: f32 = 0.5;
