@@ -39,6 +39,10 @@ pub struct ObjectLabelStats {
     pub scenes: usize,
     /// Scenes whose first grasp succeeded.
     pub first_try_successes: usize,
+    /// Of the homework's scenes (seeds `n*100 + i`, `i < per_object`) attempted in this run, and how
+    /// many of those succeeded at the first grasp.
+    pub homework_scenes: usize,
+    pub homework_first_try: usize,
     pub attempts: usize,
     pub skipped_scenes: Vec<u64>,
     pub missed: usize,
@@ -94,6 +98,8 @@ pub fn label_with_oracle(
             let seed = (n * 100 + scene_index) as u64;
             scene_index += 1;
             stats.scenes += 1;
+            let homework = scene_index <= config.per_object;
+            let first_before = stats.first_try_successes;
             let (success, tries) = label_scene(
                 sim,
                 renderer,
@@ -108,6 +114,10 @@ pub fn label_with_oracle(
                 },
                 &mut labels,
             )?;
+            if homework {
+                stats.homework_scenes += 1;
+                stats.homework_first_try += stats.first_try_successes - first_before;
+            }
             if !success {
                 stats.skipped_scenes.push(seed);
                 tracing::warn!(object = %name, seed, "no oracle candidate succeeded on this scene; skipping it");

@@ -491,10 +491,12 @@ fn label(args: LabelArgs) -> Result<()> {
         "unreach",
         "collis"
     );
-    let (mut scenes, mut first) = (0, 0);
+    let (mut scenes, mut first, mut hw_scenes, mut hw_first) = (0, 0, 0, 0);
     for s in &stats {
         scenes += s.scenes;
         first += s.first_try_successes;
+        hw_scenes += s.homework_scenes;
+        hw_first += s.homework_first_try;
         println!(
             "{:<18} {:>6} {:>4} {:>7} {:>10} {:>8} {:>7} {:>7} {:>6} {:>6}",
             s.name,
@@ -511,7 +513,9 @@ fn label(args: LabelArgs) -> Result<()> {
     }
     if scenes > 0 {
         println!(
-            "first-try success {first}/{scenes} = {:.1}%; {:.1} s wall",
+            "first-try success: {hw_first}/{hw_scenes} = {:.1}% of the homework scenes (seeds n*100+i, i < {}), {first}/{scenes} = {:.1}% of all scenes tried; {:.1} s wall",
+            100.0 * hw_first as f64 / hw_scenes.max(1) as f64,
+            args.per_object,
             100.0 * first as f64 / scenes as f64,
             start.elapsed().as_secs_f64()
         );

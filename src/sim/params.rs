@@ -13,7 +13,7 @@ pub const FINGER_MASS_KG: f64 = 0.2;
 /// Closing speed of the finger motor (m/s).
 pub const FINGER_SPEED_M_S: f32 = 0.1;
 /// Grip-force limit of the leading finger's motor (N).
-pub const GRIP_FORCE_N: f32 = 40.0;
+pub const GRIP_FORCE_N: f32 = 100.0;
 /// Position coupling of the following finger to the leader (stiffness N/m, damping N s/m).
 pub const MIMIC_STIFFNESS: f32 = 20_000.0;
 pub const MIMIC_DAMPING: f32 = 200.0;
@@ -30,10 +30,10 @@ pub const REST_ANGULAR_RAD_S: f64 = 0.1;
 pub const SETTLE_ONE_MAX_S: f64 = 3.0;
 pub const SETTLE_ALL_MAX_S: f64 = 5.0;
 /// Leader finger position servo (N/m, N s/m); with the force limit it closes at a bounded speed and grips at GRIP_FORCE_N.
-pub const LEADER_STIFFNESS: f32 = 5_000.0;
+pub const LEADER_STIFFNESS: f32 = 50_000.0;
 pub const LEADER_DAMPING: f32 = 100.0;
 /// Joint speed and acceleration while carrying an object to tote 2 (rad/s, rad/s^2).
 pub const CARRY_SPEED_RAD_S: f64 = 1.5;
 pub const CARRY_ACCELERATION_RAD_S2: f64 = 1.5;
 /// Angular damping of objects (1/s), standing in for rolling resistance.
-pub const OBJECT_ANGULAR_DAMPING: f32 = 0.5;
+pub const OBJECT_ANGULAR_DAMPING: f32 = 2.0;
