@@ -372,6 +372,10 @@ fn grasp(args: GraspArgs) -> Result<()> {
     let camera = Camera::homework_top_down();
     let mut renderer = Renderer::new(Gpu::headless()?);
     let before = renderer.observe(&sim.snapshot(false), &camera)?;
+    if let Some(out) = &args.out {
+        // Written first, so a scene the oracle cannot grasp can still be looked at.
+        before.save(&out.join("before"))?;
+    }
     let image_grasp = match args.at {
         Some(g) => g,
         None => pickmap::oracle::candidates(&before, &camera, 1)
@@ -431,7 +435,6 @@ fn grasp(args: GraspArgs) -> Result<()> {
         counts.in_tote_1, counts.in_tote_2, counts.elsewhere
     );
     if let Some(out) = args.out {
-        before.save(&out.join("before"))?;
         renderer
             .observe(&sim.snapshot(false), &camera)?
             .save(&out.join("after"))?;

@@ -99,51 +99,112 @@ pub fn candidates_with(
     check_clearance: bool,
 ) -> Vec<Candidate> {
     let whole = object_top_pixels_within(obs, mask_id, f64::INFINITY);
-    let pixels = object_top_pixels(obs, mask_id);
-    if pixels.len() < 3 {
-        return Vec::new();
-    }
-    let n = pixels.len() as f64;
-    let centre = (
-        pixels.iter().map(|p| p.0).sum::<f64>() / n,
-        pixels.iter().map(|p| p.1).sum::<f64>() / n,
-    );
-    let major = principal_axis_deg(&pixels, centre);
-    let (ms, mc) = major.to_radians().sin_cos();
+    let top = object_top_pixels(obs, mask_id);
     let mut out = Vec::new();
+    // First the object's top; then, for objects whose top is not graspable (a drill lying on its
+    // battery), every part at its own height, at a cost.
+    propose(
+        obs,
+        camera,
+        &top,
+        &whole,
+        check_clearance,
+        0.0,
+        |_| top.clone(),
+        &mut out,
+    );
+    if out.len() < 3 {
+        let local = |depth_m: f64| -> Vec<(f64, f64)> {
+            whole
+                .iter()
+                .copied()
+                .filter(|&(x, y)| {
+                    let d = obs
+                        .depth_at(x as i64, y as i64)
+                        .map(|d| d as f64)
+                        .unwrap_or(f64::INFINITY);
+                    (d - depth_m).abs() <= TOP_BAND_M
+                })
+                .collect()
+        };
+        propose(
+            obs,
+            camera,
+            &whole,
+            &whole,
+            check_clearance,
+            5.0,
+            local,
+            &mut out,
+        );
+    }
+    out.sort_by(|a, b| a.cost.total_cmp(&b.cost));
+    out
+}
+
+/// Candidates at points along the long axis of `axis_pixels`; `section(depth)` gives the pixels whose
+/// width is measured at a point of that depth; `whole` is the full silhouette for the jam check.
+#[allow(clippy::too_many_arguments)]
+fn propose(
+    obs: &Observation,
+    camera: &Camera,
+    axis_pixels: &[(f64, f64)],
+    whole: &[(f64, f64)],
+    check_clearance: bool,
+    penalty: f64,
+    section: impl Fn(f64) -> Vec<(f64, f64)>,
+    out: &mut Vec<Candidate>,
+) {
+    if axis_pixels.len() < 3 {
+        return;
+    }
+    let n = axis_pixels.len() as f64;
+    let centre = (
+        axis_pixels.iter().map(|p| p.0).sum::<f64>() / n,
+        axis_pixels.iter().map(|p| p.1).sum::<f64>() / n,
+    );
+    let major = principal_axis_deg(axis_pixels, centre);
+    let (ms, mc) = major.to_radians().sin_cos();
     for step in [0i32, -1, 1, -2, 2, -3, 3, -4, 4, -6, 6, -8, 8] {
         // Along the long axis, snapped to the nearest object pixel.
         let target = (
             centre.0 + 3.0 * step as f64 * mc,
             centre.1 + 3.0 * step as f64 * ms,
         );
-        let &(px, py) = pixels
+        let &(px, py) = axis_pixels
             .iter()
             .min_by(|a, b| {
                 let da = (a.0 - target.0).powi(2) + (a.1 - target.1).powi(2);
                 let db = (b.0 - target.0).powi(2) + (b.1 - target.1).powi(2);
                 da.total_cmp(&db)
             })
-            .expect("pixels is not empty");
+            .expect("axis_pixels is not empty");
         if (px - target.0).powi(2) + (py - target.1).powi(2) > 9.0 {
             continue; // off the object (e.g. a bent banana's chord)
         }
         let Ok(depth) = obs.depth_at(px as i64, py as i64) else {
             continue;
         };
+        let pixels = section(depth as f64);
         let metres_per_px = depth as f64 / camera.intrinsics.fx_px;
         let across = major + 90.0;
         for offset_bins in [0i32, 1, -1, 2, -2] {
             let nearest = ((across.rem_euclid(180.0) / BIN_DEG).round() as i32 + offset_bins)
                 .rem_euclid(ROTATION_BINS as i32);
             let angle = bin_angle_deg(nearest as usize);
+            if out
+                .iter()
+                .any(|c| c.grasp.x == px && c.grasp.y == py && c.grasp.angle_deg == angle)
+            {
+                continue;
+            }
             let width_m = width_px(&pixels, (px, py), angle) * metres_per_px;
             if width_m > MAX_GRASP_WIDTH_M || width_m <= 0.0 {
                 continue;
             }
             // The whole silhouette (sides in perspective, about a pixel each) must fit the open jaw too:
             // a lying can whose top band is narrow can still be too fat to let go of.
-            if width_px(&whole, (px, py), angle) * metres_per_px
+            if width_px(whole, (px, py), angle) * metres_per_px
                 > MAX_GRASP_WIDTH_M + 2.0 * metres_per_px
             {
                 continue;
@@ -152,7 +213,7 @@ pub fn candidates_with(
                 continue;
             }
             let misalignment = ((angle - across + 90.0).rem_euclid(180.0) - 90.0).abs();
-            let cost = step.unsigned_abs() as f64 * 1.0 + misalignment / 10.0 + width_m * 20.0;
+            let cost = penalty + step.unsigned_abs() as f64 + misalignment / 10.0 + width_m * 20.0;
             out.push(Candidate {
                 grasp: ImageGrasp::new(px, py, angle),
                 width_m,
@@ -160,8 +221,6 @@ pub fn candidates_with(
             });
         }
     }
-    out.sort_by(|a, b| a.cost.total_cmp(&b.cost));
-    out
 }
 
 /// The oracle's next pick in a cluttered tote: among objects with a feasible candidate, those it failed
