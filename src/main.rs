@@ -624,6 +624,7 @@ fn oracle_empty_bin(seeds: &[u64], attempts: usize, set: &ObjectSetArg) -> Resul
                 if placed.in_tote_2 {
                     arrived += 1;
                 } else if let Some(name) = &placed.object {
+                    failures[id as usize] += 1; // e.g. jammed between the open fingers: try another grasp
                     let o = sim
                         .objects()
                         .iter()

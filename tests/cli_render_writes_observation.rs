@@ -66,47 +66,39 @@ fn render_writes_rgb_depth_and_mask() {
     );
 }
 
-#[test]
-fn unknown_object_and_missing_object_set_are_reported() {
+/// Runs `render --headless ARGS --out DIR`, expects it to fail, and returns its stderr.
+fn failing_render(cmd: &mut Command, args: &[&str]) -> String {
     let out = common::temp_dir("cli-bad");
-    let r = pickmap()
-        .args(["render", "--headless", "--objects", "YcbUnicorn", "--out"])
+    let r = cmd
+        .arg("render")
+        .arg("--headless")
+        .args(args)
+        .arg("--out")
         .arg(out.path())
         .output()
         .unwrap();
-    assert!(!r.status.success());
-    let err = String::from_utf8_lossy(&r.stderr);
+    assert!(!r.status.success(), "render {args:?} should fail");
+    String::from_utf8_lossy(&r.stderr).into_owned()
+}
+
+#[test]
+fn unknown_object_and_missing_object_set_are_reported() {
+    let err = failing_render(&mut pickmap(), &["--objects", "YcbUnicorn"]);
     assert!(
         err.contains("YcbUnicorn") && err.contains("YcbHammer"),
         "{err}"
     );
-    let r = pickmap()
-        .args([
-            "render",
-            "--headless",
-            "--object-set",
-            "/no/such/dir",
-            "--out",
-        ])
-        .arg(out.path())
-        .output()
-        .unwrap();
-    assert!(!r.status.success());
-    assert!(String::from_utf8_lossy(&r.stderr).contains("/no/such/dir"));
+    let err = failing_render(&mut pickmap(), &["--object-set", "/no/such/dir"]);
+    assert!(err.contains("/no/such/dir"), "{err}");
 }
 
 #[test]
 fn no_adapter_names_the_package_to_install() {
-    let out = common::temp_dir("cli-no-adapter");
     // This build compiles only the Vulkan backend: asking for Metal leaves no adapter at all.
-    let r = pickmap()
-        .env("WGPU_BACKEND", "metal")
-        .args(["render", "--headless", "--objects", "YcbHammer", "--out"])
-        .arg(out.path())
-        .output()
-        .unwrap();
-    assert!(!r.status.success());
-    let err = String::from_utf8_lossy(&r.stderr);
+    let err = failing_render(
+        pickmap().env("WGPU_BACKEND", "metal"),
+        &["--objects", "YcbHammer"],
+    );
     assert!(
         err.contains("no GPU adapter") && err.contains("mesa-vulkan-drivers"),
         "{err}"

@@ -148,19 +148,6 @@ impl Gripper {
         self.finger_travel_m(world, 0) + self.finger_travel_m(world, 1)
     }
 
-    /// Finger speed along its axis (m/s), for stall detection.
-    pub fn leader_speed_m_s(&self, world: &PhysicsWorld) -> f64 {
-        let (Some(palm), Some(finger)) = (
-            world.bodies.get(self.palm),
-            world.bodies.get(self.fingers[0]),
-        ) else {
-            return 0.0;
-        };
-        let palm_pose = convert::to_isometry(palm.position());
-        let relative = convert::to_vector3(finger.linvel()) - convert::to_vector3(palm.linvel());
-        relative.dot(&(palm_pose.rotation * self.axes[0]))
-    }
-
     /// Applies the command to the leader and re-targets the follower at the leader's travel (mimic).
     pub fn control(&mut self, world: &mut PhysicsWorld) {
         let leader = self.finger_travel_m(world, 0) as f32;

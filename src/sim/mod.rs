@@ -258,10 +258,6 @@ impl Sim {
         self.gripper.opening_m(&self.world)
     }
 
-    pub fn gripper_speed_m_s(&self) -> f64 {
-        self.gripper.leader_speed_m_s(&self.world)
-    }
-
     /// Distance from the flange to the tool tip (pad centres), m.
     pub fn tool_tip_m(&self) -> f64 {
         self.gripper.tool_tip_m
