@@ -25,6 +25,7 @@ pub mod dataset;
 pub mod grasp;
 pub mod kinematics;
 pub mod labeling;
+pub mod model;
 pub mod observation;
 pub mod oracle;
 pub mod render;

@@ -1,3 +1,6 @@
 //! Datasets on disk: the homework's labels format.
 
 pub mod labels;
+pub mod samples;
+pub mod split;
+pub mod transforms;

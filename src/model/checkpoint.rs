@@ -1,0 +1,83 @@
+//! Checkpoint files: safetensors of a model's named parameters, written atomically, read with checks
+//! (every tensor present, every shape right) so a wrong or truncated file is a clear error.
+
+use std::collections::{BTreeMap, HashMap};
+use std::path::Path;
+
+use candle_core::{Device, Tensor};
+use candle_nn::VarMap;
+
+use super::ModelError;
+use super::init::ParamSpec;
+
+/// Writes every variable of `varmap` to `path` (safetensors), atomically.
+pub fn save(varmap: &VarMap, path: &Path) -> Result<(), ModelError> {
+    let tensors: HashMap<String, Tensor> = {
+        let data = varmap.data().lock().expect("var map lock");
+        data.iter()
+            .map(|(k, v)| (k.clone(), v.as_tensor().clone()))
+            .collect()
+    };
+    // Atomic: write beside the target, then rename over it.
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let fail = |message: String| ModelError::Checkpoint {
+        path: path.to_path_buf(),
+        message,
+    };
+    std::fs::create_dir_all(dir).map_err(|e| fail(e.to_string()))?;
+    let tmp = path.with_extension(format!("tmp-{}", std::process::id()));
+    candle_core::safetensors::save(&tensors, &tmp).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        fail(e.to_string())
+    })?;
+    std::fs::rename(&tmp, path).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        fail(e.to_string())
+    })
+}
+
+/// Reads `path` and checks it holds exactly the tensors of `specs` with their shapes.
+pub fn load(
+    path: &Path,
+    specs: &BTreeMap<String, ParamSpec>,
+    device: &Device,
+) -> Result<BTreeMap<String, Tensor>, ModelError> {
+    let bytes = std::fs::read(path).map_err(|e| ModelError::Checkpoint {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })?;
+    let tensors = candle_core::safetensors::load_buffer(&bytes, device).map_err(|e| {
+        ModelError::Checkpoint {
+            path: path.to_path_buf(),
+            message: format!("not a readable safetensors file ({e})"),
+        }
+    })?;
+    let mut out = BTreeMap::new();
+    for (name, spec) in specs {
+        let tensor = tensors.get(name).ok_or_else(|| ModelError::MissingTensor {
+            path: path.to_path_buf(),
+            name: name.clone(),
+        })?;
+        if tensor.dims() != spec.shape.as_slice() {
+            return Err(ModelError::WrongShape {
+                path: path.to_path_buf(),
+                name: name.clone(),
+                found: tensor.dims().to_vec(),
+                expected: spec.shape.clone(),
+            });
+        }
+        out.insert(name.clone(), tensor.to_dtype(candle_core::DType::F32)?);
+    }
+    Ok(out)
+}
+
+/// Copies loaded tensors into the variables of `varmap`.
+pub fn assign(varmap: &VarMap, tensors: &BTreeMap<String, Tensor>) -> Result<(), ModelError> {
+    let data = varmap.data().lock().expect("var map lock");
+    for (name, tensor) in tensors {
+        if let Some(var) = data.get(name) {
+            var.set(tensor)?;
+        }
+    }
+    Ok(())
+}

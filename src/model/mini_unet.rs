@@ -1,0 +1,167 @@
+//! The homework's MiniUNet with its parameter names, so a PyTorch state_dict maps one to one:
+//! inc Conv(3->64)+ReLU; down1 MaxPool2+Conv(64->128)+ReLU; down2 MaxPool2+Conv(128->256)+ReLU;
+//! upconv1 ConvT(256->128, k2, s2); cat down1; conv1 Conv(256->128)+ReLU; upconv2 ConvT(128->64, k2, s2);
+//! cat inc; conv2 Conv(128->64)+ReLU; outc Conv(64->1, 1x1). Input N x 3 x H x W in [0, 1]; output logits N x 1 x H x W.
+
+use std::collections::BTreeMap;
+
+use candle_core::{D, Device, Module, Result, Tensor};
+use candle_nn::{Conv2d, Conv2dConfig, ConvTranspose2d, ConvTranspose2dConfig, VarBuilder, VarMap};
+
+use super::init::{ParamSpec, init_params, torch_default_bound};
+
+/// (name, weight shape) of every layer; biases are `<name>.bias` with the output channel count.
+const LAYERS: [(&str, [usize; 4], bool); 8] = [
+    ("inc.0", [64, 3, 3, 3], false),
+    ("down1.1", [128, 64, 3, 3], false),
+    ("down2.1", [256, 128, 3, 3], false),
+    ("upconv1", [256, 128, 2, 2], true),
+    ("conv1.0", [128, 256, 3, 3], false),
+    ("upconv2", [128, 64, 2, 2], true),
+    ("conv2.0", [64, 128, 3, 3], false),
+    ("outc", [1, 64, 1, 1], false),
+];
+
+/// Every parameter name and shape (the PyTorch state_dict keys).
+pub fn param_specs() -> BTreeMap<String, ParamSpec> {
+    let mut specs = BTreeMap::new();
+    for (name, shape, transposed) in LAYERS {
+        let bound = torch_default_bound(&shape);
+        let out_channels = if transposed { shape[1] } else { shape[0] };
+        specs.insert(
+            format!("{name}.weight"),
+            ParamSpec {
+                shape: shape.to_vec(),
+                bound,
+            },
+        );
+        specs.insert(
+            format!("{name}.bias"),
+            ParamSpec {
+                shape: vec![out_channels],
+                bound,
+            },
+        );
+    }
+    specs
+}
+
+pub struct MiniUNet {
+    inc: Conv2d,
+    down1: Conv2d,
+    down2: Conv2d,
+    upconv1: ConvTranspose2d,
+    conv1: Conv2d,
+    upconv2: ConvTranspose2d,
+    conv2: Conv2d,
+    outc: Conv2d,
+}
+
+impl MiniUNet {
+    /// A model with seeded weights, its parameters held in `varmap` (for the optimiser and checkpoints).
+    pub fn new_seeded(seed: u64, device: &Device) -> Result<(Self, VarMap)> {
+        let varmap = VarMap::new();
+        {
+            let mut data = varmap.data().lock().expect("fresh var map");
+            for (name, tensor) in init_params(&param_specs(), seed, device)? {
+                data.insert(name, candle_core::Var::from_tensor(&tensor)?);
+            }
+        }
+        let model = Self::from_varbuilder(VarBuilder::from_varmap(
+            &varmap,
+            candle_core::DType::F32,
+            device,
+        ))?;
+        Ok((model, varmap))
+    }
+
+    /// Builds the layers from existing parameters (all of [`param_specs`] must be present).
+    pub fn from_varbuilder(vb: VarBuilder) -> Result<Self> {
+        let same = Conv2dConfig {
+            padding: 1,
+            ..Default::default()
+        };
+        let up = ConvTranspose2dConfig {
+            stride: 2,
+            ..Default::default()
+        };
+        Ok(Self {
+            inc: candle_nn::conv2d(3, 64, 3, same, vb.pp("inc.0"))?,
+            down1: candle_nn::conv2d(64, 128, 3, same, vb.pp("down1.1"))?,
+            down2: candle_nn::conv2d(128, 256, 3, same, vb.pp("down2.1"))?,
+            upconv1: candle_nn::conv_transpose2d(256, 128, 2, up, vb.pp("upconv1"))?,
+            conv1: candle_nn::conv2d(256, 128, 3, same, vb.pp("conv1.0"))?,
+            upconv2: candle_nn::conv_transpose2d(128, 64, 2, up, vb.pp("upconv2"))?,
+            conv2: candle_nn::conv2d(128, 64, 3, same, vb.pp("conv2.0"))?,
+            outc: candle_nn::conv2d(64, 1, 1, Default::default(), vb.pp("outc"))?,
+        })
+    }
+
+    /// Logits for a batch `N x 3 x H x W` (H, W divisible by 4).
+    pub fn forward(&self, x: &Tensor) -> Result<Tensor> {
+        let x_inc = self.inc.forward(x)?.relu()?;
+        let x_down1 = self.down1.forward(&x_inc.max_pool2d(2)?)?.relu()?;
+        let x_down2 = self.down2.forward(&x_down1.max_pool2d(2)?)?.relu()?;
+        let x_up1 = self.upconv1.forward(&x_down2)?;
+        let x_conv1 = self
+            .conv1
+            .forward(&Tensor::cat(&[&x_up1, &x_down1], D::Minus(3))?)?
+            .relu()?;
+        let x_up2 = self.upconv2.forward(&x_conv1)?;
+        let x_conv2 = self
+            .conv2
+            .forward(&Tensor::cat(&[&x_up2, &x_inc], D::Minus(3))?)?
+            .relu()?;
+        self.outc.forward(&x_conv2)
+    }
+}
+
+/// RGB images (u8) as a float batch `N x 3 x H x W` in [0, 1].
+pub fn images_to_tensor(images: &[&image::RgbImage], device: &Device) -> Result<Tensor> {
+    let (w, h) = images.first().map(|i| i.dimensions()).unwrap_or((0, 0));
+    let mut data = Vec::with_capacity(images.len() * 3 * (w * h) as usize);
+    for img in images {
+        for c in 0..3 {
+            data.extend(img.pixels().map(|p| p[c] as f32 / 255.0));
+        }
+    }
+    Tensor::from_vec(data, (images.len(), 3, h as usize, w as usize), device)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_follow_the_homework_state_dict() {
+        let specs = param_specs();
+        assert_eq!(specs.len(), 16);
+        for name in [
+            "inc.0.weight",
+            "down1.1.weight",
+            "down2.1.bias",
+            "upconv1.weight",
+            "conv1.0.weight",
+            "upconv2.bias",
+            "conv2.0.weight",
+            "outc.weight",
+        ] {
+            assert!(specs.contains_key(name), "{name}");
+        }
+        assert_eq!(specs["upconv1.weight"].shape, vec![256, 128, 2, 2]);
+        assert_eq!(specs["upconv1.bias"].shape, vec![128]);
+        let params: usize = specs
+            .values()
+            .map(|s| s.shape.iter().product::<usize>())
+            .sum();
+        // 1792 + 73856 + 295168 + 131200 + 295040 + 32832 + 73792 + 65 parameters.
+        assert_eq!(params, 903_745);
+    }
+
+    #[test]
+    fn output_shape_matches_input() {
+        let (model, _) = MiniUNet::new_seeded(0, &Device::Cpu).unwrap();
+        let x = Tensor::zeros((2, 3, 16, 24), candle_core::DType::F32, &Device::Cpu).unwrap();
+        assert_eq!(model.forward(&x).unwrap().dims(), &[2, 1, 16, 24]);
+    }
+}
