@@ -32,4 +32,5 @@ pub mod render;
 pub mod scene;
 pub mod scene_setup;
 pub mod sim;
+pub mod train;
 pub mod vision;

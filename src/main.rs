@@ -42,6 +42,27 @@ enum Command {
     Grasp(GraspArgs),
     /// Make grasp labels in the homework format (--headless: the oracle labels them).
     Label(LabelArgs),
+    /// Train a model on a labels folder (the homework protocol).
+    Train(TrainArgs),
+}
+
+#[derive(Args)]
+struct TrainArgs {
+    /// affordance (the MiniUNet); action_regression is not in this build yet.
+    #[arg(long, default_value = "affordance")]
+    model: String,
+    /// Augment the training split (affine with keypoints, p = 0.7).
+    #[arg(long)]
+    augmentation: bool,
+    #[arg(long, default_value_t = 101)]
+    epochs: usize,
+    #[arg(long, default_value = "data/labels")]
+    labels: PathBuf,
+    /// Output folder (default: data/<model>).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
 }
 
 #[derive(Args)]
@@ -112,6 +133,15 @@ enum BenchCommand {
         attempts: usize,
         #[command(flatten)]
         set: ObjectSetArg,
+    },
+    /// Median time of a batch-8 MiniUNet training step (forward, BCE, backward, Adam) and of an
+    /// 8-rotation inference batch at 128 x 128, with the fast CPU ops (and candle's stock ops with --stock).
+    Train {
+        #[arg(long, default_value_t = 5)]
+        steps: usize,
+        /// Also time candle's stock convolutions (slow: about a minute a step on 2 cores).
+        #[arg(long)]
+        stock: bool,
     },
     /// Physics steps per second with 15 resting objects, and the median wall time of a pick-and-place.
     Sim {
@@ -203,6 +233,7 @@ fn run(cli: Cli) -> Result<()> {
         })) => bench_render(iterations, seed, &set),
         Some(Command::Info(set)) => info(&set),
         Some(Command::Grasp(args)) => grasp(args),
+        Some(Command::Train(args)) => train(args),
         Some(Command::Label(args)) => {
             if !cli.headless {
                 bail!(
@@ -216,6 +247,7 @@ fn run(cli: Cli) -> Result<()> {
             seed,
             set,
         })) => bench_sim(attempts, seed, &set),
+        Some(Command::Bench(BenchCommand::Train { steps, stock })) => bench_train(steps, stock),
         Some(Command::Bench(BenchCommand::OracleEmptyBin {
             seeds,
             attempts,
@@ -658,5 +690,150 @@ fn oracle_empty_bin(seeds: &[u64], attempts: usize, set: &ObjectSetArg) -> Resul
         total_left as f64 / seeds.len().max(1) as f64,
         seeds.len()
     );
+    Ok(())
+}
+
+fn bench_train(steps: usize, stock: bool) -> Result<()> {
+    use candle_core::{Device, Tensor};
+    use candle_nn::{AdamW, Optimizer, ParamsAdamW};
+    use pickmap::model::loss::bce_with_logits;
+    use pickmap::model::mini_unet::MiniUNet;
+    let device = Device::Cpu;
+    let (model, varmap) = MiniUNet::new_seeded(0, &device)?;
+    let mut opt = AdamW::new(
+        varmap.all_vars(),
+        ParamsAdamW {
+            lr: 1e-3,
+            weight_decay: 0.0,
+            ..Default::default()
+        },
+    )?;
+    // Fixed inputs: a smooth pattern and a target with one peak per image.
+    let n = 8 * 3 * 128 * 128;
+    let x = Tensor::from_vec(
+        (0..n)
+            .map(|i| ((i as f32) * 0.001).sin() * 0.5 + 0.5)
+            .collect::<Vec<f32>>(),
+        (8, 3, 128, 128),
+        &device,
+    )?;
+    let y = Tensor::from_vec(
+        (0..8)
+            .flat_map(|k| {
+                pickmap::vision::gaussian::gaussian_map(
+                    128,
+                    128,
+                    (20.0 + 10.0 * k as f64, 64.0),
+                    1.0,
+                )
+            })
+            .collect::<Vec<f32>>(),
+        (8, 1, 128, 128),
+        &device,
+    )?;
+    let median = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let mut run = |fast: bool, steps: usize| -> Result<(f64, f64)> {
+        let mut train = Vec::new();
+        let mut infer = Vec::new();
+        for _ in 0..steps.max(1) {
+            let start = Instant::now();
+            let out = if fast {
+                model.forward_fast(&x)?
+            } else {
+                model.forward(&x)?
+            };
+            let loss = bce_with_logits(&out, &y)?;
+            opt.backward_step(&loss)?;
+            train.push(start.elapsed().as_secs_f64());
+            let start = Instant::now();
+            let logits = if fast {
+                model.forward_fast(&x)?
+            } else {
+                model.forward(&x)?
+            };
+            std::hint::black_box(
+                candle_nn::ops::sigmoid(&logits)?
+                    .sum_all()?
+                    .to_scalar::<f32>()?,
+            );
+            infer.push(start.elapsed().as_secs_f64());
+        }
+        Ok((median(train), median(infer)))
+    };
+    let (train, infer) = run(true, steps)?;
+    println!(
+        "fast ops:  batch-8 training step median {train:.3} s, 8-rotation inference median {infer:.3} s over {steps} steps"
+    );
+    if stock {
+        let (train_s, infer_s) = run(false, 1)?;
+        println!(
+            "stock ops: batch-8 training step {train_s:.3} s, 8-rotation inference {infer_s:.3} s (1 step): {:.1}x / {:.1}x slower",
+            train_s / train,
+            infer_s / infer
+        );
+    }
+    Ok(())
+}
+
+fn train(args: TrainArgs) -> Result<()> {
+    use pickmap::train::{TrainConfig, TrainEvent, train_affordance};
+    if args.model != "affordance" {
+        bail!(
+            "model '{}' is not in this build yet (only affordance trains so far)",
+            args.model
+        );
+    }
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("data").join(&args.model));
+    let config = TrainConfig {
+        epochs: args.epochs,
+        augmentation: args.augmentation,
+        seed: args.seed,
+        ..TrainConfig::affordance(args.labels.clone(), out.clone())
+    };
+    let (tx, rx) = std::sync::mpsc::channel();
+    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let worker = {
+        let (config, stop) = (config.clone(), stop.clone());
+        std::thread::spawn(move || train_affordance(&config, &tx, &stop))
+    };
+    for event in rx {
+        match event {
+            TrainEvent::Started { train, test } => {
+                println!("training on {train} samples, testing on {test}")
+            }
+            TrainEvent::Epoch {
+                epoch,
+                train_loss,
+                test_loss,
+                learning_rate,
+                saved,
+                elapsed_s,
+            } => println!(
+                "epoch {epoch:3}/{}: train {train_loss:.5} test {test_loss:.5} lr {learning_rate:.0e}{} ({elapsed_s:.0} s)",
+                config.epochs - 1,
+                if saved { " saved" } else { "" }
+            ),
+            TrainEvent::Finished {
+                best_epoch,
+                best_test_loss,
+            } => {
+                println!(
+                    "best checkpoint: epoch {best_epoch:?}, test loss {best_test_loss:.5}, in {}",
+                    out.display()
+                )
+            }
+            TrainEvent::Stopped { epoch } => println!("stopped before epoch {epoch}"),
+            TrainEvent::Preview { .. } => {}
+        }
+    }
+    worker
+        .join()
+        .map_err(|_| anyhow::anyhow!("the training thread panicked"))??;
     Ok(())
 }

@@ -97,7 +97,7 @@ impl MiniUNet {
         })
     }
 
-    /// Logits for a batch `N x 3 x H x W` (H, W divisible by 4).
+    /// Logits for a batch `N x 3 x H x W` (H, W divisible by 4), through candle's stock conv ops.
     pub fn forward(&self, x: &Tensor) -> Result<Tensor> {
         let x_inc = self.inc.forward(x)?.relu()?;
         let x_down1 = self.down1.forward(&x_inc.max_pool2d(2)?)?.relu()?;
@@ -112,6 +112,34 @@ impl MiniUNet {
             .conv2
             .forward(&Tensor::cat(&[&x_up2, &x_inc], D::Minus(3))?)?
             .relu()?;
+        self.outc.forward(&x_conv2)
+    }
+
+    /// The same function as [`MiniUNet::forward`] through the fast CPU ops of [`super::fast_conv`].
+    pub fn forward_fast(&self, x: &Tensor) -> Result<Tensor> {
+        use super::fast_conv::{conv_transpose2x2, conv3x3};
+        let conv = |layer: &Conv2d, x: &Tensor| {
+            conv3x3(
+                x,
+                layer.weight(),
+                layer.bias().expect("conv layers have biases"),
+            )
+        };
+        let up = |layer: &ConvTranspose2d, x: &Tensor| {
+            conv_transpose2x2(
+                x,
+                layer.weight(),
+                layer.bias().expect("conv layers have biases"),
+            )
+        };
+        let x_inc = conv(&self.inc, x)?.relu()?;
+        let x_down1 = conv(&self.down1, &x_inc.max_pool2d(2)?)?.relu()?;
+        let x_down2 = conv(&self.down2, &x_down1.max_pool2d(2)?)?.relu()?;
+        let x_up1 = up(&self.upconv1, &x_down2)?;
+        let x_conv1 = conv(&self.conv1, &Tensor::cat(&[&x_up1, &x_down1], D::Minus(3))?)?.relu()?;
+        let x_up2 = up(&self.upconv2, &x_conv1)?;
+        let x_conv2 = conv(&self.conv2, &Tensor::cat(&[&x_up2, &x_inc], D::Minus(3))?)?.relu()?;
+        // The 1x1 output layer is already a plain matmul in candle.
         self.outc.forward(&x_conv2)
     }
 }

@@ -2,6 +2,7 @@
 //! BCE-with-logits loss and checkpoint files.
 
 pub mod checkpoint;
+pub mod fast_conv;
 pub mod init;
 pub mod loss;
 pub mod mini_unet;

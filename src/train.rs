@@ -1,0 +1,358 @@
+//! The homework training loop for the affordance model: seeded 90/10 split, augmentation on the
+//! training split, batch 8, Adam 1e-3, ReduceLROnPlateau (patience 3, factor 0.1) on the test loss,
+//! and every 5th epoch, if the test loss improved, `best.safetensors` + `best.json` + a
+//! `training_vis/NNN.png`. Events go out over a channel (the GUI draws them); a stop flag ends it cleanly.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::Sender;
+use std::time::Instant;
+
+use candle_core::{Device, Tensor};
+use candle_nn::{AdamW, Optimizer, ParamsAdamW};
+use rand::SeedableRng;
+use rand::seq::SliceRandom;
+use rand_chacha::ChaCha8Rng;
+use serde::Serialize;
+
+use crate::dataset::samples::{DatasetError, Sample, load_samples};
+use crate::dataset::split::{SPLIT_SEED, train_test_split};
+use crate::dataset::transforms::{affordance_example, augment};
+use crate::model::ModelError;
+use crate::model::checkpoint;
+use crate::model::loss::bce_with_logits;
+use crate::model::mini_unet::{MiniUNet, images_to_tensor};
+use crate::vision::colormap::viridis_image;
+
+/// Options of a training run.
+#[derive(Debug, Clone, Serialize)]
+pub struct TrainConfig {
+    pub labels_dir: PathBuf,
+    pub out_dir: PathBuf,
+    pub epochs: usize,
+    pub batch_size: usize,
+    pub learning_rate: f64,
+    pub augmentation: bool,
+    pub seed: u64,
+}
+
+impl TrainConfig {
+    /// The homework's affordance settings (101 epochs, batch 8, Adam 1e-3, augmentation on).
+    pub fn affordance(labels_dir: PathBuf, out_dir: PathBuf) -> Self {
+        Self {
+            labels_dir,
+            out_dir,
+            epochs: 101,
+            batch_size: 8,
+            learning_rate: 1e-3,
+            augmentation: true,
+            seed: 0,
+        }
+    }
+}
+
+/// What a running training reports.
+#[derive(Debug, Clone, PartialEq)]
+pub enum TrainEvent {
+    Started {
+        train: usize,
+        test: usize,
+    },
+    Epoch {
+        epoch: usize,
+        train_loss: f64,
+        test_loss: f64,
+        learning_rate: f64,
+        saved: bool,
+        elapsed_s: f64,
+    },
+    /// The first test image's prediction (sigmoid, row-major) after an epoch, for a live heat map.
+    Preview {
+        epoch: usize,
+        width: u32,
+        height: u32,
+        heatmap: Vec<f32>,
+    },
+    Finished {
+        best_epoch: Option<usize>,
+        best_test_loss: f64,
+    },
+    Stopped {
+        epoch: usize,
+    },
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum TrainError {
+    #[error(transparent)]
+    Dataset(#[from] DatasetError),
+    #[error(transparent)]
+    Model(#[from] ModelError),
+    #[error(transparent)]
+    Candle(#[from] candle_core::Error),
+    #[error(
+        "the training loss became {loss} at epoch {epoch}; stopped, the last good checkpoint is kept"
+    )]
+    NotFinite { epoch: usize, loss: f64 },
+    #[error("cannot write {path}: {message}")]
+    Write { path: PathBuf, message: String },
+    #[error("{0} labels are too few for a 90/10 train/test split (at least 6 are needed)")]
+    TooFew(usize),
+}
+
+/// The `best.json` sidecar of a checkpoint.
+#[derive(Debug, Clone, Serialize)]
+pub struct BestInfo {
+    pub model: &'static str,
+    pub epoch: usize,
+    pub train_loss: f64,
+    pub test_loss: f64,
+    pub seed: u64,
+    pub config: TrainConfig,
+    /// FNV-1a 64 of labels.json, to tell which labels trained it.
+    pub labels_hash: String,
+}
+
+/// FNV-1a, 64 bit: a stable fingerprint of a file (not a security hash).
+fn fnv1a64(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
+        (h ^ b as u64).wrapping_mul(0x0100_0000_01b3)
+    })
+}
+
+/// Inputs and targets of a list of samples as tensors (affordance transform, optional augmentation).
+fn affordance_batch(
+    samples: &[&Sample],
+    rng: Option<&mut ChaCha8Rng>,
+    device: &Device,
+) -> Result<(Tensor, Tensor), TrainError> {
+    let mut inputs = Vec::with_capacity(samples.len());
+    let mut targets = Vec::with_capacity(samples.len() * 128 * 128);
+    let mut rng = rng;
+    for s in samples {
+        let (image, grasp) = match rng.as_deref_mut() {
+            Some(r) => augment(&s.image, &s.grasp, r),
+            None => (s.image.clone(), s.grasp),
+        };
+        let ex = affordance_example(&image, &grasp);
+        targets.extend_from_slice(&ex.target);
+        inputs.push(ex.input);
+    }
+    let (w, h) = inputs[0].dimensions();
+    let refs: Vec<&image::RgbImage> = inputs.iter().collect();
+    let x = images_to_tensor(&refs, device)?;
+    let y = Tensor::from_vec(targets, (samples.len(), 1, h as usize, w as usize), device)?;
+    Ok((x, y))
+}
+
+/// Trains the affordance model; returns the best test loss saved.
+pub fn train_affordance(
+    config: &TrainConfig,
+    events: &Sender<TrainEvent>,
+    stop: &Arc<AtomicBool>,
+) -> Result<f64, TrainError> {
+    let device = Device::Cpu;
+    let samples = load_samples(&config.labels_dir)?;
+    if samples.len() < 2 {
+        return Err(TrainError::TooFew(samples.len()));
+    }
+    let labels_hash = std::fs::read(config.labels_dir.join(crate::dataset::labels::LABELS_FILE))
+        .map(|b| format!("{:016x}", fnv1a64(&b)))
+        .unwrap_or_default();
+    let (train_idx, test_idx) = train_test_split(samples.len(), SPLIT_SEED);
+    if test_idx.is_empty() || train_idx.is_empty() {
+        return Err(TrainError::TooFew(samples.len()));
+    }
+    let test: Vec<&Sample> = test_idx.iter().map(|&i| &samples[i]).collect();
+    let _ = events.send(TrainEvent::Started {
+        train: train_idx.len(),
+        test: test.len(),
+    });
+    let (model, varmap) = MiniUNet::new_seeded(config.seed, &device)?;
+    let mut opt = AdamW::new(
+        varmap.all_vars(),
+        ParamsAdamW {
+            lr: config.learning_rate,
+            weight_decay: 0.0,
+            ..Default::default()
+        },
+    )?;
+    let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
+    let (test_x, test_y) = affordance_batch(&test, None, &device)?;
+    let vis_dir = config.out_dir.join("training_vis");
+    std::fs::create_dir_all(&vis_dir).map_err(|e| TrainError::Write {
+        path: vis_dir.clone(),
+        message: e.to_string(),
+    })?;
+    let history_path = config.out_dir.join("history.csv");
+    let mut history = String::from("epoch,train_loss,test_loss,learning_rate,saved\n");
+    let (mut plateau_best, mut plateau_wait) = (f64::INFINITY, 0usize);
+    let (mut best_saved, mut best_epoch) = (f64::INFINITY, None);
+    let start = Instant::now();
+    for epoch in 0..config.epochs {
+        if stop.load(Ordering::Relaxed) {
+            let _ = events.send(TrainEvent::Stopped { epoch });
+            break;
+        }
+        let mut order = train_idx.clone();
+        order.shuffle(&mut rng);
+        let (mut sum, mut count) = (0.0, 0usize);
+        for chunk in order.chunks(config.batch_size) {
+            let batch: Vec<&Sample> = chunk.iter().map(|&i| &samples[i]).collect();
+            let (x, y) =
+                affordance_batch(&batch, config.augmentation.then_some(&mut rng), &device)?;
+            let loss = bce_with_logits(&model.forward_fast(&x)?, &y)?;
+            let value = loss.to_scalar::<f32>()? as f64;
+            if !value.is_finite() {
+                return Err(TrainError::NotFinite { epoch, loss: value });
+            }
+            opt.backward_step(&loss)?;
+            sum += value * batch.len() as f64;
+            count += batch.len();
+        }
+        let train_loss = sum / count.max(1) as f64;
+        let test_logits = model.forward_fast(&test_x)?;
+        let test_loss = bce_with_logits(&test_logits, &test_y)?.to_scalar::<f32>()? as f64;
+        if !test_loss.is_finite() {
+            return Err(TrainError::NotFinite {
+                epoch,
+                loss: test_loss,
+            });
+        }
+        // ReduceLROnPlateau(patience 3, factor 0.1) on the test loss.
+        if test_loss < plateau_best {
+            (plateau_best, plateau_wait) = (test_loss, 0);
+        } else {
+            plateau_wait += 1;
+            if plateau_wait > 3 {
+                opt.set_learning_rate(opt.learning_rate() * 0.1);
+                plateau_wait = 0;
+            }
+        }
+        let saved = epoch % 5 == 0 && test_loss < best_saved;
+        let probabilities = candle_nn::ops::sigmoid(&test_logits)?;
+        if saved {
+            best_saved = test_loss;
+            best_epoch = Some(epoch);
+            checkpoint::save(&varmap, &config.out_dir.join("best.safetensors"))?;
+            let info = BestInfo {
+                model: "affordance",
+                epoch,
+                train_loss,
+                test_loss,
+                seed: config.seed,
+                config: config.clone(),
+                labels_hash: labels_hash.clone(),
+            };
+            let json = serde_json::to_string_pretty(&info).expect("info serialises");
+            crate::dataset::labels::write_atomic(
+                &config.out_dir.join("best.json"),
+                json.as_bytes(),
+            )
+            .map_err(|e| TrainError::Write {
+                path: config.out_dir.join("best.json"),
+                message: e.to_string(),
+            })?;
+            save_vis(
+                &vis_dir.join(format!("{epoch:03}.png")),
+                &test_x,
+                &probabilities,
+                &test_y,
+            )?;
+        }
+        history += &format!(
+            "{epoch},{train_loss:.6},{test_loss:.6},{:e},{saved}\n",
+            opt.learning_rate()
+        );
+        crate::dataset::labels::write_atomic(&history_path, history.as_bytes()).map_err(|e| {
+            TrainError::Write {
+                path: history_path.clone(),
+                message: e.to_string(),
+            }
+        })?;
+        let _ = events.send(TrainEvent::Epoch {
+            epoch,
+            train_loss,
+            test_loss,
+            learning_rate: opt.learning_rate(),
+            saved,
+            elapsed_s: start.elapsed().as_secs_f64(),
+        });
+        let (_, _, h, w) = probabilities.dims4()?;
+        let heatmap = probabilities.get(0)?.flatten_all()?.to_vec1::<f32>()?;
+        let _ = events.send(TrainEvent::Preview {
+            epoch,
+            width: w as u32,
+            height: h as u32,
+            heatmap,
+        });
+    }
+    let _ = events.send(TrainEvent::Finished {
+        best_epoch,
+        best_test_loss: best_saved,
+    });
+    Ok(best_saved)
+}
+
+/// One row per test image: input | prediction | target (viridis).
+fn save_vis(
+    path: &Path,
+    x: &Tensor,
+    prediction: &Tensor,
+    target: &Tensor,
+) -> Result<(), TrainError> {
+    let (n, _, h, w) = x.dims4()?;
+    let mut canvas = image::RgbImage::new(3 * w as u32, n as u32 * h as u32);
+    for i in 0..n {
+        let rgb = x
+            .get(i)?
+            .permute((1, 2, 0))?
+            .flatten_all()?
+            .to_vec1::<f32>()?;
+        let img = image::RgbImage::from_raw(
+            w as u32,
+            h as u32,
+            rgb.iter()
+                .map(|v| (v * 255.0).round().clamp(0.0, 255.0) as u8)
+                .collect(),
+        )
+        .expect("sizes agree");
+        let pred = viridis_image(
+            &prediction.get(i)?.flatten_all()?.to_vec1::<f32>()?,
+            w as u32,
+            h as u32,
+            0.0,
+            1.0,
+        );
+        let targ = viridis_image(
+            &target.get(i)?.flatten_all()?.to_vec1::<f32>()?,
+            w as u32,
+            h as u32,
+            0.0,
+            1.0,
+        );
+        for (k, part) in [img, pred, targ].iter().enumerate() {
+            image::imageops::replace(&mut canvas, part, (k * w) as i64, (i * h) as i64);
+        }
+    }
+    let mut bytes = Vec::new();
+    canvas
+        .write_to(
+            &mut std::io::Cursor::new(&mut bytes),
+            image::ImageFormat::Png,
+        )
+        .map_err(|e| TrainError::Write {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+    let mut f = std::fs::File::create(path).map_err(|e| TrainError::Write {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })?;
+    f.write_all(&bytes).map_err(|e| TrainError::Write {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })
+}

@@ -1,0 +1,89 @@
+//! The fast CPU convolutions give the stock candle outputs and parameter gradients (within 1e-5 relative).
+
+use candle_core::{Device, Tensor};
+use pickmap::model::fast_conv::{conv_transpose2x2, conv3x3};
+use pickmap::model::loss::bce_with_logits;
+use pickmap::model::mini_unet::MiniUNet;
+
+/// Deterministic pseudo-random values in [-1, 1] (no RNG state involved).
+fn pattern(n: usize, phase: f32) -> Vec<f32> {
+    (0..n)
+        .map(|i| ((i as f32 * 0.7311 + phase).sin() * 43758.547).fract() * 2.0 - 1.0)
+        .collect()
+}
+
+fn tensor(shape: &[usize], phase: f32) -> Tensor {
+    Tensor::from_vec(pattern(shape.iter().product(), phase), shape, &Device::Cpu).unwrap()
+}
+
+/// max |a - b| / max |b|.
+fn relative(a: &Tensor, b: &Tensor) -> f32 {
+    let diff = (a - b)
+        .unwrap()
+        .abs()
+        .unwrap()
+        .max_all()
+        .unwrap()
+        .to_scalar::<f32>()
+        .unwrap();
+    let scale = b
+        .abs()
+        .unwrap()
+        .max_all()
+        .unwrap()
+        .to_scalar::<f32>()
+        .unwrap()
+        .max(1e-12);
+    diff / scale
+}
+
+#[test]
+fn single_ops_match_candle() {
+    let x = tensor(&[2, 5, 8, 6], 0.1);
+    let w = tensor(&[7, 5, 3, 3], 0.2);
+    let b = tensor(&[7], 0.3);
+    let stock = x
+        .conv2d(&w, 1, 1, 1, 1)
+        .unwrap()
+        .broadcast_add(&b.reshape((1, 7, 1, 1)).unwrap())
+        .unwrap();
+    assert!(relative(&conv3x3(&x, &w, &b).unwrap(), &stock) < 1e-5);
+    let wt = tensor(&[5, 4, 2, 2], 0.4);
+    let bt = tensor(&[4], 0.5);
+    let stock = x
+        .conv_transpose2d(&wt, 0, 0, 2, 1)
+        .unwrap()
+        .broadcast_add(&bt.reshape((1, 4, 1, 1)).unwrap())
+        .unwrap();
+    let fast = conv_transpose2x2(&x, &wt, &bt).unwrap();
+    assert_eq!(fast.dims(), &[2, 4, 16, 12]);
+    assert!(relative(&fast, &stock) < 1e-5);
+}
+
+#[test]
+fn mini_unet_outputs_and_every_gradient_match() {
+    let (model, varmap) = MiniUNet::new_seeded(3, &Device::Cpu).unwrap();
+    let x = tensor(&[2, 3, 16, 16], 0.6).affine(0.5, 0.5).unwrap();
+    let y = tensor(&[2, 1, 16, 16], 0.7).affine(0.5, 0.5).unwrap();
+    let stock_out = model.forward(&x).unwrap();
+    let fast_out = model.forward_fast(&x).unwrap();
+    assert!(
+        relative(&fast_out, &stock_out) < 1e-5,
+        "outputs differ by {}",
+        relative(&fast_out, &stock_out)
+    );
+    let stock_grads = bce_with_logits(&stock_out, &y).unwrap().backward().unwrap();
+    let fast_grads = bce_with_logits(&fast_out, &y).unwrap().backward().unwrap();
+    let data = varmap.data().lock().unwrap();
+    assert_eq!(data.len(), 16);
+    for (name, var) in data.iter() {
+        let s = stock_grads
+            .get(var.as_tensor())
+            .unwrap_or_else(|| panic!("no stock gradient for {name}"));
+        let f = fast_grads
+            .get(var.as_tensor())
+            .unwrap_or_else(|| panic!("no fast gradient for {name}"));
+        let r = relative(f, s);
+        assert!(r < 1e-5, "{name}: gradients differ by {r}");
+    }
+}

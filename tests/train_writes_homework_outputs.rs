@@ -1,0 +1,104 @@
+//! One epoch of affordance training on a tiny labels folder writes the homework outputs and reports
+//! its progress over the channel.
+
+mod common;
+
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
+
+use pickmap::train::{TrainConfig, TrainEvent, train_affordance};
+
+#[test]
+fn one_epoch_writes_checkpoint_sidecar_vis_and_history() {
+    let labels = common::temp_dir("train-labels");
+    // Ten labels on simple images: a bright square where the grasp is.
+    let mut json = serde_json::Map::new();
+    let mut list = Vec::new();
+    for i in 0..10u32 {
+        let (x, y) = (30 + 6 * i, 40 + 3 * i);
+        let mut img = image::RgbImage::from_pixel(128, 128, image::Rgb([90, 90, 95]));
+        for dy in 0..6 {
+            for dx in 0..6 {
+                img.put_pixel(x + dx - 3, y + dy - 3, image::Rgb([220, 40, 40]));
+            }
+        }
+        img.save(labels.path().join(format!("YcbHammer_{i}_rgb.png")))
+            .unwrap();
+        list.push(serde_json::json!([x, y, 22.5 * (i % 8) as f64]));
+    }
+    json.insert("YcbHammer".into(), serde_json::Value::Array(list));
+    std::fs::write(
+        labels.path().join("labels.json"),
+        serde_json::Value::Object(json).to_string(),
+    )
+    .unwrap();
+
+    let out = common::temp_dir("train-out");
+    let config = TrainConfig {
+        epochs: 1,
+        ..TrainConfig::affordance(labels.path().to_path_buf(), out.path().to_path_buf())
+    };
+    let (tx, rx) = std::sync::mpsc::channel();
+    let best = train_affordance(&config, &tx, &Arc::new(AtomicBool::new(false))).unwrap();
+    assert!(best.is_finite());
+    let events: Vec<TrainEvent> = rx.try_iter().collect();
+    assert!(
+        matches!(events[0], TrainEvent::Started { train: 9, test: 1 }),
+        "{:?}",
+        events[0]
+    );
+    assert!(events.iter().any(|e| matches!(
+        e,
+        TrainEvent::Epoch {
+            epoch: 0,
+            saved: true,
+            ..
+        }
+    )));
+    assert!(events.iter().any(|e| matches!(
+        e,
+        TrainEvent::Preview {
+            width: 128,
+            height: 128,
+            ..
+        }
+    )));
+    for file in [
+        "best.safetensors",
+        "best.json",
+        "history.csv",
+        "training_vis/000.png",
+    ] {
+        assert!(out.path().join(file).is_file(), "{file}");
+    }
+    let info: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.path().join("best.json")).unwrap())
+            .unwrap();
+    assert_eq!(info["model"], "affordance");
+    assert_eq!(info["epoch"], 0);
+    let vis = image::open(out.path().join("training_vis/000.png")).unwrap();
+    assert_eq!(
+        (vis.width(), vis.height()),
+        (3 * 128, 128),
+        "input | prediction | target for the one test image"
+    );
+    let history = std::fs::read_to_string(out.path().join("history.csv")).unwrap();
+    assert_eq!(history.lines().count(), 2);
+
+    // Too few labels for a split is a clear error.
+    let few = common::temp_dir("train-few");
+    std::fs::write(
+        few.path().join("labels.json"),
+        r#"{"YcbHammer": [[10, 10, 0]]}"#,
+    )
+    .unwrap();
+    image::RgbImage::new(128, 128)
+        .save(few.path().join("YcbHammer_0_rgb.png"))
+        .unwrap();
+    let config = TrainConfig {
+        epochs: 1,
+        ..TrainConfig::affordance(few.path().to_path_buf(), out.path().to_path_buf())
+    };
+    let err = train_affordance(&config, &tx, &Arc::new(AtomicBool::new(false))).unwrap_err();
+    assert!(err.to_string().contains("too few"), "{err}");
+}
