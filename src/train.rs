@@ -3,7 +3,6 @@
 //! and every 5th epoch, if the test loss improved, `best.safetensors` + `best.json` + a
 //! `training_vis/NNN.png`. Events go out over a channel (the GUI draws them); a stop flag ends it cleanly.
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -337,21 +336,7 @@ fn save_vis(
             image::imageops::replace(&mut canvas, part, (k * w) as i64, (i * h) as i64);
         }
     }
-    let mut bytes = Vec::new();
-    canvas
-        .write_to(
-            &mut std::io::Cursor::new(&mut bytes),
-            image::ImageFormat::Png,
-        )
-        .map_err(|e| TrainError::Write {
-            path: path.to_path_buf(),
-            message: e.to_string(),
-        })?;
-    let mut f = std::fs::File::create(path).map_err(|e| TrainError::Write {
-        path: path.to_path_buf(),
-        message: e.to_string(),
-    })?;
-    f.write_all(&bytes).map_err(|e| TrainError::Write {
+    crate::dataset::labels::save_png_atomic(path, &canvas).map_err(|e| TrainError::Write {
         path: path.to_path_buf(),
         message: e.to_string(),
     })
