@@ -60,9 +60,7 @@ pub enum LabelingError {
     #[error(transparent)]
     Render(#[from] RenderError),
     #[error(transparent)]
-    Camera(#[from] crate::camera::CameraError),
-    #[error(transparent)]
-    Observation(#[from] crate::observation::ObservationError),
+    GraspPixel(#[from] crate::observation::GraspPixelError),
 }
 
 /// One labeled or failed scene, for progress reports.
@@ -157,8 +155,7 @@ fn label_scene(
         }
         stats.attempts += 1;
         let g = candidate.grasp;
-        let depth = observation.depth_at(g.x.round() as i64, g.y.round() as i64)?;
-        let world = camera.image_grasp_to_world(&g, depth as f64)?;
+        let world = observation.world_grasp(camera, &g)?;
         let outcome = sim.execute_grasp(&world);
         if outcome.success && outcome.object.as_deref() == Some(name) {
             if k == 0 {

@@ -415,10 +415,9 @@ fn grasp(args: GraspArgs) -> Result<()> {
             .map(|c| c.grasp)
             .context("the oracle found no grasp on object 1")?,
     };
-    let depth = before
-        .depth_at(image_grasp.x.round() as i64, image_grasp.y.round() as i64)
+    let world_grasp = before
+        .world_grasp(&camera, &image_grasp)
         .with_context(|| format!("grasp pixel ({}, {})", image_grasp.x, image_grasp.y))?;
-    let world_grasp = camera.image_grasp_to_world(&image_grasp, depth as f64)?;
     let start = Instant::now();
     let outcome = sim.execute_grasp(&world_grasp);
     let grasp_s = start.elapsed().as_secs_f64();
@@ -598,8 +597,7 @@ fn bench_sim(attempts: usize, seed: u64, set: &ObjectSetArg) -> Result<()> {
         let Some((id, c)) = pickmap::oracle::next_pick(&obs, &camera, &failures) else {
             break;
         };
-        let depth = obs.depth_at(c.grasp.x.round() as i64, c.grasp.y.round() as i64)?;
-        let world = camera.image_grasp_to_world(&c.grasp, depth as f64)?;
+        let world = obs.world_grasp(&camera, &c.grasp)?;
         let outcome = sim.execute_grasp(&world);
         if outcome.success {
             sim.execute_place();
@@ -647,8 +645,7 @@ fn oracle_empty_bin(seeds: &[u64], attempts: usize, set: &ObjectSetArg) -> Resul
                 break;
             };
             used += 1;
-            let depth = obs.depth_at(c.grasp.x.round() as i64, c.grasp.y.round() as i64)?;
-            let world = camera.image_grasp_to_world(&c.grasp, depth as f64)?;
+            let world = obs.world_grasp(&camera, &c.grasp)?;
             let outcome = sim.execute_grasp(&world);
             if outcome.success {
                 lifts += 1;

@@ -3,6 +3,8 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+use crate::camera::{Camera, CameraError};
+use crate::grasp::{ImageGrasp, WorldGrasp};
 use crate::vision::colormap::{mask_color, viridis_image};
 
 /// One camera frame, row-major, origin at the top-left pixel.
@@ -31,7 +33,26 @@ pub enum ObservationError {
     Write { path: PathBuf, message: String },
 }
 
+/// An image grasp that cannot become a world grasp on this observation.
+#[derive(Debug, thiserror::Error)]
+pub enum GraspPixelError {
+    #[error(transparent)]
+    Observation(#[from] ObservationError),
+    #[error(transparent)]
+    Camera(#[from] CameraError),
+}
+
 impl Observation {
+    /// The world grasp of an image grasp, with the depth this observation has at its (rounded) pixel.
+    pub fn world_grasp(
+        &self,
+        camera: &Camera,
+        grasp: &ImageGrasp,
+    ) -> Result<WorldGrasp, GraspPixelError> {
+        let depth_m = self.depth_at(grasp.x.round() as i64, grasp.y.round() as i64)?;
+        Ok(camera.image_grasp_to_world(grasp, depth_m as f64)?)
+    }
+
     fn index(&self, x: i64, y: i64) -> Result<usize, ObservationError> {
         if x < 0 || y < 0 || x >= self.width as i64 || y >= self.height as i64 {
             return Err(ObservationError::PixelOutside {

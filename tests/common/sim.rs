@@ -34,11 +34,5 @@ pub fn oracle_world_grasp(
     let c = pickmap::oracle::candidates(&obs, &camera, mask_id)
         .first()
         .copied()?;
-    let depth = obs
-        .depth_at(c.grasp.x.round() as i64, c.grasp.y.round() as i64)
-        .unwrap();
-    Some((
-        camera.image_grasp_to_world(&c.grasp, depth as f64).unwrap(),
-        obs,
-    ))
+    Some((obs.world_grasp(&camera, &c.grasp).unwrap(), obs))
 }
