@@ -5,7 +5,7 @@
 //! each at once and atomically; existing labels are resumed. A scene whose candidates all fail is skipped
 //! (logged) and the next seed is used for that label.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use serde::Serialize;
 
@@ -180,9 +180,4 @@ fn label_scene(
         }
     }
     Ok((false, candidates.len().min(config.max_tries)))
-}
-
-/// The default labels folder of the homework layout.
-pub fn default_labels_dir() -> &'static Path {
-    Path::new("data/labels")
 }

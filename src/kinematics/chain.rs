@@ -62,15 +62,3 @@ pub fn link_poses(
         .map(|p| p.unwrap_or(*world_from_root))
         .collect()
 }
-
-/// Movable, non-mimic joints on the path from the root to `link`, root first.
-pub fn chain_to(model: &Model, link: usize) -> Vec<usize> {
-    let mut chain = Vec::new();
-    let mut current = link;
-    while let Some(i) = model.joints.iter().position(|j| j.child == current) {
-        chain.push(i);
-        current = model.joints[i].parent;
-    }
-    chain.reverse();
-    chain
-}

@@ -194,12 +194,6 @@ pub enum JointKind {
     Prismatic,
 }
 
-impl JointKind {
-    pub fn is_movable(self) -> bool {
-        !matches!(self, JointKind::Fixed)
-    }
-}
-
 /// `joint = multiplier * mimicked + offset`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Mimic {

@@ -50,20 +50,4 @@ impl Texture {
         let (width, height) = image.dimensions();
         Ok(Self::from_rgba(width, height, image.into_raw()))
     }
-
-    /// Mean colour in [0, 1] (used where a texture must be summarised, e.g. for a legend).
-    pub fn mean_rgb(&self) -> [f32; 3] {
-        let mut sum = [0f64; 3];
-        for px in self.rgba.chunks_exact(4) {
-            for c in 0..3 {
-                sum[c] += px[c] as f64;
-            }
-        }
-        let n = (self.width * self.height).max(1) as f64 * 255.0;
-        [
-            (sum[0] / n) as f32,
-            (sum[1] / n) as f32,
-            (sum[2] / n) as f32,
-        ]
-    }
 }
