@@ -4,6 +4,7 @@
 use crate::camera::Camera;
 use crate::grasp::{BIN_DEG, ImageGrasp, ROTATION_BINS, bin_angle_deg};
 use crate::observation::Observation;
+use crate::sim::task::{PAD_HALF_HEIGHT_M, tool_tip_z};
 
 /// Widest object section the oracle will try to close on (m); the jaw opens 0.085 m, and wider objects
 /// (the 0.079 m chips can) jam between the open fingers when released.
@@ -21,7 +22,6 @@ pub const RAIL_WIDTH_M: f64 = 0.03;
 pub const FINGER_INNER_M: f64 = 0.0425;
 pub const FINGER_OUTER_M: f64 = 0.0565;
 pub const FINGER_WIDTH_M: f64 = 0.022;
-pub const PAD_HALF_HEIGHT_M: f64 = 0.01875;
 /// The palm body above the rail: radius, and height of its lower face above the tool tip (m).
 pub const PALM_RADIUS_M: f64 = 0.04;
 pub const PALM_BODY_ABOVE_TIP_M: f64 = 0.08;
@@ -276,12 +276,12 @@ pub fn clear_of_gripper(
     angle_deg: f64,
     depth_m: f64,
 ) -> bool {
-    let Ok(surface) = camera.pixel_to_world(pixel.0, pixel.1, depth_m) else {
+    // The tool tip where the grasp sequence will put it: the homework height rule, then the floor guard.
+    let grasp = ImageGrasp::new(pixel.0, pixel.1, angle_deg);
+    let Ok(world) = camera.image_grasp_to_world(&grasp, depth_m) else {
         return false;
     };
-    let tip_z = (surface.z - crate::camera::GRASP_DEPTH_BELOW_SURFACE_M)
-        .max(crate::camera::MIN_GRASP_HEIGHT_M)
-        .max(crate::scene::workcell::TOTE_FLOOR_TOP_M + PAD_HALF_HEIGHT_M + 0.003);
+    let tip_z = tool_tip_z(world.position_m.z);
     let palm_bottom = tip_z + PALM_ABOVE_TIP_M - 0.005;
     let finger_bottom = tip_z - PAD_HALF_HEIGHT_M + 0.01;
     let (s, c) = angle_deg.to_radians().sin_cos();
