@@ -1,7 +1,7 @@
 //! The UR5 in the physics world: one kinematic body per link with colliders, following the joint targets.
 
 use nalgebra::Isometry3;
-use rapier3d::prelude::{PhysicsWorld, RigidBodyBuilder, RigidBodyHandle};
+use rapier3d::prelude::{ColliderHandle, PhysicsWorld, RigidBodyBuilder, RigidBodyHandle};
 
 use super::{convert, groups, shapes};
 use crate::kinematics::chain::link_poses;
@@ -13,6 +13,8 @@ pub struct Arm {
     bodies: Vec<(usize, RigidBodyHandle)>,
     pub joints_rad: [f64; 6],
     flange_link: usize,
+    /// Every collider of the arm's links, collected once at build time.
+    pub colliders: Vec<ColliderHandle>,
 }
 
 impl Arm {
@@ -24,6 +26,7 @@ impl Arm {
     ) -> Self {
         let poses = link_poses(robot, &Isometry3::identity(), &arm_positions(&joints_rad));
         let mut bodies = Vec::new();
+        let mut colliders = Vec::new();
         for (i, link) in robot.links.iter().enumerate() {
             let link_shapes = shapes::link_shapes(link);
             if link_shapes.is_empty() {
@@ -36,7 +39,9 @@ impl Arm {
             };
             let body = world.insert_body(builder.pose(convert::pose(&poses[i])));
             for collider in shapes::colliders_with_mass(&link_shapes, 1.0, 0.5, 0.0) {
-                world.insert_collider(collider.collision_groups(groups::arm()), Some(body));
+                colliders.push(
+                    world.insert_collider(collider.collision_groups(groups::arm()), Some(body)),
+                );
             }
             bodies.push((i, body));
         }
@@ -44,6 +49,7 @@ impl Arm {
             bodies,
             joints_rad,
             flange_link,
+            colliders,
         }
     }
 
@@ -65,13 +71,5 @@ impl Arm {
             }
         }
         poses[self.flange_link]
-    }
-
-    pub fn colliders(&self, world: &PhysicsWorld) -> Vec<rapier3d::prelude::ColliderHandle> {
-        self.bodies
-            .iter()
-            .filter_map(|&(_, b)| world.bodies.get(b))
-            .flat_map(|b| b.colliders().to_vec())
-            .collect()
     }
 }

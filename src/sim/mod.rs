@@ -396,22 +396,18 @@ impl Sim {
 
     /// Whether the palm or an arm link touches an object (a collision during a move).
     pub fn arm_touches_object(&self) -> bool {
-        let arm: Vec<ColliderHandle> = self
-            .arm
-            .colliders(&self.world)
-            .into_iter()
-            .chain(self.gripper.palm_colliders.iter().copied())
-            .collect();
-        self.objects.iter().any(|o| {
-            o.colliders.iter().any(|&oc| {
-                arm.iter().any(|&ac| {
-                    self.world
-                        .narrow_phase
-                        .contact_pair(oc, ac)
-                        .is_some_and(|p| p.has_any_active_contact())
-                })
+        // Arm and palm colliders only interact with objects (see `groups`), so any active contact of
+        // theirs is with an object.
+        self.arm
+            .colliders
+            .iter()
+            .chain(&self.gripper.palm_colliders)
+            .any(|&c| {
+                self.world
+                    .narrow_phase
+                    .contact_pairs_with(c)
+                    .any(|p| p.has_any_active_contact())
             })
-        })
     }
 
     /// Plain data for the renderer: ground, totes and objects, plus the robot and gripper if asked.
