@@ -28,6 +28,7 @@ pub mod labeling;
 pub mod model;
 pub mod observation;
 pub mod oracle;
+pub mod oracle_picker;
 pub mod render;
 pub mod scene;
 pub mod scene_setup;

@@ -9,6 +9,7 @@ use clap::{Args, Parser, Subcommand};
 use pickmap::camera::{Camera, OrbitCamera};
 use pickmap::grasp::ImageGrasp;
 use pickmap::kinematics::ur5;
+use pickmap::oracle_picker::PickAttempt;
 use pickmap::render::{Gpu, Renderer};
 use pickmap::scene::ObjectSet;
 use pickmap::scene::object_set::assets_dir;
@@ -590,20 +591,15 @@ fn bench_sim(attempts: usize, seed: u64, set: &ObjectSetArg) -> Result<()> {
     let mut renderer = Renderer::new(Gpu::headless()?);
     let mut attempt_times = Vec::new();
     let mut cycle_times = Vec::new();
-    let mut failures = vec![0usize; names.len() + 1];
+    let mut picker = pickmap::oracle_picker::OraclePicker::new(names.len());
     for _ in 0..attempts {
-        let obs = renderer.observe(&sim.snapshot(false), &camera)?;
         let start = Instant::now();
-        let Some((id, c)) = pickmap::oracle::next_pick(&obs, &camera, &failures) else {
-            break;
-        };
-        let world = obs.world_grasp(&camera, &c.grasp)?;
-        let outcome = sim.execute_grasp(&world);
-        if outcome.success {
-            sim.execute_place();
-            cycle_times.push(start.elapsed().as_secs_f64());
-        } else {
-            failures[id as usize] += 1;
+        match picker.attempt(&mut sim, &mut renderer, &camera)? {
+            PickAttempt::NoPick => break,
+            PickAttempt::Tried { place: Some(_), .. } => {
+                cycle_times.push(start.elapsed().as_secs_f64())
+            }
+            PickAttempt::Tried { .. } => {}
         }
         attempt_times.push(start.elapsed().as_secs_f64());
     }
@@ -632,37 +628,18 @@ fn oracle_empty_bin(seeds: &[u64], attempts: usize, set: &ObjectSetArg) -> Resul
     for &seed in seeds {
         let start = Instant::now();
         sim.reset(seed, &names)?;
-        let mut failures = vec![0usize; names.len() + 1];
+        let mut picker = pickmap::oracle_picker::OraclePicker::new(names.len());
         let mut used = 0;
         for _ in 0..attempts {
-            let obs = renderer.observe(&sim.snapshot(false), &camera)?;
-            let Some((id, c)) = pickmap::oracle::next_pick(&obs, &camera, &failures) else {
-                for o in sim.objects() {
-                    let pixels = obs.mask.iter().filter(|&&m| m == o.mask_id).count();
-                    let n = pickmap::oracle::candidates_with(&obs, &camera, o.mask_id, false).len();
-                    tracing::debug!(object = %o.name, pixels, candidates_without_clearance = n, "no pick left");
+            match picker.attempt(&mut sim, &mut renderer, &camera)? {
+                PickAttempt::NoPick => break,
+                PickAttempt::Tried { place, .. } => {
+                    used += 1;
+                    if let Some(p) = place {
+                        lifts += 1;
+                        arrived += p.in_tote_2 as usize;
+                    }
                 }
-                break;
-            };
-            used += 1;
-            let world = obs.world_grasp(&camera, &c.grasp)?;
-            let outcome = sim.execute_grasp(&world);
-            if outcome.success {
-                lifts += 1;
-                let placed = sim.execute_place();
-                if placed.in_tote_2 {
-                    arrived += 1;
-                } else if let Some(name) = &placed.object {
-                    failures[id as usize] += 1; // e.g. jammed between the open fingers: try another grasp
-                    let o = sim
-                        .objects()
-                        .iter()
-                        .find(|o| &o.name == name)
-                        .expect("placed object exists");
-                    tracing::warn!(object = %name, at = ?sim.object_position(o).coords.as_slice(), "placed object did not land in tote 2");
-                }
-            } else {
-                failures[id as usize] += 1;
             }
         }
         let counts = sim.counts();
