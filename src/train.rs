@@ -124,12 +124,11 @@ fn fnv1a64(bytes: &[u8]) -> u64 {
 /// Inputs and targets of a list of samples as tensors (affordance transform, optional augmentation).
 fn affordance_batch(
     samples: &[&Sample],
-    rng: Option<&mut ChaCha8Rng>,
+    mut rng: Option<&mut ChaCha8Rng>,
     device: &Device,
 ) -> Result<(Tensor, Tensor), TrainError> {
     let mut inputs = Vec::with_capacity(samples.len());
     let mut targets = Vec::with_capacity(samples.len() * 128 * 128);
-    let mut rng = rng;
     for s in samples {
         let (image, grasp) = match rng.as_deref_mut() {
             Some(r) => augment(&s.image, &s.grasp, r),
