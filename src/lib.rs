@@ -22,6 +22,7 @@
 
 pub mod camera;
 pub mod dataset;
+pub mod eval;
 pub mod grasp;
 pub mod kinematics;
 pub mod labeling;
@@ -29,6 +30,7 @@ pub mod model;
 pub mod observation;
 pub mod oracle;
 pub mod oracle_picker;
+pub mod pipeline;
 pub mod render;
 pub mod scene;
 pub mod scene_setup;

@@ -45,18 +45,32 @@ enum Command {
     Label(LabelArgs),
     /// Train a model on a labels folder (the homework protocol).
     Train(TrainArgs),
+    /// Run a homework evaluation (pick_training, pick_testing, empty_bin) with a trained model.
+    Eval(EvalArgs),
+    /// Oracle labels, training of both models and all evaluations in one go, with a Markdown report.
+    Pipeline(PipelineArgs),
+    /// Turn a homework PyTorch checkpoint ({"model_state_dict": ...}) into an affordance checkpoint.
+    #[command(name = "import-torch")]
+    ImportTorch {
+        /// The .ckpt / .pth file written by the homework's train.py.
+        file: PathBuf,
+        /// Where best.safetensors and best.json go.
+        #[arg(long, default_value = "data/affordance")]
+        out: PathBuf,
+    },
 }
 
 #[derive(Args)]
 struct TrainArgs {
-    /// affordance (the MiniUNet); action_regression is not in this build yet.
+    /// affordance (the MiniUNet) or action_regression.
     #[arg(long, default_value = "affordance")]
-    model: String,
+    model: pickmap::model::ModelKind,
     /// Augment the training split (affine with keypoints, p = 0.7).
     #[arg(long)]
     augmentation: bool,
-    #[arg(long, default_value_t = 101)]
-    epochs: usize,
+    /// Epochs (default: the homework's, 101 for affordance and 201 for action_regression).
+    #[arg(long)]
+    epochs: Option<usize>,
     #[arg(long, default_value = "data/labels")]
     labels: PathBuf,
     /// Output folder (default: data/<model>).
@@ -64,6 +78,52 @@ struct TrainArgs {
     out: Option<PathBuf>,
     #[arg(long, default_value_t = 0)]
     seed: u64,
+}
+
+#[derive(Args)]
+struct PipelineArgs {
+    /// The CI-sized run: 4 epochs per model, pick_testing once per object, one empty_bin seed of 10 attempts.
+    #[arg(long)]
+    quick: bool,
+    /// Where labels, models, evaluations and report.md go.
+    #[arg(long, default_value = "out/pipeline")]
+    out: PathBuf,
+    /// Training and baseline seed.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    #[command(flatten)]
+    set: ObjectSetArg,
+}
+
+#[derive(Args)]
+struct EvalArgs {
+    /// affordance, action_regression, affordance_improved, or random (the baseline).
+    #[arg(long, default_value = "affordance")]
+    model: String,
+    /// pick_training, pick_testing or empty_bin.
+    #[arg(long, default_value = "empty_bin")]
+    task: pickmap::eval::EvalTask,
+    /// empty_bin's scene seed (pick tasks use the homework seeds n*100 + i + 10000); also seeds the
+    /// random baseline.
+    #[arg(long, default_value_t = pickmap::eval::EMPTY_BIN_SEED)]
+    seed: u64,
+    /// Failure suppression: suppress the last K attempts in the affordance maps (0: off).
+    #[arg(long = "n-past-actions", alias = "n_past_actions", default_value_t = 0)]
+    n_past_actions: usize,
+    /// Checkpoint (default: data/<model>/best.safetensors).
+    #[arg(long)]
+    checkpoint: Option<PathBuf>,
+    /// Where eval_<task>_vis/ goes (default: the checkpoint's folder).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Attempts per object in the pick tasks.
+    #[arg(long, default_value_t = pickmap::eval::PICK_ATTEMPTS_PER_OBJECT)]
+    attempts_per_object: usize,
+    /// Attempts in empty_bin.
+    #[arg(long, default_value_t = pickmap::eval::EMPTY_BIN_ATTEMPTS)]
+    attempts: usize,
+    #[command(flatten)]
+    set: ObjectSetArg,
 }
 
 #[derive(Args)]
@@ -143,6 +203,10 @@ enum BenchCommand {
         /// Also time candle's stock convolutions (slow: about a minute a step on 2 cores).
         #[arg(long)]
         stock: bool,
+        /// Python with torch for the interleaved PyTorch twin (benches/mini_unet_torch.py); skipped
+        /// with a note when it cannot start.
+        #[arg(long, default_value = "python3")]
+        python: String,
     },
     /// Physics steps per second with 15 resting objects, and the median wall time of a pick-and-place.
     Sim {
@@ -235,6 +299,9 @@ fn run(cli: Cli) -> Result<()> {
         Some(Command::Info(set)) => info(&set),
         Some(Command::Grasp(args)) => grasp(args),
         Some(Command::Train(args)) => train(args),
+        Some(Command::Eval(args)) => eval(args),
+        Some(Command::Pipeline(args)) => pipeline(args),
+        Some(Command::ImportTorch { file, out }) => import_torch(&file, &out),
         Some(Command::Label(args)) => {
             if !cli.headless {
                 bail!(
@@ -248,7 +315,11 @@ fn run(cli: Cli) -> Result<()> {
             seed,
             set,
         })) => bench_sim(attempts, seed, &set),
-        Some(Command::Bench(BenchCommand::Train { steps, stock })) => bench_train(steps, stock),
+        Some(Command::Bench(BenchCommand::Train {
+            steps,
+            stock,
+            python,
+        })) => bench_train(steps, stock, &python),
         Some(Command::Bench(BenchCommand::OracleEmptyBin {
             seeds,
             attempts,
@@ -667,7 +738,190 @@ fn oracle_empty_bin(seeds: &[u64], attempts: usize, set: &ObjectSetArg) -> Resul
     Ok(())
 }
 
-fn bench_train(steps: usize, stock: bool) -> Result<()> {
+fn import_torch(file: &std::path::Path, out: &std::path::Path) -> Result<()> {
+    use pickmap::model::{ModelKind, Net, checkpoint};
+    let kind = ModelKind::Affordance;
+    let tensors = checkpoint::import_torch(file, &kind.param_specs())?;
+    let (_, varmap) = Net::new_seeded(kind, 0, &candle_core::Device::Cpu)?;
+    checkpoint::assign(&varmap, &tensors)?;
+    let target = out.join("best.safetensors");
+    checkpoint::save(&varmap, &target)?;
+    let info = serde_json::json!({
+        "model": kind,
+        "imported_from": file.display().to_string(),
+        "source_hash": pickmap::eval::file_hash(file),
+        "tensors": tensors.len(),
+    });
+    pickmap::dataset::labels::write_atomic(
+        &out.join("best.json"),
+        serde_json::to_string_pretty(&info)?.as_bytes(),
+    )?;
+    println!(
+        "imported {} tensors from {} into {}",
+        tensors.len(),
+        file.display(),
+        target.display()
+    );
+    Ok(())
+}
+
+fn pipeline(args: PipelineArgs) -> Result<()> {
+    use pickmap::pipeline::{PipelineConfig, run_pipeline};
+    let set = args.set.open()?;
+    let mut renderer = Renderer::new(Gpu::headless()?);
+    let start = Instant::now();
+    let report = run_pipeline(
+        &assets_dir(),
+        &set,
+        &mut renderer,
+        &PipelineConfig {
+            out_dir: args.out.clone(),
+            quick: args.quick,
+            seed: args.seed,
+        },
+        |line| println!("[{:6.0} s] {line}", start.elapsed().as_secs_f64()),
+    )?;
+    println!("wrote {}", report.report_path.display());
+    Ok(())
+}
+
+fn eval(args: EvalArgs) -> Result<()> {
+    use pickmap::eval::{EvalConfig, EvalTask, Policy, random_policy, run_eval};
+    use pickmap::model::{ModelKind, Net};
+    use pickmap::scene::object_set::Split;
+    let set = args.set.open()?;
+    let (policy, checkpoint, default_out) = match args.model.as_str() {
+        "random" => (random_policy(args.seed), None, PathBuf::from("out/random")),
+        name => {
+            let (kind, dir) = match name {
+                "affordance_improved" => (ModelKind::Affordance, "affordance_improved"),
+                other => {
+                    let kind: ModelKind = other.parse().map_err(anyhow::Error::msg)?;
+                    (kind, kind.name())
+                }
+            };
+            let path = args
+                .checkpoint
+                .clone()
+                .unwrap_or_else(|| PathBuf::from("data").join(dir).join("best.safetensors"));
+            let (net, _) =
+                Net::load(kind, &path, &candle_core::Device::Cpu).with_context(|| {
+                    format!(
+                        "loading the {name} checkpoint (train one with `pickmap train --model {}`)",
+                        kind.name()
+                    )
+                })?;
+            let out = path.parent().map(PathBuf::from).unwrap_or_default();
+            (Policy::Model(net), Some(path), out)
+        }
+    };
+    let objects = match args.task {
+        EvalTask::PickTraining => set.names_in(Split::Train),
+        EvalTask::PickTesting => set.names_in(Split::Test),
+        EvalTask::EmptyBin => set.names.clone(),
+    };
+    let config = EvalConfig {
+        task: args.task,
+        objects: objects.clone(),
+        seed: args.seed,
+        attempts_per_object: args.attempts_per_object,
+        empty_bin_attempts: args.attempts,
+        n_past_actions: args.n_past_actions,
+        out_dir: args.out.clone().unwrap_or(default_out),
+        checkpoint,
+        command_line: std::env::args().collect::<Vec<_>>().join(" "),
+    };
+    let mut sim = load_sim(&set, &objects)?;
+    let mut renderer = Renderer::new(Gpu::headless()?);
+    let mut policy = policy;
+    let report = run_eval(&mut sim, &mut renderer, &mut policy, &config, |a| {
+        println!(
+            "attempt {:2}: {:<18} grasp ({:5.1}, {:5.1}, {:5.1} deg) -> {}{}",
+            a.index,
+            a.target_object
+                .as_deref()
+                .or(a.object.as_deref())
+                .unwrap_or("-"),
+            a.image_grasp.x,
+            a.image_grasp.y,
+            a.image_grasp.angle_deg,
+            if a.success { "success" } else { "fail" },
+            a.failure_reason
+                .as_deref()
+                .map(|r| format!(" ({r})"))
+                .unwrap_or_default()
+        )
+    })?;
+    println!("{}", report.summary());
+    println!(
+        "wrote {}",
+        config
+            .out_dir
+            .join(args.task.vis_dir_name())
+            .join("results.json")
+            .display()
+    );
+    Ok(())
+}
+
+/// The PyTorch MiniUNet of `benches/mini_unet_torch.py`, stepped over a pipe.
+struct TorchTwin {
+    child: std::process::Child,
+    stdin: std::process::ChildStdin,
+    stdout: std::io::BufReader<std::process::ChildStdout>,
+    version: String,
+}
+
+impl TorchTwin {
+    fn start(python: &str) -> Result<Self> {
+        use std::io::BufRead;
+        let script = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("benches/mini_unet_torch.py");
+        let mut child = std::process::Command::new(python)
+            .arg(&script)
+            .stdin(std::process::Stdio::piped())
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .with_context(|| format!("starting {python} {}", script.display()))?;
+        let stdin = child.stdin.take().context("twin stdin")?;
+        let mut stdout = std::io::BufReader::new(child.stdout.take().context("twin stdout")?);
+        let mut line = String::new();
+        stdout.read_line(&mut line)?;
+        let Some(version) = line.trim().strip_prefix("ready ") else {
+            let _ = child.kill();
+            bail!("{python} could not run the PyTorch twin (is torch installed?)");
+        };
+        let version = version.to_string();
+        Ok(Self {
+            child,
+            stdin,
+            stdout,
+            version,
+        })
+    }
+
+    /// Seconds the twin reports for one `train` or `infer` command.
+    fn time(&mut self, command: &str) -> Result<f64> {
+        use std::io::{BufRead, Write};
+        writeln!(self.stdin, "{command}")?;
+        self.stdin.flush()?;
+        let mut line = String::new();
+        self.stdout.read_line(&mut line)?;
+        line.trim()
+            .parse()
+            .with_context(|| format!("the PyTorch twin answered {line:?} to {command}"))
+    }
+}
+
+impl Drop for TorchTwin {
+    fn drop(&mut self) {
+        use std::io::Write;
+        let _ = writeln!(self.stdin, "quit");
+        let _ = self.child.wait();
+    }
+}
+
+fn bench_train(steps: usize, stock: bool, python: &str) -> Result<()> {
     use candle_core::{Device, Tensor};
     use candle_nn::{AdamW, Optimizer, ParamsAdamW};
     use pickmap::model::loss::bce_with_logits;
@@ -709,9 +963,17 @@ fn bench_train(steps: usize, stock: bool) -> Result<()> {
         v.sort_by(f64::total_cmp);
         v[v.len() / 2]
     };
-    let mut run = |fast: bool, steps: usize| -> Result<(f64, f64)> {
-        let mut train = Vec::new();
-        let mut infer = Vec::new();
+    let mut twin = match TorchTwin::start(python) {
+        Ok(t) => Some(t),
+        Err(e) => {
+            println!("PyTorch twin not run: {e:#}");
+            None
+        }
+    };
+    type Times = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);
+    let mut run = |fast: bool, steps: usize, twin: &mut Option<TorchTwin>| -> Result<Times> {
+        let (mut train, mut infer) = (Vec::new(), Vec::new());
+        let (mut torch_train, mut torch_infer) = (Vec::new(), Vec::new());
         for _ in 0..steps.max(1) {
             let start = Instant::now();
             let out = if fast {
@@ -722,6 +984,9 @@ fn bench_train(steps: usize, stock: bool) -> Result<()> {
             let loss = bce_with_logits(&out, &y)?;
             opt.backward_step(&loss)?;
             train.push(start.elapsed().as_secs_f64());
+            if let Some(t) = twin.as_mut() {
+                torch_train.push(t.time("train")?);
+            }
             let start = Instant::now();
             let logits = if fast {
                 model.forward_fast(&x)?
@@ -734,15 +999,31 @@ fn bench_train(steps: usize, stock: bool) -> Result<()> {
                     .to_scalar::<f32>()?,
             );
             infer.push(start.elapsed().as_secs_f64());
+            if let Some(t) = twin.as_mut() {
+                torch_infer.push(t.time("infer")?);
+            }
         }
-        Ok((median(train), median(infer)))
+        Ok((train, infer, torch_train, torch_infer))
     };
-    let (train, infer) = run(true, steps)?;
+    // One warm-up step each (first-touch allocations, thread pools), not counted.
+    run(true, 1, &mut twin)?;
+    let (train, infer, torch_train, torch_infer) = run(true, steps, &mut twin)?;
+    let (train, infer) = (median(train), median(infer));
     println!(
         "fast ops:  batch-8 training step median {train:.3} s, 8-rotation inference median {infer:.3} s over {steps} steps"
     );
+    if let Some(t) = &twin {
+        let (tt, ti) = (median(torch_train), median(torch_infer));
+        println!(
+            "PyTorch {} (interleaved): training step median {tt:.3} s, inference median {ti:.3} s; candle / PyTorch = {:.2}x training, {:.2}x inference",
+            t.version,
+            train / tt,
+            infer / ti
+        );
+    }
     if stock {
-        let (train_s, infer_s) = run(false, 1)?;
+        let (train_s, infer_s, _, _) = run(false, 1, &mut None)?;
+        let (train_s, infer_s) = (median(train_s), median(infer_s));
         println!(
             "stock ops: batch-8 training step {train_s:.3} s, 8-rotation inference {infer_s:.3} s (1 step): {:.1}x / {:.1}x slower",
             train_s / train,
@@ -753,34 +1034,57 @@ fn bench_train(steps: usize, stock: bool) -> Result<()> {
 }
 
 fn train(args: TrainArgs) -> Result<()> {
-    use pickmap::train::{TrainConfig, TrainEvent, train_affordance};
-    if args.model != "affordance" {
-        bail!(
-            "model '{}' is not in this build yet (only affordance trains so far)",
-            args.model
-        );
-    }
+    use pickmap::train::{TrainConfig, TrainEvent};
     let out = args
         .out
         .clone()
-        .unwrap_or_else(|| PathBuf::from("data").join(&args.model));
+        .unwrap_or_else(|| PathBuf::from("data").join(args.model.name()));
+    let homework = TrainConfig::homework(args.model, args.labels.clone(), out.clone());
     let config = TrainConfig {
-        epochs: args.epochs,
+        epochs: args.epochs.unwrap_or(homework.epochs),
         augmentation: args.augmentation,
         seed: args.seed,
-        ..TrainConfig::affordance(args.labels.clone(), out.clone())
+        ..homework
     };
     let (tx, rx) = std::sync::mpsc::channel();
     let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    {
+        // Ctrl-C finishes the running epoch and stops; the best checkpoint so far stays.
+        let stop = stop.clone();
+        let _ = ctrlc::set_handler(move || {
+            eprintln!("stopping after this epoch (the best checkpoint so far is kept)");
+            stop.store(true, std::sync::atomic::Ordering::Relaxed);
+        });
+    }
     let worker = {
         let (config, stop) = (config.clone(), stop.clone());
-        std::thread::spawn(move || train_affordance(&config, &tx, &stop))
+        std::thread::spawn(move || pickmap::train::train(&config, &tx, &stop))
+    };
+    let interactive = std::io::IsTerminal::is_terminal(&std::io::stderr());
+    let bar = if interactive {
+        indicatif::ProgressBar::new(config.epochs as u64).with_style(
+            indicatif::ProgressStyle::with_template(
+                "{bar:30} epoch {pos}/{len} {msg} [{elapsed_precise} elapsed, ETA {eta_precise}]",
+            )
+            .expect("valid template"),
+        )
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    let say = |line: String| {
+        if interactive {
+            bar.println(line)
+        } else {
+            println!("{line}")
+        }
     };
     for event in rx {
         match event {
-            TrainEvent::Started { train, test } => {
-                println!("training on {train} samples, testing on {test}")
-            }
+            TrainEvent::Started { train, test } => say(format!(
+                "training {} on {train} samples, testing on {test}, {} epochs",
+                config.model.name(),
+                config.epochs
+            )),
             TrainEvent::Epoch {
                 epoch,
                 train_loss,
@@ -788,24 +1092,27 @@ fn train(args: TrainArgs) -> Result<()> {
                 learning_rate,
                 saved,
                 elapsed_s,
-            } => println!(
-                "epoch {epoch:3}/{}: train {train_loss:.5} test {test_loss:.5} lr {learning_rate:.0e}{} ({elapsed_s:.0} s)",
-                config.epochs - 1,
-                if saved { " saved" } else { "" }
-            ),
+            } => {
+                bar.set_position(epoch as u64 + 1);
+                bar.set_message(format!("test {test_loss:.5}"));
+                say(format!(
+                    "epoch {epoch:3}/{}: train {train_loss:.5} test {test_loss:.5} lr {learning_rate:.0e}{} ({elapsed_s:.0} s)",
+                    config.epochs - 1,
+                    if saved { " saved" } else { "" }
+                ))
+            }
             TrainEvent::Finished {
                 best_epoch,
                 best_test_loss,
-            } => {
-                println!(
-                    "best checkpoint: epoch {best_epoch:?}, test loss {best_test_loss:.5}, in {}",
-                    out.display()
-                )
-            }
-            TrainEvent::Stopped { epoch } => println!("stopped before epoch {epoch}"),
+            } => say(format!(
+                "best checkpoint: epoch {best_epoch:?}, test loss {best_test_loss:.5}, in {}",
+                out.display()
+            )),
+            TrainEvent::Stopped { epoch } => say(format!("stopped before epoch {epoch}")),
             TrainEvent::Preview { .. } => {}
         }
     }
+    bar.finish_and_clear();
     worker
         .join()
         .map_err(|_| anyhow::anyhow!("the training thread panicked"))??;

@@ -1,7 +1,8 @@
-//! The homework training loop for the affordance model: seeded 90/10 split, augmentation on the
-//! training split, batch 8, Adam 1e-3, ReduceLROnPlateau (patience 3, factor 0.1) on the test loss,
-//! and every 5th epoch, if the test loss improved, `best.safetensors` + `best.json` + a
-//! `training_vis/NNN.png`. Events go out over a channel (the GUI draws them); a stop flag ends it cleanly.
+//! The homework training loop for both models: seeded 90/10 split, augmentation on the training
+//! split, batch 8, Adam 1e-3, ReduceLROnPlateau (patience 3, factor 0.1) on the test loss, and every
+//! 5th epoch, if the test loss improved, `best.safetensors` + `best.json` + a `training_vis/NNN.png`;
+//! `history.csv` and `loss_curve.png` after every epoch. Events go out over a channel (the GUI draws
+//! them); a stop flag ends it cleanly.
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -18,16 +19,19 @@ use serde::Serialize;
 
 use crate::dataset::samples::{DatasetError, Sample, load_samples};
 use crate::dataset::split::{SPLIT_SEED, train_test_split};
-use crate::dataset::transforms::{affordance_example, augment};
-use crate::model::ModelError;
+use crate::dataset::transforms::{affordance_example, augment, recover_action, regression_target};
 use crate::model::checkpoint;
-use crate::model::loss::bce_with_logits;
-use crate::model::mini_unet::{MiniUNet, images_to_tensor};
+use crate::model::loss::{bce_with_logits, mse};
+use crate::model::mini_unet::images_to_tensor;
+use crate::model::{ModelError, ModelKind, Net};
 use crate::vision::colormap::viridis_image;
+use crate::vision::draw::draw_grasp;
+use crate::vision::plot::{HistoryPoint, loss_curve};
 
 /// Options of a training run.
 #[derive(Debug, Clone, Serialize)]
 pub struct TrainConfig {
+    pub model: ModelKind,
     pub labels_dir: PathBuf,
     pub out_dir: PathBuf,
     pub epochs: usize,
@@ -38,12 +42,13 @@ pub struct TrainConfig {
 }
 
 impl TrainConfig {
-    /// The homework's affordance settings (101 epochs, batch 8, Adam 1e-3, augmentation on).
-    pub fn affordance(labels_dir: PathBuf, out_dir: PathBuf) -> Self {
+    /// The homework's settings for `model` (101 / 201 epochs, batch 8, Adam 1e-3, augmentation on).
+    pub fn homework(model: ModelKind, labels_dir: PathBuf, out_dir: PathBuf) -> Self {
         Self {
+            model,
             labels_dir,
             out_dir,
-            epochs: 101,
+            epochs: model.default_epochs(),
             batch_size: 8,
             learning_rate: 1e-3,
             augmentation: true,
@@ -67,7 +72,8 @@ pub enum TrainEvent {
         saved: bool,
         elapsed_s: f64,
     },
-    /// The first test image's prediction (sigmoid, row-major) after an epoch, for a live heat map.
+    /// The first test image's prediction (sigmoid, row-major) after an epoch, for a live heat map
+    /// (affordance model only).
     Preview {
         epoch: usize,
         width: u32,
@@ -104,7 +110,7 @@ pub enum TrainError {
 /// The `best.json` sidecar of a checkpoint.
 #[derive(Debug, Clone, Serialize)]
 pub struct BestInfo {
-    pub model: &'static str,
+    pub model: ModelKind,
     pub epoch: usize,
     pub train_loss: f64,
     pub test_loss: f64,
@@ -121,32 +127,63 @@ fn fnv1a64(bytes: &[u8]) -> u64 {
     })
 }
 
-/// Inputs and targets of a list of samples as tensors (affordance transform, optional augmentation).
-fn affordance_batch(
+/// Inputs and targets of a list of samples as tensors for `kind` (affordance transform or
+/// regression target), with optional augmentation.
+fn batch(
+    kind: ModelKind,
     samples: &[&Sample],
     mut rng: Option<&mut ChaCha8Rng>,
     device: &Device,
 ) -> Result<(Tensor, Tensor), TrainError> {
     let mut inputs = Vec::with_capacity(samples.len());
-    let mut targets = Vec::with_capacity(samples.len() * 128 * 128);
+    let mut targets = Vec::new();
     for s in samples {
         let (image, grasp) = match rng.as_deref_mut() {
             Some(r) => augment(&s.image, &s.grasp, r),
             None => (s.image.clone(), s.grasp),
         };
-        let ex = affordance_example(&image, &grasp);
-        targets.extend_from_slice(&ex.target);
-        inputs.push(ex.input);
+        match kind {
+            ModelKind::Affordance => {
+                let ex = affordance_example(&image, &grasp);
+                targets.extend_from_slice(&ex.target);
+                inputs.push(ex.input);
+            }
+            ModelKind::ActionRegression => {
+                targets.extend_from_slice(&regression_target(&grasp));
+                inputs.push(image);
+            }
+        }
     }
     let (w, h) = inputs[0].dimensions();
     let refs: Vec<&image::RgbImage> = inputs.iter().collect();
     let x = images_to_tensor(&refs, device)?;
-    let y = Tensor::from_vec(targets, (samples.len(), 1, h as usize, w as usize), device)?;
+    let y = match kind {
+        ModelKind::Affordance => {
+            Tensor::from_vec(targets, (samples.len(), 1, h as usize, w as usize), device)?
+        }
+        ModelKind::ActionRegression => Tensor::from_vec(targets, (samples.len(), 3), device)?,
+    };
     Ok((x, y))
 }
 
-/// Trains the affordance model; returns the best test loss saved.
-pub fn train_affordance(
+/// The network's output (affordance: logits; regression: sigmoid outputs) and the loss against `y`.
+fn output_and_loss(net: &Net, x: &Tensor, y: &Tensor) -> candle_core::Result<(Tensor, Tensor)> {
+    match net {
+        Net::Affordance(m) => {
+            let logits = m.forward_fast(x)?;
+            let loss = bce_with_logits(&logits, y)?;
+            Ok((logits, loss))
+        }
+        Net::ActionRegression(m) => {
+            let out = m.forward(x, true)?;
+            let loss = mse(&out, y)?;
+            Ok((out, loss))
+        }
+    }
+}
+
+/// Trains `config.model`; returns the best test loss saved.
+pub fn train(
     config: &TrainConfig,
     events: &Sender<TrainEvent>,
     stop: &Arc<AtomicBool>,
@@ -168,7 +205,8 @@ pub fn train_affordance(
         train: train_idx.len(),
         test: test.len(),
     });
-    let (model, varmap) = MiniUNet::new_seeded(config.seed, &device)?;
+    let kind = config.model;
+    let (net, varmap) = Net::new_seeded(kind, config.seed, &device)?;
     let mut opt = AdamW::new(
         varmap.all_vars(),
         ParamsAdamW {
@@ -178,14 +216,16 @@ pub fn train_affordance(
         },
     )?;
     let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
-    let (test_x, test_y) = affordance_batch(&test, None, &device)?;
+    let (test_x, test_y) = batch(kind, &test, None, &device)?;
     let vis_dir = config.out_dir.join("training_vis");
     std::fs::create_dir_all(&vis_dir).map_err(|e| TrainError::Write {
         path: vis_dir.clone(),
         message: e.to_string(),
     })?;
     let history_path = config.out_dir.join("history.csv");
+    let curve_path = config.out_dir.join("loss_curve.png");
     let mut history = String::from("epoch,train_loss,test_loss,learning_rate,saved\n");
+    let mut points = Vec::new();
     let (mut plateau_best, mut plateau_wait) = (f64::INFINITY, 0usize);
     let (mut best_saved, mut best_epoch) = (f64::INFINITY, None);
     let start = Instant::now();
@@ -198,21 +238,25 @@ pub fn train_affordance(
         order.shuffle(&mut rng);
         let (mut sum, mut count) = (0.0, 0usize);
         for chunk in order.chunks(config.batch_size) {
-            let batch: Vec<&Sample> = chunk.iter().map(|&i| &samples[i]).collect();
-            let (x, y) =
-                affordance_batch(&batch, config.augmentation.then_some(&mut rng), &device)?;
-            let loss = bce_with_logits(&model.forward_fast(&x)?, &y)?;
+            let batch_samples: Vec<&Sample> = chunk.iter().map(|&i| &samples[i]).collect();
+            let (x, y) = batch(
+                kind,
+                &batch_samples,
+                config.augmentation.then_some(&mut rng),
+                &device,
+            )?;
+            let (_, loss) = output_and_loss(&net, &x, &y)?;
             let value = loss.to_scalar::<f32>()? as f64;
             if !value.is_finite() {
                 return Err(TrainError::NotFinite { epoch, loss: value });
             }
             opt.backward_step(&loss)?;
-            sum += value * batch.len() as f64;
-            count += batch.len();
+            sum += value * batch_samples.len() as f64;
+            count += batch_samples.len();
         }
         let train_loss = sum / count.max(1) as f64;
-        let test_logits = model.forward_fast(&test_x)?;
-        let test_loss = bce_with_logits(&test_logits, &test_y)?.to_scalar::<f32>()? as f64;
+        let (test_out, test_loss) = output_and_loss(&net, &test_x, &test_y)?;
+        let test_loss = test_loss.to_scalar::<f32>()? as f64;
         if !test_loss.is_finite() {
             return Err(TrainError::NotFinite {
                 epoch,
@@ -230,13 +274,16 @@ pub fn train_affordance(
             }
         }
         let saved = epoch % 5 == 0 && test_loss < best_saved;
-        let probabilities = candle_nn::ops::sigmoid(&test_logits)?;
+        let prediction = match kind {
+            ModelKind::Affordance => candle_nn::ops::sigmoid(&test_out)?,
+            ModelKind::ActionRegression => test_out,
+        };
         if saved {
             best_saved = test_loss;
             best_epoch = Some(epoch);
             checkpoint::save(&varmap, &config.out_dir.join("best.safetensors"))?;
             let info = BestInfo {
-                model: "affordance",
+                model: kind,
                 epoch,
                 train_loss,
                 test_loss,
@@ -253,12 +300,13 @@ pub fn train_affordance(
                 path: config.out_dir.join("best.json"),
                 message: e.to_string(),
             })?;
-            save_vis(
-                &vis_dir.join(format!("{epoch:03}.png")),
-                &test_x,
-                &probabilities,
-                &test_y,
-            )?;
+            let vis_path = vis_dir.join(format!("{epoch:03}.png"));
+            match kind {
+                ModelKind::Affordance => save_vis(&vis_path, &test_x, &prediction, &test_y)?,
+                ModelKind::ActionRegression => {
+                    save_regression_vis(&vis_path, &test_x, &prediction, &test_y)?
+                }
+            }
         }
         history += &format!(
             "{epoch},{train_loss:.6},{test_loss:.6},{:e},{saved}\n",
@@ -270,6 +318,17 @@ pub fn train_affordance(
                 message: e.to_string(),
             }
         })?;
+        points.push(HistoryPoint {
+            epoch,
+            train_loss,
+            test_loss,
+            learning_rate: opt.learning_rate(),
+        });
+        crate::dataset::labels::save_png_atomic(&curve_path, &loss_curve(&points, 640, 360))
+            .map_err(|e| TrainError::Write {
+                path: curve_path.clone(),
+                message: e.to_string(),
+            })?;
         let _ = events.send(TrainEvent::Epoch {
             epoch,
             train_loss,
@@ -278,20 +337,75 @@ pub fn train_affordance(
             saved,
             elapsed_s: start.elapsed().as_secs_f64(),
         });
-        let (_, _, h, w) = probabilities.dims4()?;
-        let heatmap = probabilities.get(0)?.flatten_all()?.to_vec1::<f32>()?;
-        let _ = events.send(TrainEvent::Preview {
-            epoch,
-            width: w as u32,
-            height: h as u32,
-            heatmap,
-        });
+        if kind == ModelKind::Affordance {
+            let (_, _, h, w) = prediction.dims4()?;
+            let heatmap = prediction.get(0)?.flatten_all()?.to_vec1::<f32>()?;
+            let _ = events.send(TrainEvent::Preview {
+                epoch,
+                width: w as u32,
+                height: h as u32,
+                heatmap,
+            });
+        }
     }
     let _ = events.send(TrainEvent::Finished {
         best_epoch,
         best_test_loss: best_saved,
     });
     Ok(best_saved)
+}
+
+/// The images of a batch `N x 3 x H x W` in [0, 1] as RGB images.
+fn batch_images(x: &Tensor) -> Result<Vec<image::RgbImage>, TrainError> {
+    let (n, _, h, w) = x.dims4()?;
+    (0..n)
+        .map(|i| {
+            let rgb = x
+                .get(i)?
+                .permute((1, 2, 0))?
+                .flatten_all()?
+                .to_vec1::<f32>()?;
+            Ok(image::RgbImage::from_raw(
+                w as u32,
+                h as u32,
+                rgb.iter()
+                    .map(|v| (v * 255.0).round().clamp(0.0, 255.0) as u8)
+                    .collect(),
+            )
+            .expect("sizes agree"))
+        })
+        .collect()
+}
+
+/// The homework's regression visualisation: each test image with the target grasp in white and the
+/// prediction in green, side by side in one row.
+fn save_regression_vis(
+    path: &Path,
+    x: &Tensor,
+    prediction: &Tensor,
+    target: &Tensor,
+) -> Result<(), TrainError> {
+    let images = batch_images(x)?;
+    let (pred, targ) = (prediction.to_vec2::<f32>()?, target.to_vec2::<f32>()?);
+    let (w, h) = images.first().map(|i| i.dimensions()).unwrap_or((1, 1));
+    let mut canvas = image::RgbImage::new(w * images.len().max(1) as u32, h);
+    for (i, mut img) in images.into_iter().enumerate() {
+        draw_grasp(
+            &mut img,
+            &recover_action([targ[i][0], targ[i][1], targ[i][2]]),
+            [255, 255, 255],
+        );
+        draw_grasp(
+            &mut img,
+            &recover_action([pred[i][0], pred[i][1], pred[i][2]]),
+            [0, 255, 0],
+        );
+        image::imageops::replace(&mut canvas, &img, (i as u32 * w) as i64, 0);
+    }
+    crate::dataset::labels::save_png_atomic(path, &canvas).map_err(|e| TrainError::Write {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })
 }
 
 /// One row per test image: input | prediction | target (viridis).
@@ -303,20 +417,7 @@ fn save_vis(
 ) -> Result<(), TrainError> {
     let (n, _, h, w) = x.dims4()?;
     let mut canvas = image::RgbImage::new(3 * w as u32, n as u32 * h as u32);
-    for i in 0..n {
-        let rgb = x
-            .get(i)?
-            .permute((1, 2, 0))?
-            .flatten_all()?
-            .to_vec1::<f32>()?;
-        let img = image::RgbImage::from_raw(
-            w as u32,
-            h as u32,
-            rgb.iter()
-                .map(|v| (v * 255.0).round().clamp(0.0, 255.0) as u8)
-                .collect(),
-        )
-        .expect("sizes agree");
+    for (i, img) in batch_images(x)?.into_iter().enumerate() {
         let pred = viridis_image(
             &prediction.get(i)?.flatten_all()?.to_vec1::<f32>()?,
             w as u32,

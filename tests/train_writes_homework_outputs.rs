@@ -6,10 +6,11 @@ mod common;
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 
-use pickmap::train::{TrainConfig, TrainEvent, train_affordance};
+use pickmap::model::ModelKind;
+use pickmap::train::{TrainConfig, TrainEvent, train};
 
-#[test]
-fn one_epoch_writes_checkpoint_sidecar_vis_and_history() {
+/// Ten labels on simple images: a bright square where the grasp is.
+fn labels_folder() -> tempfile::TempDir {
     let labels = common::temp_dir("train-labels");
     // Ten labels on simple images: a bright square where the grasp is.
     let mut json = serde_json::Map::new();
@@ -32,14 +33,23 @@ fn one_epoch_writes_checkpoint_sidecar_vis_and_history() {
         serde_json::Value::Object(json).to_string(),
     )
     .unwrap();
+    labels
+}
 
+#[test]
+fn one_epoch_writes_checkpoint_sidecar_vis_and_history() {
+    let labels = labels_folder();
     let out = common::temp_dir("train-out");
     let config = TrainConfig {
         epochs: 1,
-        ..TrainConfig::affordance(labels.path().to_path_buf(), out.path().to_path_buf())
+        ..TrainConfig::homework(
+            ModelKind::Affordance,
+            labels.path().to_path_buf(),
+            out.path().to_path_buf(),
+        )
     };
     let (tx, rx) = std::sync::mpsc::channel();
-    let best = train_affordance(&config, &tx, &Arc::new(AtomicBool::new(false))).unwrap();
+    let best = train(&config, &tx, &Arc::new(AtomicBool::new(false))).unwrap();
     assert!(best.is_finite());
     let events: Vec<TrainEvent> = rx.try_iter().collect();
     assert!(
@@ -67,6 +77,7 @@ fn one_epoch_writes_checkpoint_sidecar_vis_and_history() {
         "best.safetensors",
         "best.json",
         "history.csv",
+        "loss_curve.png",
         "training_vis/000.png",
     ] {
         assert!(out.path().join(file).is_file(), "{file}");
@@ -97,8 +108,52 @@ fn one_epoch_writes_checkpoint_sidecar_vis_and_history() {
         .unwrap();
     let config = TrainConfig {
         epochs: 1,
-        ..TrainConfig::affordance(few.path().to_path_buf(), out.path().to_path_buf())
+        ..TrainConfig::homework(
+            ModelKind::Affordance,
+            few.path().to_path_buf(),
+            out.path().to_path_buf(),
+        )
     };
-    let err = train_affordance(&config, &tx, &Arc::new(AtomicBool::new(false))).unwrap_err();
+    let err = train(&config, &tx, &Arc::new(AtomicBool::new(false))).unwrap_err();
     assert!(err.to_string().contains("too few"), "{err}");
+}
+
+#[test]
+fn action_regression_trains_and_saves_its_own_checkpoint() {
+    let labels = labels_folder();
+    let out = common::temp_dir("train-regression-out");
+    let config = TrainConfig {
+        epochs: 2,
+        ..TrainConfig::homework(
+            ModelKind::ActionRegression,
+            labels.path().to_path_buf(),
+            out.path().to_path_buf(),
+        )
+    };
+    assert_eq!(
+        TrainConfig::homework(ModelKind::ActionRegression, "a".into(), "b".into()).epochs,
+        201
+    );
+    let (tx, rx) = std::sync::mpsc::channel();
+    train(&config, &tx, &Arc::new(AtomicBool::new(false))).unwrap();
+    let epochs = rx
+        .try_iter()
+        .filter(|e| matches!(e, TrainEvent::Epoch { .. }))
+        .count();
+    assert_eq!(epochs, 2);
+    let info: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.path().join("best.json")).unwrap())
+            .unwrap();
+    assert_eq!(info["model"], "action_regression");
+    // The checkpoint loads as a regression model and not as an affordance model.
+    let ckpt = out.path().join("best.safetensors");
+    let device = candle_core::Device::Cpu;
+    assert!(pickmap::model::Net::load(ModelKind::ActionRegression, &ckpt, &device).is_ok());
+    let err = pickmap::model::Net::load(ModelKind::Affordance, &ckpt, &device)
+        .err()
+        .expect("wrong kind is an error");
+    assert!(err.to_string().contains("best.safetensors"), "{err}");
+    // The regression visualisation: the one test image with target and prediction drawn.
+    let vis = image::open(out.path().join("training_vis/000.png")).unwrap();
+    assert_eq!((vis.width(), vis.height()), (128, 128));
 }

@@ -52,6 +52,33 @@ pub fn load(
             message: format!("not a readable safetensors file ({e})"),
         }
     })?;
+    check_tensors(path, &tensors, specs)
+}
+
+/// Reads a homework PyTorch checkpoint (`torch.save({"model_state_dict": ...})`, or a bare
+/// state_dict) and checks it holds the tensors of `specs`.
+pub fn import_torch(
+    path: &Path,
+    specs: &BTreeMap<String, ParamSpec>,
+) -> Result<BTreeMap<String, Tensor>, ModelError> {
+    let read = |key| candle_core::pickle::read_all_with_key(path, key);
+    let pairs = match read(Some("model_state_dict")) {
+        Ok(p) if !p.is_empty() => p,
+        _ => read(None).map_err(|e| ModelError::Checkpoint {
+            path: path.to_path_buf(),
+            message: format!("not a readable PyTorch checkpoint ({e})"),
+        })?,
+    };
+    let tensors: HashMap<String, Tensor> = pairs.into_iter().collect();
+    check_tensors(path, &tensors, specs)
+}
+
+/// Every tensor of `specs` present in `tensors` with its shape, converted to f32.
+fn check_tensors(
+    path: &Path,
+    tensors: &HashMap<String, Tensor>,
+    specs: &BTreeMap<String, ParamSpec>,
+) -> Result<BTreeMap<String, Tensor>, ModelError> {
     let mut out = BTreeMap::new();
     for (name, spec) in specs {
         let tensor = tensors.get(name).ok_or_else(|| ModelError::MissingTensor {

@@ -1,11 +1,116 @@
-//! candle models: the homework's MiniUNet (affordance) with its seeded initialisation, the stable
-//! BCE-with-logits loss and checkpoint files.
+//! candle models: the homework's MiniUNet (affordance), the action-regression baseline, their seeded
+//! initialisation, the losses and checkpoint files.
 
+pub mod action_regression;
 pub mod checkpoint;
 pub mod fast_conv;
 pub mod init;
 pub mod loss;
 pub mod mini_unet;
+pub mod predict;
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use candle_core::Device;
+use candle_nn::VarMap;
+
+use action_regression::ActionRegression;
+use init::ParamSpec;
+use mini_unet::MiniUNet;
+
+/// Which network a checkpoint or a training run is about.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ModelKind {
+    /// The MiniUNet affordance map over 8 rotations.
+    Affordance,
+    /// The (x, y, angle) regression baseline.
+    ActionRegression,
+}
+
+impl ModelKind {
+    /// The homework's name (also the `data/<name>/` folder).
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Affordance => "affordance",
+            Self::ActionRegression => "action_regression",
+        }
+    }
+
+    /// The homework's epoch count for this model.
+    pub fn default_epochs(self) -> usize {
+        match self {
+            Self::Affordance => 101,
+            Self::ActionRegression => 201,
+        }
+    }
+
+    pub fn param_specs(self) -> BTreeMap<String, ParamSpec> {
+        match self {
+            Self::Affordance => mini_unet::param_specs(),
+            Self::ActionRegression => action_regression::param_specs(),
+        }
+    }
+}
+
+impl std::str::FromStr for ModelKind {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "affordance" => Ok(Self::Affordance),
+            "action_regression" | "action-regression" => Ok(Self::ActionRegression),
+            other => Err(format!(
+                "unknown model '{other}' (expected affordance or action_regression)"
+            )),
+        }
+    }
+}
+
+/// A network of either kind with its parameters.
+pub enum Net {
+    Affordance(MiniUNet),
+    ActionRegression(ActionRegression),
+}
+
+impl Net {
+    /// Seeded weights (sorted-name ChaCha8 draw), held in the returned `VarMap`.
+    pub fn new_seeded(
+        kind: ModelKind,
+        seed: u64,
+        device: &Device,
+    ) -> candle_core::Result<(Self, VarMap)> {
+        Ok(match kind {
+            ModelKind::Affordance => {
+                let (m, v) = MiniUNet::new_seeded(seed, device)?;
+                (Self::Affordance(m), v)
+            }
+            ModelKind::ActionRegression => {
+                let (m, v) = ActionRegression::new_seeded(seed, device)?;
+                (Self::ActionRegression(m), v)
+            }
+        })
+    }
+
+    /// A network of `kind` with the weights of checkpoint `path` (every tensor and shape checked).
+    pub fn load(
+        kind: ModelKind,
+        path: &Path,
+        device: &Device,
+    ) -> Result<(Self, VarMap), ModelError> {
+        let tensors = checkpoint::load(path, &kind.param_specs(), device)?;
+        let (net, varmap) = Self::new_seeded(kind, 0, device)?;
+        checkpoint::assign(&varmap, &tensors)?;
+        Ok((net, varmap))
+    }
+
+    pub fn kind(&self) -> ModelKind {
+        match self {
+            Self::Affordance(_) => ModelKind::Affordance,
+            Self::ActionRegression(_) => ModelKind::ActionRegression,
+        }
+    }
+}
 
 /// Typed errors of the model code, carrying the file or tensor at fault.
 #[derive(Debug, thiserror::Error)]

@@ -1,0 +1,435 @@
+//! The homework evaluations: `pick_training` / `pick_testing` (each object alone, 3 attempts, seeds
+//! `n*100 + i + 10000`) and `empty_bin` (all 15 objects, 25 attempts, place on success), with one PNG
+//! per attempt and a `results.json` report, written atomically at the end.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use image::RgbImage;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::Serialize;
+
+use crate::camera::Camera;
+use crate::dataset::labels::{save_png_atomic, write_atomic};
+use crate::grasp::{ImageGrasp, ROTATION_BINS, WorldGrasp, bin_angle_deg};
+use crate::model::Net;
+use crate::model::predict::{action_visualisation, predict};
+use crate::render::{RenderError, Renderer};
+use crate::sim::{Sim, SimError};
+
+/// Which evaluation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EvalTask {
+    PickTraining,
+    PickTesting,
+    EmptyBin,
+}
+
+impl EvalTask {
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::PickTraining => "pick_training",
+            Self::PickTesting => "pick_testing",
+            Self::EmptyBin => "empty_bin",
+        }
+    }
+
+    /// The homework's folder of per-attempt visualisations.
+    pub fn vis_dir_name(self) -> String {
+        format!("eval_{}_vis", self.name())
+    }
+}
+
+impl std::str::FromStr for EvalTask {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "pick_training" => Ok(Self::PickTraining),
+            "pick_testing" => Ok(Self::PickTesting),
+            "empty_bin" => Ok(Self::EmptyBin),
+            other => Err(format!(
+                "unknown task '{other}' (expected pick_training, pick_testing or empty_bin)"
+            )),
+        }
+    }
+}
+
+/// The homework's default empty-bin seed.
+pub const EMPTY_BIN_SEED: u64 = 10_000_000;
+/// Attempts per object in the pick tasks.
+pub const PICK_ATTEMPTS_PER_OBJECT: usize = 3;
+/// Attempts in empty_bin.
+pub const EMPTY_BIN_ATTEMPTS: usize = 25;
+
+/// Who chooses the grasps.
+pub enum Policy {
+    Model(Net),
+    /// Uniformly random pixels over the tote floor (rows 28-100, columns 18-110) and a random bin:
+    /// the baseline a learned model has to beat.
+    Random(ChaCha8Rng),
+}
+
+impl Policy {
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Model(net) => net.kind().name(),
+            Self::Random(_) => "random",
+        }
+    }
+}
+
+#[derive(Debug, Clone)]
+pub struct EvalConfig {
+    pub task: EvalTask,
+    /// Objects of the pick tasks, in homework order (object `n` uses seeds `n*100 + i + 10000`), or
+    /// every object of empty_bin.
+    pub objects: Vec<String>,
+    /// empty_bin's seed.
+    pub seed: u64,
+    pub attempts_per_object: usize,
+    pub empty_bin_attempts: usize,
+    /// Failure suppression: the last K attempts are suppressed in the affordance maps.
+    pub n_past_actions: usize,
+    /// Where `eval_<task>_vis/` goes.
+    pub out_dir: PathBuf,
+    /// Recorded in the report.
+    pub checkpoint: Option<PathBuf>,
+    pub command_line: String,
+}
+
+/// One attempt of an evaluation.
+#[derive(Debug, Clone, Serialize)]
+pub struct AttemptRecord {
+    pub index: usize,
+    /// The object the scene was made for (pick tasks) or none (empty_bin).
+    pub target_object: Option<String>,
+    pub scene_seed: u64,
+    pub image_grasp: ImageGrasp,
+    pub world_grasp: Option<WorldGrasp>,
+    pub affordance: Option<f32>,
+    pub success: bool,
+    /// The object held at home.
+    pub object: Option<String>,
+    /// missed, slipped, unreachable, collision, or invalid_pixel (no depth / outside the image).
+    pub failure_reason: Option<String>,
+    /// empty_bin: whether the held object landed in tote 2.
+    pub placed_in_tote_2: Option<bool>,
+    pub visualisation: String,
+    pub timings: AttemptTimings,
+}
+
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct AttemptTimings {
+    pub predict_s: f64,
+    pub grasp_s: f64,
+    pub place_s: f64,
+}
+
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct ObjectResult {
+    pub attempts: usize,
+    pub successes: usize,
+    pub success_rate: f64,
+}
+
+/// `results.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct EvalReport {
+    pub task: EvalTask,
+    pub model: String,
+    pub checkpoint: Option<PathBuf>,
+    /// FNV-1a 64 of the checkpoint file.
+    pub checkpoint_hash: Option<String>,
+    pub seed: u64,
+    pub n_past_actions: usize,
+    pub command_line: String,
+    pub attempts: Vec<AttemptRecord>,
+    pub per_object: BTreeMap<String, ObjectResult>,
+    pub successes: usize,
+    pub success_rate: f64,
+    /// empty_bin: objects still in tote 1, in tote 2, and elsewhere (fallen out) at the end.
+    pub objects_left: Option<usize>,
+    pub objects_moved: Option<usize>,
+    pub objects_lost: Option<usize>,
+    pub wall_s: f64,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum EvalError {
+    #[error(transparent)]
+    Sim(#[from] SimError),
+    #[error(transparent)]
+    Render(#[from] RenderError),
+    #[error("the model failed on attempt {attempt}: {source}")]
+    Model {
+        attempt: usize,
+        source: candle_core::Error,
+    },
+    #[error("cannot write {path}: {message}")]
+    Write { path: PathBuf, message: String },
+    #[error("no objects to evaluate on")]
+    NoObjects,
+}
+
+/// FNV-1a, 64 bit, of a file's bytes (a fingerprint, not a security hash).
+pub fn file_hash(path: &Path) -> Option<String> {
+    let bytes = std::fs::read(path).ok()?;
+    let h = bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
+        (h ^ b as u64).wrapping_mul(0x0100_0000_01b3)
+    });
+    Some(format!("{h:016x}"))
+}
+
+/// Runs an evaluation; `progress` hears about every attempt as it finishes.
+pub fn run_eval(
+    sim: &mut Sim,
+    renderer: &mut Renderer,
+    policy: &mut Policy,
+    config: &EvalConfig,
+    mut progress: impl FnMut(&AttemptRecord),
+) -> Result<EvalReport, EvalError> {
+    if config.objects.is_empty() {
+        return Err(EvalError::NoObjects);
+    }
+    let start = Instant::now();
+    let vis_dir = config.out_dir.join(config.task.vis_dir_name());
+    let results_path = vis_dir.join("results.json");
+    let write_err = |path: &Path, e: &dyn std::fmt::Display| EvalError::Write {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    };
+    std::fs::create_dir_all(&vis_dir).map_err(|e| write_err(&vis_dir, &e))?;
+    // A report from an earlier run must not pass for this one's if this one fails.
+    let _ = std::fs::remove_file(&results_path);
+    let camera = Camera::homework_top_down();
+    let mut attempts = Vec::new();
+    let mut counts = None;
+    match config.task {
+        EvalTask::PickTraining | EvalTask::PickTesting => {
+            for (n, name) in config.objects.iter().enumerate() {
+                for i in 0..config.attempts_per_object {
+                    let seed = (n * 100 + i + 10_000) as u64;
+                    sim.reset(seed, std::slice::from_ref(name))?;
+                    let record = attempt(
+                        sim,
+                        renderer,
+                        &camera,
+                        policy,
+                        &[],
+                        attempts.len(),
+                        Some(name.clone()),
+                        seed,
+                        false,
+                        &vis_dir.join(format!("{name}_{i}.png")),
+                    )?;
+                    progress(&record);
+                    attempts.push(record);
+                }
+            }
+        }
+        EvalTask::EmptyBin => {
+            sim.reset(config.seed, &config.objects)?;
+            let mut past: Vec<ImageGrasp> = Vec::new();
+            for i in 0..config.empty_bin_attempts {
+                if sim.counts().in_tote_1 == 0 {
+                    break;
+                }
+                let recent = &past[past.len().saturating_sub(config.n_past_actions)..];
+                let record = attempt(
+                    sim,
+                    renderer,
+                    &camera,
+                    policy,
+                    recent,
+                    i,
+                    None,
+                    config.seed,
+                    true,
+                    &vis_dir.join(format!("{i}.png")),
+                )?;
+                past.push(record.image_grasp);
+                progress(&record);
+                attempts.push(record);
+            }
+            counts = Some(sim.counts());
+        }
+    }
+    let mut per_object: BTreeMap<String, ObjectResult> = BTreeMap::new();
+    for a in &attempts {
+        let key = match (&a.target_object, &a.object) {
+            (Some(t), _) => Some(t.clone()),
+            (None, Some(o)) => Some(o.clone()),
+            (None, None) => None,
+        };
+        if let Some(key) = key {
+            let r = per_object.entry(key).or_default();
+            r.attempts += 1;
+            r.successes += a.success as usize;
+        }
+    }
+    for r in per_object.values_mut() {
+        r.success_rate = r.successes as f64 / r.attempts.max(1) as f64;
+    }
+    let successes = attempts.iter().filter(|a| a.success).count();
+    let report = EvalReport {
+        task: config.task,
+        model: policy.name().to_string(),
+        checkpoint: config.checkpoint.clone(),
+        checkpoint_hash: config.checkpoint.as_deref().and_then(file_hash),
+        seed: config.seed,
+        n_past_actions: config.n_past_actions,
+        command_line: config.command_line.clone(),
+        success_rate: successes as f64 / attempts.len().max(1) as f64,
+        successes,
+        attempts,
+        per_object,
+        objects_left: counts.map(|c| c.in_tote_1),
+        objects_moved: counts.map(|c| c.in_tote_2),
+        objects_lost: counts.map(|c| c.elsewhere),
+        wall_s: start.elapsed().as_secs_f64(),
+    };
+    let json = serde_json::to_string_pretty(&report).expect("report serialises");
+    write_atomic(&results_path, json.as_bytes()).map_err(|e| write_err(&results_path, &e))?;
+    Ok(report)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn attempt(
+    sim: &mut Sim,
+    renderer: &mut Renderer,
+    camera: &Camera,
+    policy: &mut Policy,
+    past: &[ImageGrasp],
+    index: usize,
+    target_object: Option<String>,
+    scene_seed: u64,
+    place: bool,
+    vis_path: &Path,
+) -> Result<AttemptRecord, EvalError> {
+    let obs = renderer.observe(&sim.snapshot(false), camera)?;
+    let rgb = obs.rgb_image();
+    let t = Instant::now();
+    let (grasp, affordance, vis) =
+        choose(policy, &rgb, past).map_err(|source| EvalError::Model {
+            attempt: index,
+            source,
+        })?;
+    let predict_s = t.elapsed().as_secs_f64();
+    save_png_atomic(vis_path, &vis).map_err(|e| EvalError::Write {
+        path: vis_path.to_path_buf(),
+        message: e.to_string(),
+    })?;
+    let mut record = AttemptRecord {
+        index,
+        target_object,
+        scene_seed,
+        image_grasp: grasp,
+        world_grasp: None,
+        affordance,
+        success: false,
+        object: None,
+        failure_reason: None,
+        placed_in_tote_2: None,
+        visualisation: vis_path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default(),
+        timings: AttemptTimings {
+            predict_s,
+            ..Default::default()
+        },
+    };
+    let world = match obs.world_grasp(camera, &grasp) {
+        Ok(w) => w,
+        Err(e) => {
+            tracing::warn!(attempt = index, error = %e, "predicted grasp has no usable pixel");
+            record.failure_reason = Some("invalid_pixel".into());
+            return Ok(record);
+        }
+    };
+    record.world_grasp = Some(world);
+    let t = Instant::now();
+    let outcome = sim.execute_grasp(&world);
+    record.timings.grasp_s = t.elapsed().as_secs_f64();
+    record.success = outcome.success;
+    record.object = outcome.object.clone();
+    record.failure_reason = outcome.reason.map(|r| {
+        serde_json::to_value(r)
+            .ok()
+            .and_then(|v| v.as_str().map(str::to_string))
+            .unwrap_or_default()
+    });
+    if place && outcome.success {
+        let t = Instant::now();
+        record.placed_in_tote_2 = Some(sim.execute_place().in_tote_2);
+        record.timings.place_s = t.elapsed().as_secs_f64();
+    }
+    Ok(record)
+}
+
+fn choose(
+    policy: &mut Policy,
+    rgb: &RgbImage,
+    past: &[ImageGrasp],
+) -> candle_core::Result<(ImageGrasp, Option<f32>, RgbImage)> {
+    match policy {
+        Policy::Model(net) => {
+            let p = predict(net, rgb, past)?;
+            Ok((p.grasp, p.affordance, p.visualisation))
+        }
+        Policy::Random(rng) => {
+            let grasp = ImageGrasp::new(
+                rng.random_range(18..=110) as f64,
+                rng.random_range(28..=100) as f64,
+                bin_angle_deg(rng.random_range(0..ROTATION_BINS)),
+            );
+            Ok((grasp, None, action_visualisation(rgb, &grasp, None)))
+        }
+    }
+}
+
+/// A random-grasp policy with its own seeded stream.
+pub fn random_policy(seed: u64) -> Policy {
+    Policy::Random(ChaCha8Rng::seed_from_u64(seed))
+}
+
+impl EvalReport {
+    /// The summary table printed after a run.
+    pub fn summary(&self) -> String {
+        let mut s = format!(
+            "{} with {} ({} attempts)\n{:<22} {:>8} {:>9} {:>7}\n",
+            self.task.name(),
+            self.model,
+            self.attempts.len(),
+            "object",
+            "attempts",
+            "successes",
+            "rate"
+        );
+        for (name, r) in &self.per_object {
+            s += &format!(
+                "{name:<22} {:>8} {:>9} {:>6.0}%\n",
+                r.attempts,
+                r.successes,
+                100.0 * r.success_rate
+            );
+        }
+        s += &format!(
+            "{:<22} {:>8} {:>9} {:>6.1}%\n",
+            "all",
+            self.attempts.len(),
+            self.successes,
+            100.0 * self.success_rate
+        );
+        if let (Some(l), Some(m), Some(o)) =
+            (self.objects_left, self.objects_moved, self.objects_lost)
+        {
+            s += &format!("objects left in tote 1: {l}, moved to tote 2: {m}, lost: {o}\n");
+        }
+        s += &format!("wall time {:.1} s", self.wall_s);
+        s
+    }
+}

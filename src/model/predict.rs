@@ -1,0 +1,240 @@
+//! Grasp prediction. Affordance: the 8 rotated observations (image rotated by `-a_k`) as one batch,
+//! sigmoid, optional failure suppression, argmax over (bin, y, x), the winning pixel rotated back by
+//! `+a_k`. Action regression: one forward pass and `recover_action`. Both come with the homework's
+//! visualisation.
+
+use candle_core::Device;
+use image::{Rgb, RgbImage};
+
+use super::Net;
+use super::action_regression::ActionRegression;
+use super::mini_unet::{MiniUNet, images_to_tensor};
+use crate::dataset::transforms::recover_action;
+use crate::grasp::{ImageGrasp, ROTATION_BINS, bin_angle_deg, nearest_bin};
+use crate::vision::colormap::viridis_image;
+use crate::vision::draw::draw_grasp;
+use crate::vision::gaussian::gaussian_map;
+use crate::vision::warp::{rotate_image, rotate_point};
+
+/// Spread of the Gaussian subtracted around a past attempt (px).
+pub const SUPPRESSION_SIGMA_PX: f64 = 4.0;
+/// Colour of a predicted grasp in the visualisations.
+pub const PREDICTION_COLOR: [u8; 3] = [0, 255, 0];
+
+/// What the affordance model predicts for one observation.
+#[derive(Debug, Clone)]
+pub struct AffordancePrediction {
+    /// The grasp in the original image: `(x, y)` rotated back, angle `a_k` of the winning bin.
+    pub grasp: ImageGrasp,
+    pub bin: usize,
+    /// The winning pixel in rotated image `bin`.
+    pub pixel_in_rotated: (u32, u32),
+    /// The (suppressed) affordance at the winning pixel.
+    pub affordance: f32,
+    /// The 8 heat maps after the sigmoid (before suppression), row-major, `width * height` each;
+    /// map `k` is in the frame of rotated image `k`.
+    pub heatmaps: Vec<Vec<f32>>,
+    /// The 8 rotated observations.
+    pub rotated: Vec<RgbImage>,
+    pub width: u32,
+    pub height: u32,
+}
+
+/// Runs the affordance model on `image`; `past_attempts` (most recent last) are suppressed in their
+/// bins before the argmax.
+pub fn predict_affordance(
+    model: &MiniUNet,
+    image: &RgbImage,
+    past_attempts: &[ImageGrasp],
+) -> candle_core::Result<AffordancePrediction> {
+    let (w, h) = image.dimensions();
+    let rotated: Vec<RgbImage> = (0..ROTATION_BINS)
+        .map(|k| rotate_image(image, -bin_angle_deg(k)))
+        .collect();
+    let refs: Vec<&RgbImage> = rotated.iter().collect();
+    let x = images_to_tensor(&refs, &Device::Cpu)?;
+    let probabilities = candle_nn::ops::sigmoid(&model.forward_fast(&x)?)?;
+    let heatmaps: Vec<Vec<f32>> = (0..ROTATION_BINS)
+        .map(|k| probabilities.get(k)?.flatten_all()?.to_vec1::<f32>())
+        .collect::<candle_core::Result<_>>()?;
+    let (bin, pixel, affordance) = pick_from_heatmaps(&heatmaps, past_attempts, w, h);
+    Ok(AffordancePrediction {
+        grasp: rotated_pixel_to_grasp(pixel, bin, w, h),
+        bin,
+        pixel_in_rotated: pixel,
+        affordance,
+        heatmaps,
+        rotated,
+        width: w,
+        height: h,
+    })
+}
+
+impl AffordancePrediction {
+    /// The homework's layout: the 8 (rotated image | heat map) pairs in a 4 x 2 grid, rows split by a
+    /// grey line, the grasp drawn (horizontal) on the winning rotated image.
+    pub fn visualisation(&self) -> RgbImage {
+        let (w, h) = (self.width, self.height);
+        let separator = 2;
+        let rows = ROTATION_BINS as u32 / 2;
+        let mut canvas = RgbImage::from_pixel(
+            4 * w,
+            rows * h + (rows - 1) * separator,
+            Rgb([127, 127, 127]),
+        );
+        for k in 0..ROTATION_BINS {
+            let (row, col) = (k as u32 / 2, k as u32 % 2);
+            let mut left = self.rotated[k].clone();
+            if k == self.bin {
+                let (px, py) = self.pixel_in_rotated;
+                draw_grasp(
+                    &mut left,
+                    &ImageGrasp::new(px as f64, py as f64, 0.0),
+                    PREDICTION_COLOR,
+                );
+            }
+            let right = viridis_image(&self.heatmaps[k], w, h, 0.0, 1.0);
+            let (x0, y0) = (col * 2 * w, row * (h + separator));
+            image::imageops::replace(&mut canvas, &left, x0 as i64, y0 as i64);
+            image::imageops::replace(&mut canvas, &right, (x0 + w) as i64, y0 as i64);
+        }
+        canvas
+    }
+}
+
+/// The action-regression model's grasp for `image`.
+pub fn predict_action(
+    model: &ActionRegression,
+    image: &RgbImage,
+) -> candle_core::Result<ImageGrasp> {
+    let x = images_to_tensor(&[image], &Device::Cpu)?;
+    let out = model.forward(&x, true)?.get(0)?.to_vec1::<f32>()?;
+    Ok(recover_action([out[0], out[1], out[2]]))
+}
+
+/// The image with a grasp drawn in the prediction colour (and an optional target in white).
+pub fn action_visualisation(
+    image: &RgbImage,
+    prediction: &ImageGrasp,
+    target: Option<&ImageGrasp>,
+) -> RgbImage {
+    let mut img = image.clone();
+    if let Some(t) = target {
+        draw_grasp(&mut img, t, [255, 255, 255]);
+    }
+    draw_grasp(&mut img, prediction, PREDICTION_COLOR);
+    img
+}
+
+/// One prediction of either model: the grasp, its score (affordance only) and the visualisation.
+pub struct Prediction {
+    pub grasp: ImageGrasp,
+    pub affordance: Option<f32>,
+    pub visualisation: RgbImage,
+    pub heatmaps: Option<AffordancePrediction>,
+}
+
+/// Predicts with whichever network `net` is.
+pub fn predict(
+    net: &Net,
+    image: &RgbImage,
+    past_attempts: &[ImageGrasp],
+) -> candle_core::Result<Prediction> {
+    Ok(match net {
+        Net::Affordance(m) => {
+            let p = predict_affordance(m, image, past_attempts)?;
+            Prediction {
+                grasp: p.grasp,
+                affordance: Some(p.affordance),
+                visualisation: p.visualisation(),
+                heatmaps: Some(p),
+            }
+        }
+        Net::ActionRegression(m) => {
+            let grasp = predict_action(m, image)?;
+            Prediction {
+                grasp,
+                affordance: None,
+                visualisation: action_visualisation(image, &grasp, None),
+                heatmaps: None,
+            }
+        }
+    })
+}
+
+/// The argmax over (bin, y, x) of the 8 heat maps after subtracting a Gaussian (sigma 4 px, peak 1)
+/// around each past attempt in its own bin (at its position in that bin's rotated frame). Returns the
+/// bin, the pixel in that rotated frame and the suppressed value; NaN never wins.
+pub fn pick_from_heatmaps(
+    heatmaps: &[Vec<f32>],
+    past_attempts: &[ImageGrasp],
+    width: u32,
+    height: u32,
+) -> (usize, (u32, u32), f32) {
+    let mut scored = heatmaps.to_vec();
+    for past in past_attempts {
+        let k = nearest_bin(past.angle_deg);
+        let centre = rotate_point((past.x, past.y), -bin_angle_deg(k), width, height);
+        if let Some(map) = scored.get_mut(k) {
+            for (v, g) in
+                map.iter_mut()
+                    .zip(gaussian_map(width, height, centre, SUPPRESSION_SIGMA_PX))
+            {
+                *v -= g;
+            }
+        }
+    }
+    let (mut best, mut best_value) = ((0, 0), f32::NEG_INFINITY);
+    for (k, map) in scored.iter().enumerate() {
+        for (i, &v) in map.iter().enumerate() {
+            if v > best_value {
+                (best, best_value) = ((k, i), v);
+            }
+        }
+    }
+    let (bin, index) = best;
+    (
+        bin,
+        ((index as u32) % width, (index as u32) / width),
+        best_value,
+    )
+}
+
+/// Where a pixel of rotated image `bin` is in the original image, as a grasp of angle `a_bin`.
+pub fn rotated_pixel_to_grasp(
+    pixel: (u32, u32),
+    bin: usize,
+    width: u32,
+    height: u32,
+) -> ImageGrasp {
+    let p = rotate_point(
+        (pixel.0 as f64, pixel.1 as f64),
+        bin_angle_deg(bin),
+        width,
+        height,
+    );
+    ImageGrasp::new(p.0, p.1, bin_angle_deg(bin))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_pixel_in_rotation_2_maps_back_by_plus_45_degrees() {
+        // Rotating the image by -45 moves (96, 64) to where? Back-rotating must return it.
+        let original = (96.0, 64.0);
+        let rotated = rotate_point(original, -45.0, 128, 128);
+        let g = rotated_pixel_to_grasp(
+            (rotated.0.round() as u32, rotated.1.round() as u32),
+            2,
+            128,
+            128,
+        );
+        assert!(
+            (g.x - original.0).abs() < 1.0 && (g.y - original.1).abs() < 1.0,
+            "{g:?}"
+        );
+        assert_eq!(g.angle_deg, 45.0);
+    }
+}

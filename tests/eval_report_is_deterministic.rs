@@ -1,0 +1,93 @@
+//! An evaluation writes one visualisation per attempt and a results.json whose content, apart from
+//! timings, is the same when the run is repeated with the same seed.
+
+mod common;
+
+use pickmap::eval::{EvalConfig, EvalTask, Policy, random_policy, run_eval};
+use pickmap::model::{ModelKind, Net};
+
+fn without_timings(mut v: serde_json::Value) -> serde_json::Value {
+    v.as_object_mut().unwrap().remove("wall_s");
+    for a in v["attempts"].as_array_mut().unwrap() {
+        a.as_object_mut().unwrap().remove("timings");
+    }
+    v
+}
+
+fn config(task: EvalTask, objects: &[&str], out: &std::path::Path) -> EvalConfig {
+    EvalConfig {
+        task,
+        objects: common::sim::names(objects),
+        seed: 3,
+        attempts_per_object: 2,
+        empty_bin_attempts: 2,
+        n_past_actions: 1,
+        out_dir: out.to_path_buf(),
+        checkpoint: None,
+        command_line: "test".into(),
+    }
+}
+
+#[test]
+fn pick_training_twice_gives_the_same_report() {
+    let objects = ["YcbTomatoSoupCan"];
+    let mut sim = common::sim::sim_with(&objects);
+    let mut renderer = common::renderer();
+    let mut reports = Vec::new();
+    for run in 0..2 {
+        let out = common::temp_dir(&format!("eval-{run}"));
+        let cfg = config(EvalTask::PickTraining, &objects, out.path());
+        let mut seen = 0;
+        let report = run_eval(&mut sim, &mut renderer, &mut random_policy(7), &cfg, |_| {
+            seen += 1
+        })
+        .unwrap();
+        assert_eq!(seen, 2);
+        assert_eq!(report.attempts.len(), 2);
+        // The homework seeds: object 0, attempts 0 and 1.
+        assert_eq!(report.attempts[1].scene_seed, 10_001);
+        let dir = out.path().join("eval_pick_training_vis");
+        for i in 0..2 {
+            assert!(dir.join(format!("YcbTomatoSoupCan_{i}.png")).is_file());
+        }
+        let json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("results.json")).unwrap())
+                .unwrap();
+        assert_eq!(json["task"], "pick_training");
+        assert_eq!(json["model"], "random");
+        assert_eq!(json["per_object"]["YcbTomatoSoupCan"]["attempts"], 2);
+        reports.push(without_timings(json));
+    }
+    assert_eq!(reports[0], reports[1]);
+}
+
+#[test]
+fn empty_bin_with_a_model_records_grasps_and_counts() {
+    let objects = ["YcbTomatoSoupCan", "YcbFoamBrick", "YcbTennisBall"];
+    let mut sim = common::sim::sim_with(&objects);
+    let mut renderer = common::renderer();
+    let (net, _) = Net::new_seeded(ModelKind::Affordance, 0, &candle_core::Device::Cpu).unwrap();
+    let out = common::temp_dir("eval-empty-bin");
+    let cfg = config(EvalTask::EmptyBin, &objects, out.path());
+    let report = run_eval(
+        &mut sim,
+        &mut renderer,
+        &mut Policy::Model(net),
+        &cfg,
+        |_| {},
+    )
+    .unwrap();
+    assert_eq!(report.attempts.len(), 2);
+    assert_eq!(
+        report.objects_left.unwrap() + report.objects_moved.unwrap() + report.objects_lost.unwrap(),
+        3
+    );
+    for a in &report.attempts {
+        assert!(a.affordance.is_some());
+        assert!(a.world_grasp.is_some() || a.failure_reason.as_deref() == Some("invalid_pixel"));
+    }
+    // The homework layout: 4 rows of two (rotated image | heat map) pairs, 2 px grey separators.
+    let vis = image::open(out.path().join("eval_empty_bin_vis/0.png")).unwrap();
+    assert_eq!((vis.width(), vis.height()), (4 * 128, 4 * 128 + 3 * 2));
+    assert!(out.path().join("eval_empty_bin_vis/results.json").is_file());
+}
