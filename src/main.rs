@@ -49,6 +49,16 @@ enum Command {
     Eval(EvalArgs),
     /// Oracle labels, training of both models and all evaluations in one go, with a Markdown report.
     Pipeline(PipelineArgs),
+    /// Open the desktop app (the default without a subcommand).
+    Gui(GuiArgs),
+    /// Check an affordance checkpoint on the test split: where each label's bin map peaks.
+    #[command(name = "check-peaks")]
+    CheckPeaks {
+        #[arg(long, default_value = "data/affordance/best.safetensors")]
+        checkpoint: PathBuf,
+        #[arg(long, default_value = "data/labels")]
+        labels: PathBuf,
+    },
     /// Turn a homework PyTorch checkpoint ({"model_state_dict": ...}) into an affordance checkpoint.
     #[command(name = "import-torch")]
     ImportTorch {
@@ -78,6 +88,32 @@ struct TrainArgs {
     out: Option<PathBuf>,
     #[arg(long, default_value_t = 0)]
     seed: u64,
+}
+
+#[derive(Args, Default)]
+struct GuiArgs {
+    /// The panel to open: label, train or eval.
+    #[arg(long, default_value = "label")]
+    mode: String,
+    /// Labels folder (homework format).
+    #[arg(long, default_value = "data/labels")]
+    labels: PathBuf,
+    /// Folder of the trained models (data/<model>/best.safetensors).
+    #[arg(long, default_value = "data")]
+    data: PathBuf,
+    #[command(flatten)]
+    set: ObjectSetArg,
+    /// Save a PNG screenshot of the window after --frames frames and close (CI).
+    #[arg(long)]
+    screenshot: Option<PathBuf>,
+    #[arg(long, default_value_t = 30)]
+    frames: u32,
+    /// Write the UI thread's frame times (ms) to this file on close.
+    #[arg(long)]
+    frame_times: Option<PathBuf>,
+    /// Start training at once (train mode), e.g. to measure the frame time while it runs.
+    #[arg(long)]
+    start_training: bool,
 }
 
 #[derive(Args)]
@@ -227,7 +263,7 @@ enum BenchCommand {
     },
 }
 
-#[derive(Args, Clone)]
+#[derive(Args, Clone, Default)]
 struct ObjectSetArg {
     /// Folder of objects in the homework layout (<DIR>/<Name>/model.urdf); default: the shipped set.
     #[arg(long = "object-set", alias = "object_set", value_name = "DIR")]
@@ -304,12 +340,19 @@ fn run(cli: Cli) -> Result<()> {
         Some(Command::ImportTorch { file, out }) => import_torch(&file, &out),
         Some(Command::Label(args)) => {
             if !cli.headless {
-                bail!(
-                    "the labeling GUI is not part of this build yet; run `pickmap label --headless` for oracle labels"
-                );
+                return gui(GuiArgs {
+                    mode: "label".into(),
+                    labels: args.out,
+                    data: PathBuf::from("data"),
+                    set: args.set,
+                    frames: 30,
+                    ..Default::default()
+                });
             }
             label(args)
         }
+        Some(Command::Gui(args)) => gui(args),
+        Some(Command::CheckPeaks { checkpoint, labels }) => check_peaks(&checkpoint, &labels),
         Some(Command::Bench(BenchCommand::Sim {
             attempts,
             seed,
@@ -329,9 +372,13 @@ fn run(cli: Cli) -> Result<()> {
             if cli.headless {
                 bail!("nothing to do: name a subcommand (see `pickmap --help`)");
             }
-            bail!(
-                "the desktop app is not part of this build yet; run a subcommand, e.g. `pickmap render --headless` (see `pickmap --help`)"
-            );
+            gui(GuiArgs {
+                mode: "label".into(),
+                labels: PathBuf::from("data/labels"),
+                data: PathBuf::from("data"),
+                frames: 30,
+                ..Default::default()
+            })
         }
     }
 }
@@ -736,6 +783,47 @@ fn oracle_empty_bin(seeds: &[u64], attempts: usize, set: &ObjectSetArg) -> Resul
         seeds.len()
     );
     Ok(())
+}
+
+fn check_peaks(checkpoint: &std::path::Path, labels: &std::path::Path) -> Result<()> {
+    use pickmap::model::{ModelKind, Net};
+    let (net, _) = Net::load(ModelKind::Affordance, checkpoint, &candle_core::Device::Cpu)?;
+    let Net::Affordance(model) = net else {
+        unreachable!("loaded as affordance")
+    };
+    let checks = pickmap::train::test_split_peaks(&model, labels)?;
+    let within = checks.iter().filter(|c| c.distance_px <= 3.0).count();
+    for c in &checks {
+        println!(
+            "{}_{}: peak {:.1} px from the label{}",
+            c.object,
+            c.index,
+            c.distance_px,
+            if c.distance_px <= 3.0 {
+                ""
+            } else {
+                " (more than 3 px)"
+            }
+        );
+    }
+    println!("{within} of {} test images peak within 3 px", checks.len());
+    Ok(())
+}
+
+fn gui(args: GuiArgs) -> Result<()> {
+    use pickmap::gui::{AppOptions, Tab};
+    let tab: Tab = args.mode.parse().map_err(anyhow::Error::msg)?;
+    pickmap::gui::run(AppOptions {
+        tab,
+        labels_dir: args.labels,
+        data_dir: args.data,
+        object_set: args.set.object_set,
+        screenshot: args.screenshot,
+        screenshot_after_frames: args.frames,
+        frame_times: args.frame_times,
+        start_training: args.start_training,
+    })
+    .map_err(|e| anyhow::anyhow!("the desktop app failed: {e} (no display? use --headless subcommands, or run under xvfb-run)"))
 }
 
 fn import_torch(file: &std::path::Path, out: &std::path::Path) -> Result<()> {

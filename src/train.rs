@@ -441,3 +441,40 @@ fn save_vis(
         message: e.to_string(),
     })
 }
+
+/// Where the affordance map of a test image peaks, against its label.
+#[derive(Debug, Clone, Serialize)]
+pub struct PeakCheck {
+    pub object: String,
+    pub index: usize,
+    /// Distance (px) between the peak of the label's bin map and the label's centre, both in the
+    /// rotated frame of that bin.
+    pub distance_px: f64,
+}
+
+/// For every test-split image (the training split rule), the peak of the label's bin heat map
+/// against the labelled centre: the "peaks within 3 px" check.
+pub fn test_split_peaks(
+    model: &crate::model::mini_unet::MiniUNet,
+    labels_dir: &Path,
+) -> Result<Vec<PeakCheck>, TrainError> {
+    let samples = load_samples(labels_dir)?;
+    let (_, test_idx) = train_test_split(samples.len(), SPLIT_SEED);
+    let mut out = Vec::new();
+    for i in test_idx {
+        let s = &samples[i];
+        let ex = affordance_example(&s.image, &s.grasp);
+        let x = images_to_tensor(&[&ex.input], &Device::Cpu)?;
+        let logits = model.forward_fast(&x)?.flatten_all()?;
+        let best = logits.argmax(0)?.to_scalar::<u32>()? as usize;
+        let w = ex.input.width() as usize;
+        let (px, py) = ((best % w) as f64, (best / w) as f64);
+        let (cx, cy) = ex.rotated_centre;
+        out.push(PeakCheck {
+            object: s.object.clone(),
+            index: s.index,
+            distance_px: ((px - cx).powi(2) + (py - cy).powi(2)).sqrt(),
+        });
+    }
+    Ok(out)
+}

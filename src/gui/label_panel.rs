@@ -1,0 +1,330 @@
+//! Label mode (the homework labeler) with the predict / debug tools: camera view with the grasp
+//! overlay, the animated scene view, progress, key legend, and the model's 8 heat maps on demand.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use egui::{Color32, Vec2};
+
+use super::camera_view::{camera_key_commands, camera_view};
+use super::scene_view::SceneView;
+use super::texture::TextureSlot;
+use crate::grasp::{ImageGrasp, ROTATION_BINS, bin_angle_deg};
+use crate::model::predict::{AffordancePrediction, predict};
+use crate::model::{ModelKind, Net};
+use crate::render::{Gpu, Renderer};
+use crate::scene::object_set::Split;
+use crate::scene::{ObjectSet, Workcell};
+use crate::session::{LabelCommand, LabelEvent, LabelSession};
+use crate::sim::Sim;
+use crate::vision::colormap::viridis_image;
+
+/// Which image the camera view shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CameraImage {
+    Rgb,
+    Depth,
+    Mask,
+}
+
+pub struct LabelPanel {
+    pub session: Option<LabelSession>,
+    error: Option<String>,
+    camera_texture: TextureSlot,
+    heatmap_textures: Vec<TextureSlot>,
+    scene: SceneView,
+    pub zoom: f32,
+    pub image: CameraImage,
+    /// Simulated seconds per real second while the robot moves.
+    pub speed: f32,
+    pub animate: bool,
+    last_event: Option<LabelEvent>,
+    prediction: Option<(AffordancePrediction, String)>,
+    predicted: Option<ImageGrasp>,
+    model_kind: ModelKind,
+    data_dir: PathBuf,
+    camera_dirty: bool,
+    pending_command: Option<LabelCommand>,
+    pending_predict: bool,
+    pending_use: Option<ImageGrasp>,
+}
+
+impl LabelPanel {
+    pub fn new(gpu: Arc<Gpu>, labels_dir: PathBuf, object_set: Option<PathBuf>) -> Self {
+        let data_dir = labels_dir
+            .parent()
+            .map(PathBuf::from)
+            .unwrap_or_else(|| "data".into());
+        let (session, error) = match open_session(&gpu, labels_dir, object_set) {
+            Ok(s) => (Some(s), None),
+            Err(e) => (None, Some(e)),
+        };
+        Self {
+            session,
+            error,
+            camera_texture: TextureSlot::default(),
+            heatmap_textures: (0..ROTATION_BINS).map(|_| TextureSlot::default()).collect(),
+            scene: SceneView::default(),
+            zoom: 4.0,
+            image: CameraImage::Rgb,
+            speed: 1.0,
+            animate: true,
+            last_event: None,
+            prediction: None,
+            predicted: None,
+            model_kind: ModelKind::Affordance,
+            data_dir,
+            camera_dirty: true,
+            pending_command: None,
+            pending_predict: false,
+            pending_use: None,
+        }
+    }
+
+    /// Applies a command to the session (the GUI's clicks and keys end up here).
+    pub fn apply(&mut self, command: LabelCommand) {
+        let Some(session) = self.session.as_mut() else {
+            return;
+        };
+        match session.apply(command) {
+            Ok(Some(event)) => {
+                if !matches!(event, LabelEvent::Started) {
+                    self.camera_dirty = true;
+                    self.prediction = None;
+                    self.predicted = None;
+                }
+                if matches!(event, LabelEvent::Started) && !self.animate {
+                    let r = session.apply(LabelCommand::Skip);
+                    self.note(r);
+                    return;
+                }
+                self.last_event = Some(event);
+            }
+            Ok(None) => {}
+            Err(e) => self.error = Some(e.to_string()),
+        }
+    }
+
+    fn note(&mut self, r: Result<Option<LabelEvent>, crate::session::SessionError>) {
+        match r {
+            Ok(Some(e)) => {
+                self.camera_dirty = true;
+                self.last_event = Some(e);
+            }
+            Ok(None) => {}
+            Err(e) => self.error = Some(e.to_string()),
+        }
+    }
+
+    pub fn last_event(&self) -> Option<&LabelEvent> {
+        self.last_event.as_ref()
+    }
+
+    pub fn status(&self) -> String {
+        if let Some(e) = &self.error {
+            return format!("error: {e}");
+        }
+        match &self.session {
+            Some(s) if s.is_running() => {
+                format!("{} - the robot is trying the grasp (S skips)", s.progress())
+            }
+            Some(s) => format!("{} - {}", s.progress(), s.message),
+            None => "no labeling session".into(),
+        }
+    }
+
+    fn run_prediction(&mut self) {
+        let Some(session) = &self.session else { return };
+        let path = self
+            .data_dir
+            .join(self.model_kind.name())
+            .join("best.safetensors");
+        let result = Net::load(self.model_kind, &path, &candle_core::Device::Cpu)
+            .map_err(|e| e.to_string())
+            .and_then(|(net, _)| {
+                predict(&net, &session.observation().rgb_image(), &[]).map_err(|e| e.to_string())
+            });
+        match result {
+            Ok(p) => {
+                self.predicted = Some(p.grasp);
+                self.prediction = p.heatmaps.map(|h| (h, path.display().to_string()));
+                self.camera_dirty = true;
+            }
+            Err(e) => self.error = Some(e),
+        }
+    }
+
+    pub fn ui(&mut self, ui: &mut egui::Ui) {
+        let Some(session) = self.session.as_mut() else {
+            ui.label(self.error.clone().unwrap_or_default());
+            return;
+        };
+        // Animation: real time by default, scaled by the speed control.
+        if session.is_running() {
+            let dt = ui.input(|i| i.stable_dt).min(0.1);
+            let steps = ((dt * self.speed * 240.0).round() as usize).max(1);
+            let r = session.tick(steps);
+            self.note(r);
+            ui.ctx().request_repaint();
+        }
+        for command in camera_key_commands(ui.ctx()) {
+            self.apply(command);
+        }
+        let Some(session) = self.session.as_mut() else {
+            return;
+        };
+        if self.camera_dirty {
+            let obs = session.observation();
+            let img = match self.image {
+                CameraImage::Rgb => obs.rgb_image(),
+                CameraImage::Depth => obs.depth_image(),
+                CameraImage::Mask => obs.mask_color_image(),
+            };
+            self.camera_texture.set_rgb(ui.ctx(), "camera", &img, true);
+            self.camera_dirty = false;
+        }
+        let (w, h) = (session.observation().width, session.observation().height);
+        let pending = session.pending();
+        let progress = session.progress();
+        let mut clicked = None;
+        ui.horizontal_top(|ui| {
+            ui.vertical(|ui| {
+                ui.heading(&progress);
+                if let Some(t) = self.camera_texture.get() {
+                    let shown = pending.or(self.predicted);
+                    let color = if pending.is_some() { Color32::from_rgb(255, 60, 60) } else { Color32::GREEN };
+                    clicked = camera_view(ui, t, [w, h], self.zoom, shown, color);
+                }
+                match pending {
+                    Some(g) => ui.monospace(format!("grasp pixel ({:.0}, {:.0}), angle {:.1} deg", g.x, g.y, g.angle_deg)),
+                    None => ui.monospace("click the image to place a grasp"),
+                };
+                ui.label("Keys: click = grasp point | A = 22.5 deg counter-clockwise | D = clockwise | Q / Enter = try it | Esc = clear | Backspace = undo | S = skip animation");
+                ui.horizontal(|ui| {
+                    ui.add(egui::Slider::new(&mut self.zoom, 4.0..=8.0).text("zoom"));
+                    let before = self.image;
+                    ui.selectable_value(&mut self.image, CameraImage::Rgb, "RGB");
+                    ui.selectable_value(&mut self.image, CameraImage::Depth, "depth");
+                    ui.selectable_value(&mut self.image, CameraImage::Mask, "mask");
+                    if before != self.image {
+                        self.camera_dirty = true;
+                    }
+                });
+                ui.horizontal(|ui| {
+                    ui.checkbox(&mut self.animate, "animate");
+                    ui.add(egui::Slider::new(&mut self.speed, 0.25..=8.0).logarithmic(true).text("speed"));
+                });
+            });
+            ui.vertical(|ui| {
+                let size = Vec2::new((ui.available_width() - 8.0).max(200.0), 420.0);
+                let snapshot = session.scene_snapshot();
+                self.scene.ui(ui, session.renderer_mut(), &snapshot, size);
+                ui.horizontal(|ui| {
+                    if ui.button("reset view").clicked() {
+                        self.scene.reset();
+                    }
+                    if ui.button("confirm (Enter)").clicked() {
+                        clicked = None;
+                        self.pending_command = Some(LabelCommand::Confirm);
+                    }
+                    if ui.button("skip animation (S)").clicked() {
+                        self.pending_command = Some(LabelCommand::Skip);
+                    }
+                    if ui.button("undo (Backspace)").clicked() {
+                        self.pending_command = Some(LabelCommand::Undo);
+                    }
+                });
+                ui.separator();
+                ui.horizontal(|ui| {
+                    ui.label("predict with");
+                    ui.selectable_value(&mut self.model_kind, ModelKind::Affordance, "affordance");
+                    ui.selectable_value(&mut self.model_kind, ModelKind::ActionRegression, "action regression");
+                    if ui.button("predict").clicked() {
+                        self.pending_predict = true;
+                    }
+                    if let Some(g) = self.predicted
+                        && ui.button("use prediction").clicked()
+                    {
+                        self.pending_use = Some(g);
+                    }
+                });
+            });
+        });
+        if let Some((x, y)) = clicked {
+            self.apply(LabelCommand::SetPixel { x, y });
+        }
+        if let Some(c) = self.pending_command.take() {
+            self.apply(c);
+        }
+        if std::mem::take(&mut self.pending_predict) {
+            self.run_prediction();
+        }
+        if let Some(g) = self.pending_use.take() {
+            self.apply(LabelCommand::SetPixel {
+                x: g.x.round().max(0.0) as u32,
+                y: g.y.round().max(0.0) as u32,
+            });
+            let turns = (g.angle_deg / 22.5).round() as usize;
+            for _ in 0..turns {
+                self.apply(LabelCommand::RotateClockwise);
+            }
+        }
+        self.heatmap_strip(ui);
+    }
+
+    fn heatmap_strip(&mut self, ui: &mut egui::Ui) {
+        let Some((p, source)) = &self.prediction else {
+            return;
+        };
+        ui.separator();
+        ui.label(format!(
+            "affordance maps of {source}: best bin {} ({} deg), value {:.3}",
+            p.bin,
+            bin_angle_deg(p.bin),
+            p.affordance
+        ));
+        let hover = ui.ctx().pointer_hover_pos();
+        ui.horizontal(|ui| {
+            for k in 0..ROTATION_BINS {
+                let img = viridis_image(&p.heatmaps[k], p.width, p.height, 0.0, 1.0);
+                self.heatmap_textures[k].set_rgb(ui.ctx(), &format!("heatmap {k}"), &img, true);
+                if let Some(t) = self.heatmap_textures[k].get() {
+                    ui.vertical(|ui| {
+                        let r = ui.add(egui::Image::new((t.id(), Vec2::splat(96.0))));
+                        let mark = if k == p.bin { " (best)" } else { "" };
+                        ui.label(format!("{} deg{mark}", bin_angle_deg(k)));
+                        if let Some(pos) = hover.filter(|pos| r.rect.contains(*pos)) {
+                            let x = ((pos.x - r.rect.min.x) / 96.0 * p.width as f32) as u32;
+                            let y = ((pos.y - r.rect.min.y) / 96.0 * p.height as f32) as u32;
+                            let v = p.heatmaps[k]
+                                .get((y * p.width + x) as usize)
+                                .copied()
+                                .unwrap_or(0.0);
+                            ui.label(format!("{v:.3} at ({x}, {y})"));
+                        }
+                    });
+                }
+            }
+        });
+    }
+}
+
+fn open_session(
+    gpu: &Gpu,
+    labels_dir: PathBuf,
+    object_set: Option<PathBuf>,
+) -> Result<LabelSession, String> {
+    let dir = object_set.unwrap_or_else(ObjectSet::default_dir);
+    let set = ObjectSet::open(&dir).map_err(|e| e.to_string())?;
+    let names = set.names_in(Split::Train);
+    let models = names
+        .iter()
+        .map(|n| set.load(n))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| e.to_string())?;
+    let workcell =
+        Workcell::load(&crate::scene::object_set::assets_dir()).map_err(|e| e.to_string())?;
+    let sim = Sim::new(workcell, models).map_err(|e| e.to_string())?;
+    let renderer = Renderer::new(gpu.clone());
+    LabelSession::new(sim, renderer, names, 12, labels_dir).map_err(|e| e.to_string())
+}

@@ -1,0 +1,206 @@
+//! The desktop app (the only module that names egui/eframe): label, train and evaluate in one window
+//! over the headless core. Long work runs on worker threads; panels poll channels and draw.
+
+mod camera_view;
+mod eval_panel;
+mod label_panel;
+mod scene_view;
+mod texture;
+mod train_panel;
+
+pub use camera_view::{CAMERA_VIEW_LABEL, camera_key_commands};
+pub use eval_panel::EvalPanel;
+pub use label_panel::LabelPanel;
+pub use train_panel::TrainPanel;
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use crate::render::Gpu;
+
+/// Which panel is shown.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Tab {
+    Label,
+    Train,
+    Eval,
+}
+
+impl std::str::FromStr for Tab {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "label" => Ok(Self::Label),
+            "train" => Ok(Self::Train),
+            "eval" => Ok(Self::Eval),
+            other => Err(format!(
+                "unknown mode '{other}' (expected label, train or eval)"
+            )),
+        }
+    }
+}
+
+/// Options of a window.
+#[derive(Debug, Clone)]
+pub struct AppOptions {
+    pub tab: Tab,
+    pub labels_dir: PathBuf,
+    pub data_dir: PathBuf,
+    pub object_set: Option<PathBuf>,
+    /// Save a screenshot here after `screenshot_after_frames` frames, then close (CI).
+    pub screenshot: Option<PathBuf>,
+    pub screenshot_after_frames: u32,
+    /// Write the UI thread's work per frame (ms, one a line) here when the window closes.
+    pub frame_times: Option<PathBuf>,
+    /// Start training as soon as the window opens (train mode).
+    pub start_training: bool,
+}
+
+/// The window's state: one panel per tab and a status line.
+pub struct App {
+    tab: Tab,
+    pub label: LabelPanel,
+    pub train: TrainPanel,
+    pub eval: EvalPanel,
+    options: AppOptions,
+    frames: u32,
+    screenshot_requested: bool,
+    frame_times_ms: Vec<f64>,
+}
+
+impl App {
+    pub fn new(gpu: Gpu, options: AppOptions) -> Self {
+        let gpu = Arc::new(gpu);
+        let mut app = Self {
+            tab: options.tab,
+            label: LabelPanel::new(
+                gpu.clone(),
+                options.labels_dir.clone(),
+                options.object_set.clone(),
+            ),
+            train: TrainPanel::new(options.labels_dir.clone(), options.data_dir.clone()),
+            eval: EvalPanel::new(gpu, options.data_dir.clone(), options.object_set.clone()),
+            options,
+            frames: 0,
+            screenshot_requested: false,
+            frame_times_ms: Vec::new(),
+        };
+        if app.options.start_training {
+            app.train.start();
+        }
+        app
+    }
+
+    pub fn tab(&self) -> Tab {
+        self.tab
+    }
+
+    /// Draws one frame into `ui` (the window's root, or a test harness).
+    pub fn draw(&mut self, ui: &mut egui::Ui) {
+        let start = std::time::Instant::now();
+        egui::Panel::top("tabs").show(ui, |ui| {
+            ui.horizontal(|ui| {
+                ui.heading("pickmap");
+                ui.separator();
+                ui.selectable_value(&mut self.tab, Tab::Label, "Label");
+                ui.selectable_value(&mut self.tab, Tab::Train, "Train");
+                ui.selectable_value(&mut self.tab, Tab::Eval, "Evaluate");
+            });
+        });
+        let status = match self.tab {
+            Tab::Label => self.label.status(),
+            Tab::Train => self.train.status(),
+            Tab::Eval => self.eval.status(),
+        };
+        egui::Panel::bottom("status").show(ui, |ui| {
+            ui.label(status);
+        });
+        egui::CentralPanel::default().show(ui, |ui| match self.tab {
+            Tab::Label => self.label.ui(ui),
+            Tab::Train => self.train.ui(ui),
+            Tab::Eval => self.eval.ui(ui),
+        });
+        self.frames += 1;
+        // The UI thread's own work per frame (what makes a window feel stuck), not the idle wait.
+        self.frame_times_ms
+            .push(start.elapsed().as_secs_f64() * 1e3);
+    }
+
+    fn handle_screenshot(&mut self, ctx: &egui::Context) {
+        let Some(path) = self.options.screenshot.clone() else {
+            return;
+        };
+        if self.frames >= self.options.screenshot_after_frames && !self.screenshot_requested {
+            self.screenshot_requested = true;
+            let ctx2 = ctx.clone();
+            ctx.request_screenshot(move |image| {
+                let rgba: Vec<u8> = image.pixels.iter().flat_map(|c| c.to_array()).collect();
+                let [w, h] = image.size;
+                let result =
+                    image::RgbaImage::from_raw(w as u32, h as u32, rgba).map(|img| img.save(&path));
+                match result {
+                    Some(Ok(())) => println!("wrote {}", path.display()),
+                    other => eprintln!("screenshot {} not written: {other:?}", path.display()),
+                }
+                ctx2.send_viewport_cmd(egui::ViewportCommand::Close);
+            });
+        }
+        ctx.request_repaint();
+    }
+
+    /// The median UI frame time so far (ms).
+    pub fn median_frame_ms(&self) -> Option<f64> {
+        let mut v = self.frame_times_ms.clone();
+        v.sort_by(f64::total_cmp);
+        v.get(v.len() / 2).copied()
+    }
+}
+
+impl eframe::App for App {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        self.draw(ui);
+        let ctx = ui.ctx().clone();
+        self.handle_screenshot(&ctx);
+    }
+
+    fn on_exit(&mut self) {
+        if let Some(path) = &self.options.frame_times {
+            let text: String = self
+                .frame_times_ms
+                .iter()
+                .map(|t| format!("{t:.3}\n"))
+                .collect();
+            if let Err(e) = std::fs::write(path, text) {
+                eprintln!("frame times not written to {}: {e}", path.display());
+            }
+        }
+    }
+}
+
+/// Opens the window (blocks until it closes).
+pub fn run(options: AppOptions) -> Result<(), String> {
+    let native = eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default()
+            .with_inner_size([1280.0, 800.0])
+            .with_title("pickmap"),
+        ..Default::default()
+    };
+    eframe::run_native(
+        "pickmap",
+        native,
+        Box::new(move |cc| {
+            let state = cc
+                .wgpu_render_state
+                .as_ref()
+                .ok_or("eframe started without a wgpu device")?;
+            // The project's renderer draws on eframe's own device.
+            let gpu = Gpu::from_parts(
+                Arc::new(state.device.clone()),
+                Arc::new(state.queue.clone()),
+                state.adapter.get_info(),
+            );
+            Ok(Box::new(App::new(gpu, options)))
+        }),
+    )
+    .map_err(|e| e.to_string())
+}

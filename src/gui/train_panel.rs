@@ -1,0 +1,305 @@
+//! The train panel: choose a model and options, start and stop training on a worker thread, and
+//! watch the loss curves, the learning rate, a live heat map and the checkpoint status.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::Receiver;
+use std::thread::JoinHandle;
+
+use egui::Vec2;
+use egui_plot::{Legend, Line, Plot, PlotPoints};
+
+use super::texture::TextureSlot;
+use crate::model::ModelKind;
+use crate::train::{TrainConfig, TrainError, TrainEvent, train};
+use crate::vision::colormap::viridis_image;
+use crate::vision::plot::HistoryPoint;
+
+struct Running {
+    events: Receiver<TrainEvent>,
+    stop: Arc<AtomicBool>,
+    worker: JoinHandle<Result<f64, TrainError>>,
+}
+
+pub struct TrainPanel {
+    pub labels_dir: PathBuf,
+    pub data_dir: PathBuf,
+    pub model: ModelKind,
+    pub augmentation: bool,
+    pub epochs: usize,
+    pub seed: u64,
+    running: Option<Running>,
+    /// Epochs seen (of the running or the last run).
+    pub history: Vec<HistoryPoint>,
+    pub best: Option<(usize, f64)>,
+    total_epochs: usize,
+    heatmap: TextureSlot,
+    preview: Option<(u32, u32, Vec<f32>)>,
+    preview_dirty: bool,
+    message: String,
+}
+
+impl TrainPanel {
+    pub fn new(labels_dir: PathBuf, data_dir: PathBuf) -> Self {
+        let model = ModelKind::Affordance;
+        let mut p = Self {
+            labels_dir,
+            data_dir,
+            model,
+            augmentation: true,
+            epochs: model.default_epochs(),
+            seed: 0,
+            running: None,
+            history: Vec::new(),
+            best: None,
+            total_epochs: 0,
+            heatmap: TextureSlot::default(),
+            preview: None,
+            preview_dirty: false,
+            message: String::new(),
+        };
+        p.load_history();
+        p
+    }
+
+    fn out_dir(&self) -> PathBuf {
+        self.data_dir.join(self.model.name())
+    }
+
+    /// Shows the last finished run of the chosen model (its history.csv), if there is one.
+    pub fn load_history(&mut self) {
+        let path = self.out_dir().join("history.csv");
+        self.history = read_history(&path);
+        self.total_epochs = self.history.len();
+        self.best = None;
+        self.message = if self.history.is_empty() {
+            format!("no training history in {}", self.out_dir().display())
+        } else {
+            format!("showing {} ({} epochs)", path.display(), self.history.len())
+        };
+    }
+
+    pub fn is_running(&self) -> bool {
+        self.running.is_some()
+    }
+
+    pub fn start(&mut self) {
+        if self.running.is_some() {
+            return;
+        }
+        let config = TrainConfig {
+            epochs: self.epochs,
+            augmentation: self.augmentation,
+            seed: self.seed,
+            ..TrainConfig::homework(self.model, self.labels_dir.clone(), self.out_dir())
+        };
+        let (tx, rx) = std::sync::mpsc::channel();
+        let stop = Arc::new(AtomicBool::new(false));
+        let worker = {
+            let stop = stop.clone();
+            std::thread::spawn(move || train(&config, &tx, &stop))
+        };
+        self.history.clear();
+        self.best = None;
+        self.total_epochs = self.epochs;
+        self.message = format!("training {} for {} epochs", self.model.name(), self.epochs);
+        self.running = Some(Running {
+            events: rx,
+            stop,
+            worker,
+        });
+    }
+
+    pub fn stop(&mut self) {
+        if let Some(r) = &self.running {
+            r.stop.store(true, Ordering::Relaxed);
+            self.message = "stopping after this epoch".into();
+        }
+    }
+
+    /// Takes one event of a training run (from the worker, or from a test).
+    pub fn feed(&mut self, event: TrainEvent) {
+        match event {
+            TrainEvent::Started { train, test } => {
+                self.message = format!("training on {train} samples, testing on {test}")
+            }
+            TrainEvent::Epoch {
+                epoch,
+                train_loss,
+                test_loss,
+                learning_rate,
+                saved,
+                elapsed_s,
+            } => {
+                self.history.push(HistoryPoint {
+                    epoch,
+                    train_loss,
+                    test_loss,
+                    learning_rate,
+                });
+                if saved {
+                    self.best = Some((epoch, test_loss));
+                }
+                self.message = format!(
+                    "epoch {}/{}: train {train_loss:.5} test {test_loss:.5} ({elapsed_s:.0} s)",
+                    epoch + 1,
+                    self.total_epochs.max(epoch + 1)
+                );
+            }
+            TrainEvent::Preview {
+                width,
+                height,
+                heatmap,
+                ..
+            } => {
+                self.preview = Some((width, height, heatmap));
+                self.preview_dirty = true;
+            }
+            TrainEvent::Finished {
+                best_epoch,
+                best_test_loss,
+            } => {
+                self.message =
+                    format!("finished: best epoch {best_epoch:?}, test loss {best_test_loss:.5}")
+            }
+            TrainEvent::Stopped { epoch } => self.message = format!("stopped before epoch {epoch}"),
+        }
+    }
+
+    /// Drains the worker's events; joins it when it is done.
+    pub fn poll(&mut self) {
+        let Some(r) = &self.running else { return };
+        let events: Vec<TrainEvent> = r.events.try_iter().collect();
+        for e in events {
+            self.feed(e);
+        }
+        if self
+            .running
+            .as_ref()
+            .is_some_and(|r| r.worker.is_finished())
+        {
+            let r = self.running.take().expect("running");
+            for e in r.events.try_iter().collect::<Vec<_>>() {
+                self.feed(e);
+            }
+            match r.worker.join() {
+                Ok(Ok(_)) => {}
+                Ok(Err(e)) => self.message = format!("error: {e}"),
+                Err(_) => self.message = "error: the training thread panicked".into(),
+            }
+        }
+    }
+
+    pub fn status(&self) -> String {
+        self.message.clone()
+    }
+
+    pub fn ui(&mut self, ui: &mut egui::Ui) {
+        self.poll();
+        if self.running.is_some() {
+            ui.ctx()
+                .request_repaint_after(std::time::Duration::from_millis(200));
+        }
+        ui.horizontal(|ui| {
+            let before = self.model;
+            ui.add_enabled_ui(self.running.is_none(), |ui| {
+                ui.selectable_value(&mut self.model, ModelKind::Affordance, "affordance");
+                ui.selectable_value(
+                    &mut self.model,
+                    ModelKind::ActionRegression,
+                    "action regression",
+                );
+                ui.checkbox(&mut self.augmentation, "augmentation");
+                ui.add(
+                    egui::DragValue::new(&mut self.epochs)
+                        .range(1..=1000)
+                        .prefix("epochs "),
+                );
+                ui.add(egui::DragValue::new(&mut self.seed).prefix("seed "));
+            });
+            if before != self.model {
+                self.epochs = self.model.default_epochs();
+                self.load_history();
+            }
+            if self.running.is_none() {
+                if ui.button("start").clicked() {
+                    self.start();
+                }
+            } else if ui.button("stop").clicked() {
+                self.stop();
+            }
+        });
+        ui.label(match self.best {
+            Some((e, l)) => format!(
+                "checkpoint: best epoch {e}, test loss {l:.5}, in {}",
+                self.out_dir().display()
+            ),
+            None => format!(
+                "checkpoint: {}",
+                self.out_dir().join("best.safetensors").display()
+            ),
+        });
+        ui.horizontal_top(|ui| {
+            let plot_size = Vec2::new((ui.available_width() - 280.0).max(300.0), 360.0);
+            ui.vertical(|ui| {
+                ui.label("log10 loss per epoch (train, test) and log10 learning rate");
+                let line = |name: &str, f: fn(&HistoryPoint) -> f64| {
+                    let points: PlotPoints = self
+                        .history
+                        .iter()
+                        .filter(|p| f(p) > 0.0)
+                        .map(|p| [p.epoch as f64, f(p).log10()])
+                        .collect();
+                    Line::new(name.to_string(), points)
+                };
+                Plot::new("loss curves")
+                    .legend(Legend::default())
+                    .width(plot_size.x)
+                    .height(plot_size.y)
+                    .show(ui, |plot| {
+                        plot.line(line("train loss", |p| p.train_loss));
+                        plot.line(line("test loss", |p| p.test_loss));
+                        plot.line(line("learning rate", |p| p.learning_rate));
+                    });
+            });
+            ui.vertical(|ui| {
+                ui.label("first test image, live prediction");
+                if self.preview_dirty
+                    && let Some((w, h, v)) = &self.preview
+                {
+                    let img = viridis_image(v, *w, *h, 0.0, 1.0);
+                    self.heatmap.set_rgb(ui.ctx(), "train preview", &img, true);
+                    self.preview_dirty = false;
+                }
+                match self.heatmap.get() {
+                    Some(t) => {
+                        ui.add(egui::Image::new((t.id(), Vec2::splat(256.0))));
+                    }
+                    None => {
+                        ui.label("(appears after the first epoch)");
+                    }
+                }
+            });
+        });
+    }
+}
+
+/// Reads a `history.csv` written by training (missing or malformed rows are skipped).
+pub fn read_history(path: &Path) -> Vec<HistoryPoint> {
+    let Ok(text) = std::fs::read_to_string(path) else {
+        return Vec::new();
+    };
+    text.lines()
+        .skip(1)
+        .filter_map(|line| {
+            let f: Vec<&str> = line.split(',').collect();
+            Some(HistoryPoint {
+                epoch: f.first()?.parse().ok()?,
+                train_loss: f.get(1)?.parse().ok()?,
+                test_loss: f.get(2)?.parse().ok()?,
+                learning_rate: f.get(3)?.parse().ok()?,
+            })
+        })
+        .collect()
+}

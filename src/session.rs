@@ -1,0 +1,350 @@
+//! The headless core of hand labeling: the homework labeler as state plus `apply(LabelCommand)`.
+//! The GUI turns clicks and keys into commands and draws the state; tests drive it the same way.
+//!
+//! Label `i` of object `n` is made on the scene with seed `n*100 + i`; a failed grasp resets the same
+//! scene; a success saves the label and its camera image at once (atomically) and moves on.
+
+use std::path::PathBuf;
+
+use crate::camera::Camera;
+use crate::dataset::labels::{Labels, LabelsError, image_name, save_png_atomic};
+use crate::grasp::{BIN_DEG, ImageGrasp};
+use crate::observation::Observation;
+use crate::render::{RenderError, Renderer};
+use crate::scene::SceneSnapshot;
+use crate::sim::task::{Task, TaskResult, TaskStatus};
+use crate::sim::{Sim, SimError};
+
+/// What a person can do while labeling.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum LabelCommand {
+    /// Put the grasp centre on image pixel `(x, y)` (keeps the angle).
+    SetPixel { x: u32, y: u32 },
+    /// A: 22.5 degrees counter-clockwise on screen.
+    RotateCounterClockwise,
+    /// D: 22.5 degrees clockwise on screen.
+    RotateClockwise,
+    /// Q / Enter: the robot tries the grasp.
+    Confirm,
+    /// Esc: forget the grasp.
+    Clear,
+    /// Remove the last saved label (and its image) and go back to its scene.
+    Undo,
+    /// Finish a running grasp at once (no animation).
+    Skip,
+}
+
+/// What a command or a tick led to.
+#[derive(Debug, Clone, PartialEq)]
+pub enum LabelEvent {
+    Started,
+    Saved { object: String, index: usize },
+    Failed { reason: String },
+    Undone { object: String, index: usize },
+    AllDone,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum SessionError {
+    #[error(transparent)]
+    Labels(#[from] LabelsError),
+    #[error(transparent)]
+    Sim(#[from] SimError),
+    #[error(transparent)]
+    Render(#[from] RenderError),
+}
+
+/// The hand-labeling session.
+pub struct LabelSession {
+    sim: Sim,
+    renderer: Renderer,
+    camera: Camera,
+    objects: Vec<String>,
+    per_object: usize,
+    out_dir: PathBuf,
+    labels: Labels,
+    object_index: usize,
+    observation: Observation,
+    pending: Option<ImageGrasp>,
+    running: Option<(Task, ImageGrasp)>,
+    /// The last thing that happened, for the status line.
+    pub message: String,
+}
+
+impl LabelSession {
+    /// Opens `out_dir` (resuming its labels) and shows the first scene still missing labels.
+    pub fn new(
+        sim: Sim,
+        renderer: Renderer,
+        objects: Vec<String>,
+        per_object: usize,
+        out_dir: PathBuf,
+    ) -> Result<Self, SessionError> {
+        let labels = Labels::load(&out_dir)?;
+        let n = (crate::camera::IMAGE_SIZE * crate::camera::IMAGE_SIZE) as usize;
+        // Replaced by the first scene's render below.
+        let observation = Observation {
+            width: crate::camera::IMAGE_SIZE,
+            height: crate::camera::IMAGE_SIZE,
+            rgb: vec![0; 3 * n],
+            depth_m: vec![f32::INFINITY; n],
+            mask: vec![0; n],
+        };
+        let mut s = Self {
+            sim,
+            renderer,
+            camera: Camera::homework_top_down(),
+            objects,
+            per_object,
+            out_dir,
+            labels,
+            object_index: 0,
+            observation,
+            pending: None,
+            running: None,
+            message: String::new(),
+        };
+        s.advance_to_open_object();
+        s.load_scene()?;
+        Ok(s)
+    }
+
+    fn advance_to_open_object(&mut self) {
+        while self.object_index < self.objects.len()
+            && self.labels.count(&self.objects[self.object_index]) >= self.per_object
+        {
+            self.object_index += 1;
+        }
+    }
+
+    /// The object being labeled (None when all are done).
+    pub fn current_object(&self) -> Option<&str> {
+        self.objects.get(self.object_index).map(String::as_str)
+    }
+
+    /// The homework seed of the current scene.
+    pub fn scene_seed(&self) -> Option<u64> {
+        let name = self.current_object()?;
+        Some((self.object_index * 100 + self.labels.count(name)) as u64)
+    }
+
+    fn load_scene(&mut self) -> Result<(), SessionError> {
+        let scene = match (self.current_object().map(str::to_string), self.scene_seed()) {
+            (Some(name), Some(seed)) => Some((name, seed)),
+            // All done: show the last label's scene, so there is still something to look at.
+            _ => self.objects.last().map(|name| {
+                let n = self.objects.len() - 1;
+                let i = self.labels.count(name).saturating_sub(1);
+                (name.clone(), (n * 100 + i) as u64)
+            }),
+        };
+        if let Some((name, seed)) = scene {
+            self.sim.reset(seed, &[name])?;
+            self.observation = self
+                .renderer
+                .observe(&self.sim.snapshot(false), &self.camera)?;
+        }
+        Ok(())
+    }
+
+    /// "YcbHammer 4/12 - object 1 of 5" (the label being made), or "all N labels done".
+    pub fn progress(&self) -> String {
+        match self.current_object() {
+            Some(name) => format!(
+                "{name} {}/{} - object {} of {}",
+                self.labels.count(name) + 1,
+                self.per_object,
+                self.object_index + 1,
+                self.objects.len()
+            ),
+            None => format!("all {} labels done", self.labels.total()),
+        }
+    }
+
+    pub fn labels(&self) -> &Labels {
+        &self.labels
+    }
+
+    pub fn observation(&self) -> &Observation {
+        &self.observation
+    }
+
+    pub fn pending(&self) -> Option<ImageGrasp> {
+        self.pending
+    }
+
+    pub fn is_running(&self) -> bool {
+        self.running.is_some()
+    }
+
+    /// The scene with the robot, for the 3D view.
+    pub fn scene_snapshot(&self) -> SceneSnapshot {
+        self.sim.snapshot(true)
+    }
+
+    pub fn renderer_mut(&mut self) -> &mut Renderer {
+        &mut self.renderer
+    }
+
+    /// Applies one command. Commands that make no sense now (rotate with no grasp, confirm while the
+    /// robot moves) do nothing.
+    pub fn apply(&mut self, command: LabelCommand) -> Result<Option<LabelEvent>, SessionError> {
+        if self.running.is_some() {
+            return match command {
+                LabelCommand::Skip => self.finish_running(),
+                _ => Ok(None),
+            };
+        }
+        match command {
+            LabelCommand::SetPixel { x, y } => {
+                let size = self.observation.width.min(self.observation.height);
+                if x < size && y < size {
+                    let angle = self.pending.map_or(0.0, |g| g.angle_deg);
+                    self.pending = Some(ImageGrasp::new(x as f64, y as f64, angle));
+                }
+                Ok(None)
+            }
+            LabelCommand::RotateCounterClockwise | LabelCommand::RotateClockwise => {
+                if let Some(g) = self.pending.as_mut() {
+                    let step = if command == LabelCommand::RotateClockwise {
+                        BIN_DEG
+                    } else {
+                        -BIN_DEG
+                    };
+                    g.angle_deg = (g.angle_deg + step).rem_euclid(180.0);
+                }
+                Ok(None)
+            }
+            LabelCommand::Clear => {
+                self.pending = None;
+                Ok(None)
+            }
+            LabelCommand::Confirm => self.confirm(),
+            LabelCommand::Undo => self.undo(),
+            LabelCommand::Skip => Ok(None),
+        }
+    }
+
+    fn confirm(&mut self) -> Result<Option<LabelEvent>, SessionError> {
+        let (Some(grasp), Some(_)) = (self.pending, self.current_object()) else {
+            return Ok(None);
+        };
+        let world = match self.observation.world_grasp(&self.camera, &grasp) {
+            Ok(w) => w,
+            Err(e) => {
+                self.message = format!("cannot grasp there: {e}");
+                return Ok(Some(LabelEvent::Failed {
+                    reason: "invalid_pixel".into(),
+                }));
+            }
+        };
+        match Task::grasp(&self.sim, &world) {
+            Ok(task) => {
+                self.running = Some((task, grasp));
+                self.message = "the robot is trying the grasp".into();
+                Ok(Some(LabelEvent::Started))
+            }
+            Err(e) => {
+                self.message = format!("unreachable: {e}");
+                Ok(Some(LabelEvent::Failed {
+                    reason: "unreachable".into(),
+                }))
+            }
+        }
+    }
+
+    /// Advances a running grasp by `steps` physics steps (the GUI's animation).
+    pub fn tick(&mut self, steps: usize) -> Result<Option<LabelEvent>, SessionError> {
+        let Some((task, _)) = self.running.as_mut() else {
+            return Ok(None);
+        };
+        for _ in 0..steps {
+            if let TaskStatus::Finished(result) = task.step(&mut self.sim) {
+                let (_, grasp) = self.running.take().expect("running");
+                return self.conclude(result, grasp);
+            }
+        }
+        Ok(None)
+    }
+
+    fn finish_running(&mut self) -> Result<Option<LabelEvent>, SessionError> {
+        let Some((task, grasp)) = self.running.take() else {
+            return Ok(None);
+        };
+        let result = task.run(&mut self.sim);
+        self.conclude(result, grasp)
+    }
+
+    fn conclude(
+        &mut self,
+        result: TaskResult,
+        grasp: ImageGrasp,
+    ) -> Result<Option<LabelEvent>, SessionError> {
+        let name = self.current_object().unwrap_or_default().to_string();
+        let TaskResult::Grasp(outcome) = result else {
+            return Ok(None);
+        };
+        if outcome.success && outcome.object.as_deref() == Some(name.as_str()) {
+            let index = self.labels.count(&name);
+            save_png_atomic(
+                &self.out_dir.join(image_name(&name, index)),
+                &self.observation.rgb_image(),
+            )?;
+            self.labels
+                .by_object
+                .entry(name.clone())
+                .or_default()
+                .push(grasp);
+            self.labels.save(&self.out_dir)?;
+            self.message = format!("saved {name} label {}", index + 1);
+            self.pending = None;
+            self.advance_to_open_object();
+            self.load_scene()?;
+            if self.current_object().is_none() {
+                return Ok(Some(LabelEvent::AllDone));
+            }
+            return Ok(Some(LabelEvent::Saved {
+                object: name,
+                index,
+            }));
+        }
+        let reason = outcome
+            .reason
+            .and_then(|r| serde_json::to_value(r).ok())
+            .and_then(|v| v.as_str().map(str::to_string))
+            .unwrap_or_else(|| "held another object".into());
+        self.message = format!("grasp failed ({reason}); the same scene again");
+        self.load_scene()?;
+        Ok(Some(LabelEvent::Failed { reason }))
+    }
+
+    fn undo(&mut self) -> Result<Option<LabelEvent>, SessionError> {
+        // The last label made: the current object's, or the previous object's when it has none.
+        let mut k = self.object_index.min(self.objects.len().saturating_sub(1));
+        loop {
+            let name = self.objects[k].clone();
+            if self.labels.count(&name) > 0 {
+                let list = self.labels.by_object.get_mut(&name).expect("has labels");
+                list.pop();
+                if list.is_empty() {
+                    self.labels.by_object.remove(&name);
+                }
+                let index = self.labels.count(&name);
+                self.labels.save(&self.out_dir)?;
+                let _ = std::fs::remove_file(self.out_dir.join(image_name(&name, index)));
+                self.object_index = k;
+                self.pending = None;
+                self.load_scene()?;
+                self.message = format!("removed {name} label {}", index + 1);
+                return Ok(Some(LabelEvent::Undone {
+                    object: name,
+                    index,
+                }));
+            }
+            if k == 0 {
+                return Ok(None);
+            }
+            k -= 1;
+        }
+    }
+}

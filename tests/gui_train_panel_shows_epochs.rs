@@ -1,0 +1,59 @@
+//! The train panel, fed the events of a short real training run, holds its epochs for the plot and
+//! draws without panicking.
+
+mod common;
+
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
+
+use egui::Vec2;
+use egui_kittest::Harness;
+use pickmap::gui::TrainPanel;
+use pickmap::model::ModelKind;
+use pickmap::train::{TrainConfig, TrainEvent, train};
+
+#[test]
+fn a_two_epoch_run_appears_in_the_panel() {
+    let labels = common::temp_dir("gui-train-labels");
+    let mut json = serde_json::Map::new();
+    let mut list = Vec::new();
+    for i in 0..10u32 {
+        let img = image::RgbImage::from_pixel(128, 128, image::Rgb([90, 90, 95 + i as u8]));
+        img.save(labels.path().join(format!("YcbHammer_{i}_rgb.png")))
+            .unwrap();
+        list.push(serde_json::json!([30 + 5 * i, 40, 0.0]));
+    }
+    json.insert("YcbHammer".into(), serde_json::Value::Array(list));
+    std::fs::write(
+        labels.path().join("labels.json"),
+        serde_json::Value::Object(json).to_string(),
+    )
+    .unwrap();
+    let out = common::temp_dir("gui-train-out");
+    let config = TrainConfig {
+        epochs: 2,
+        ..TrainConfig::homework(
+            ModelKind::ActionRegression,
+            labels.path().into(),
+            out.path().into(),
+        )
+    };
+    let (tx, rx) = std::sync::mpsc::channel();
+    train(&config, &tx, &Arc::new(AtomicBool::new(false))).unwrap();
+    let events: Vec<TrainEvent> = rx.try_iter().collect();
+
+    let panel = TrainPanel::new(labels.path().into(), out.path().into());
+    let mut h = Harness::builder()
+        .with_size(Vec2::new(1200.0, 700.0))
+        .build_ui_state(|ui, p: &mut TrainPanel| p.ui(ui), panel);
+    h.run_steps(1);
+    for e in events {
+        h.state_mut().feed(e);
+        h.run_steps(1);
+    }
+    let p = h.state();
+    assert_eq!(p.history.len(), 2);
+    assert_eq!(p.history[1].epoch, 1);
+    assert!(p.history.iter().all(|e| e.test_loss.is_finite()));
+    assert!(p.status().starts_with("finished"), "{}", p.status());
+}
