@@ -88,6 +88,9 @@ struct TrainArgs {
     out: Option<PathBuf>,
     #[arg(long, default_value_t = 0)]
     seed: u64,
+    /// Adam's learning rate (the homework's is 1e-3).
+    #[arg(long = "learning-rate", alias = "lr", default_value_t = 1e-3)]
+    learning_rate: f64,
 }
 
 #[derive(Args, Default)]
@@ -118,7 +121,7 @@ struct GuiArgs {
 
 #[derive(Args)]
 struct PipelineArgs {
-    /// The CI-sized run: 4 epochs per model, pick_testing once per object, one empty_bin seed of 10 attempts.
+    /// The CI-sized run: 2 epochs per model, pick_testing once per object, one empty_bin seed of 10 attempts.
     #[arg(long)]
     quick: bool,
     /// Where labels, models, evaluations and report.md go.
@@ -1132,6 +1135,7 @@ fn train(args: TrainArgs) -> Result<()> {
         epochs: args.epochs.unwrap_or(homework.epochs),
         augmentation: args.augmentation,
         seed: args.seed,
+        learning_rate: args.learning_rate,
         ..homework
     };
     let (tx, rx) = std::sync::mpsc::channel();

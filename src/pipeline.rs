@@ -26,7 +26,7 @@ pub struct PipelineConfig {
 
 impl PipelineConfig {
     fn epochs(&self, kind: ModelKind) -> usize {
-        if self.quick { 4 } else { kind.default_epochs() }
+        if self.quick { 2 } else { kind.default_epochs() }
     }
 
     /// pick_training keeps the homework's 3 attempts even when quick (it is the check against the

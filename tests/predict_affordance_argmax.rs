@@ -55,3 +55,14 @@ fn nan_never_wins() {
     maps[0][0] = f32::NAN;
     assert_eq!(pick_from_heatmaps(&maps, &[], S, S).0, 1);
 }
+
+#[test]
+fn a_peak_in_a_rotated_corner_is_never_chosen() {
+    // Pixel (2, 2) of rotation 4 (90 degrees) maps back inside; (1, 1) of rotation 2 (45 degrees)
+    // maps back outside the image (the corner of a rotated image is padding).
+    let outside = rotate_point((1.0, 1.0), 45.0, S, S);
+    assert!(outside.0 < 0.0 || outside.1 < 0.0 || outside.0 >= 127.5 || outside.1 >= 127.5);
+    let maps = maps_with_peaks(&[(2, (1, 1), 0.99), (5, (70, 60), 0.4)]);
+    let (bin, at, _) = pick_from_heatmaps(&maps, &[], S, S);
+    assert_eq!((bin, at), (5, (70, 60)));
+}

@@ -164,7 +164,8 @@ pub fn predict(
 
 /// The argmax over (bin, y, x) of the 8 heat maps after subtracting a Gaussian (sigma 4 px, peak 1)
 /// around each past attempt in its own bin (at its position in that bin's rotated frame). Returns the
-/// bin, the pixel in that rotated frame and the suppressed value; NaN never wins.
+/// bin, the pixel in that rotated frame and the suppressed value; NaN never wins, and pixels that
+/// rotate back outside the original image are never chosen.
 pub fn pick_from_heatmaps(
     heatmaps: &[Vec<f32>],
     past_attempts: &[ImageGrasp],
@@ -185,10 +186,17 @@ pub fn pick_from_heatmaps(
         }
     }
     let (mut best, mut best_value) = ((0, 0), f32::NEG_INFINITY);
+    let (wf, hf) = (width as f64 - 0.5, height as f64 - 0.5);
     for (k, map) in scored.iter().enumerate() {
         for (i, &v) in map.iter().enumerate() {
             if v > best_value {
-                (best, best_value) = ((k, i), v);
+                // Only pixels that rotate back into the original image (the rotated image's
+                // corners are padding): a grasp there could not be executed.
+                let (x, y) = ((i as u32 % width) as f64, (i as u32 / width) as f64);
+                let (ox, oy) = rotate_point((x, y), bin_angle_deg(k), width, height);
+                if ox >= -0.5 && oy >= -0.5 && ox < wf && oy < hf {
+                    (best, best_value) = ((k, i), v);
+                }
             }
         }
     }

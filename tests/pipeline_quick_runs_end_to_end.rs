@@ -1,0 +1,45 @@
+//! `pipeline --quick` (the CI-sized homework): oracle labels, two epochs of each model, the three
+//! evaluations for both models and the random baseline, and a Markdown report, with numbers that
+//! add up. (Two epochs do not train a useful affordance model yet; the README says so. This test
+//! checks the pipeline, not the learning.)
+
+mod common;
+
+use pickmap::eval::EvalTask;
+use pickmap::pipeline::{PipelineConfig, run_pipeline};
+
+#[test]
+fn quick_pipeline_writes_labels_models_evaluations_and_report() {
+    let out = common::temp_dir("pipeline");
+    let set = common::sim::object_set();
+    let mut renderer = common::renderer();
+    let config = PipelineConfig {
+        out_dir: out.path().to_path_buf(),
+        quick: true,
+        seed: 0,
+    };
+    let report = run_pipeline(&common::assets(), &set, &mut renderer, &config, |l| eprintln!("{l}")).unwrap();
+    assert_eq!(report.labels, 60);
+    assert_eq!(report.models.len(), 2);
+    for m in &report.models {
+        assert!(m.best_test_loss.is_finite(), "{:?}", m.kind);
+        assert!(m.dir.join("best.safetensors").is_file());
+        assert!(m.dir.join("loss_curve.png").is_file());
+    }
+    for policy in ["affordance", "action_regression", "random"] {
+        let pick = report.eval(policy, EvalTask::PickTraining).expect("pick_training ran");
+        assert_eq!(pick.attempts.len(), 15, "{policy}: 5 objects x 3 attempts");
+        let testing = report.eval(policy, EvalTask::PickTesting).expect("pick_testing ran");
+        assert_eq!(testing.attempts.len(), 10, "{policy}: 10 objects x 1 attempt");
+        let bin = report.eval(policy, EvalTask::EmptyBin).expect("empty_bin ran");
+        assert!(bin.attempts.len() <= 10);
+        assert_eq!(
+            bin.objects_left.unwrap() + bin.objects_moved.unwrap() + bin.objects_lost.unwrap(),
+            15,
+            "{policy}: every object is counted"
+        );
+    }
+    let md = std::fs::read_to_string(&report.report_path).unwrap();
+    assert!(md.contains("| affordance | pick_training |"), "{md}");
+    assert!(md.contains("loss_curve.png"));
+}
