@@ -396,6 +396,28 @@ pub fn random_policy(seed: u64) -> Policy {
     Policy::Random(ChaCha8Rng::seed_from_u64(seed))
 }
 
+impl AttemptRecord {
+    /// One line: index, object, image grasp, outcome and reason.
+    pub fn summary_line(&self) -> String {
+        format!(
+            "{:2} {:<18} ({:5.1}, {:5.1}, {:5.1} deg) {}{}",
+            self.index,
+            self.target_object
+                .as_deref()
+                .or(self.object.as_deref())
+                .unwrap_or("-"),
+            self.image_grasp.x,
+            self.image_grasp.y,
+            self.image_grasp.angle_deg,
+            if self.success { "success" } else { "fail" },
+            self.failure_reason
+                .as_deref()
+                .map(|r| format!(" ({r})"))
+                .unwrap_or_default()
+        )
+    }
+}
+
 impl EvalReport {
     /// The summary table printed after a run.
     pub fn summary(&self) -> String {

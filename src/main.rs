@@ -926,22 +926,7 @@ fn eval(args: EvalArgs) -> Result<()> {
     let mut renderer = Renderer::new(Gpu::headless()?);
     let mut policy = policy;
     let report = run_eval(&mut sim, &mut renderer, &mut policy, &config, |a| {
-        println!(
-            "attempt {:2}: {:<18} grasp ({:5.1}, {:5.1}, {:5.1} deg) -> {}{}",
-            a.index,
-            a.target_object
-                .as_deref()
-                .or(a.object.as_deref())
-                .unwrap_or("-"),
-            a.image_grasp.x,
-            a.image_grasp.y,
-            a.image_grasp.angle_deg,
-            if a.success { "success" } else { "fail" },
-            a.failure_reason
-                .as_deref()
-                .map(|r| format!(" ({r})"))
-                .unwrap_or_default()
-        )
+        println!("attempt {}", a.summary_line())
     })?;
     println!("{}", report.summary());
     println!(

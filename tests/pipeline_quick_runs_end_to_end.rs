@@ -18,7 +18,10 @@ fn quick_pipeline_writes_labels_models_evaluations_and_report() {
         quick: true,
         seed: 0,
     };
-    let report = run_pipeline(&common::assets(), &set, &mut renderer, &config, |l| eprintln!("{l}")).unwrap();
+    let report = run_pipeline(&common::assets(), &set, &mut renderer, &config, |l| {
+        eprintln!("{l}")
+    })
+    .unwrap();
     assert_eq!(report.labels, 60);
     assert_eq!(report.models.len(), 2);
     for m in &report.models {
@@ -27,11 +30,21 @@ fn quick_pipeline_writes_labels_models_evaluations_and_report() {
         assert!(m.dir.join("loss_curve.png").is_file());
     }
     for policy in ["affordance", "action_regression", "random"] {
-        let pick = report.eval(policy, EvalTask::PickTraining).expect("pick_training ran");
+        let pick = report
+            .eval(policy, EvalTask::PickTraining)
+            .expect("pick_training ran");
         assert_eq!(pick.attempts.len(), 15, "{policy}: 5 objects x 3 attempts");
-        let testing = report.eval(policy, EvalTask::PickTesting).expect("pick_testing ran");
-        assert_eq!(testing.attempts.len(), 10, "{policy}: 10 objects x 1 attempt");
-        let bin = report.eval(policy, EvalTask::EmptyBin).expect("empty_bin ran");
+        let testing = report
+            .eval(policy, EvalTask::PickTesting)
+            .expect("pick_testing ran");
+        assert_eq!(
+            testing.attempts.len(),
+            10,
+            "{policy}: 10 objects x 1 attempt"
+        );
+        let bin = report
+            .eval(policy, EvalTask::EmptyBin)
+            .expect("empty_bin ran");
         assert!(bin.attempts.len() <= 10);
         assert_eq!(
             bin.objects_left.unwrap() + bin.objects_moved.unwrap() + bin.objects_lost.unwrap(),

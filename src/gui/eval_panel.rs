@@ -227,22 +227,7 @@ impl EvalPanel {
                     .max_height(520.0)
                     .show(ui, |ui| {
                         for (i, a) in self.attempts.iter().enumerate() {
-                            let text = format!(
-                                "{:2} {:<18} ({:.0}, {:.0}, {:.1}) {}{}",
-                                a.index,
-                                a.target_object
-                                    .as_deref()
-                                    .or(a.object.as_deref())
-                                    .unwrap_or("-"),
-                                a.image_grasp.x,
-                                a.image_grasp.y,
-                                a.image_grasp.angle_deg,
-                                if a.success { "success" } else { "fail" },
-                                a.failure_reason
-                                    .as_deref()
-                                    .map(|r| format!(" ({r})"))
-                                    .unwrap_or_default()
-                            );
+                            let text = a.summary_line();
                             if ui
                                 .selectable_label(
                                     self.selected == Some(i),

@@ -68,6 +68,8 @@ impl std::str::FromStr for ModelKind {
 }
 
 /// A network of either kind with its parameters.
+// A handful of these exist at a time; boxing would only add a pointer chase.
+#[allow(clippy::large_enum_variant)]
 pub enum Net {
     Affordance(MiniUNet),
     ActionRegression(ActionRegression),
