@@ -183,13 +183,14 @@ pub fn file_hash(path: &Path) -> Option<String> {
     Some(format!("{h:016x}"))
 }
 
-/// Runs an evaluation; `progress` hears about every attempt as it finishes.
+/// Runs an evaluation; `progress` hears about every attempt as it finishes, with the simulator as
+/// the attempt left it (the GUI draws its scene).
 pub fn run_eval(
     sim: &mut Sim,
     renderer: &mut Renderer,
     policy: &mut Policy,
     config: &EvalConfig,
-    mut progress: impl FnMut(&AttemptRecord),
+    mut progress: impl FnMut(&AttemptRecord, &Sim),
 ) -> Result<EvalReport, EvalError> {
     if config.objects.is_empty() {
         return Err(EvalError::NoObjects);
@@ -225,7 +226,7 @@ pub fn run_eval(
                         false,
                         &vis_dir.join(format!("{name}_{i}.png")),
                     )?;
-                    progress(&record);
+                    progress(&record, sim);
                     attempts.push(record);
                 }
             }
@@ -251,7 +252,7 @@ pub fn run_eval(
                     &vis_dir.join(format!("{i}.png")),
                 )?;
                 past.push(record.image_grasp);
-                progress(&record);
+                progress(&record, sim);
                 attempts.push(record);
             }
             counts = Some(sim.counts());

@@ -925,7 +925,7 @@ fn eval(args: EvalArgs) -> Result<()> {
     let mut sim = load_sim(&set, &objects)?;
     let mut renderer = Renderer::new(Gpu::headless()?);
     let mut policy = policy;
-    let report = run_eval(&mut sim, &mut renderer, &mut policy, &config, |a| {
+    let report = run_eval(&mut sim, &mut renderer, &mut policy, &config, |a, _| {
         println!("attempt {}", a.summary_line())
     })?;
     println!("{}", report.summary());

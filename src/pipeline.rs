@@ -225,7 +225,7 @@ pub fn run_pipeline(
                 checkpoint: checkpoint.clone(),
                 command_line: format!("pipeline{}", if config.quick { " --quick" } else { "" }),
             };
-            let report = run_eval(&mut sim, renderer, &mut policy, &eval_config, |_| {})?;
+            let report = run_eval(&mut sim, renderer, &mut policy, &eval_config, |_, _| {})?;
             log(&format!(
                 "{name} {} (seed {seed}): {}/{} successes{}",
                 task.name(),

@@ -38,9 +38,13 @@ fn pick_training_twice_gives_the_same_report() {
         let out = common::temp_dir(&format!("eval-{run}"));
         let cfg = config(EvalTask::PickTraining, &objects, out.path());
         let mut seen = 0;
-        let report = run_eval(&mut sim, &mut renderer, &mut random_policy(7), &cfg, |_| {
-            seen += 1
-        })
+        let report = run_eval(
+            &mut sim,
+            &mut renderer,
+            &mut random_policy(7),
+            &cfg,
+            |_, _| seen += 1,
+        )
         .unwrap();
         assert_eq!(seen, 2);
         assert_eq!(report.attempts.len(), 2);

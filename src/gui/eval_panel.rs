@@ -9,6 +9,7 @@ use std::thread::JoinHandle;
 
 use egui::Vec2;
 
+use super::scene_view::SceneView;
 use super::texture::TextureSlot;
 use crate::eval::{
     AttemptRecord, EMPTY_BIN_SEED, EvalConfig, EvalReport, EvalTask, Policy, random_policy,
@@ -17,11 +18,12 @@ use crate::eval::{
 use crate::model::{ModelKind, Net};
 use crate::render::{Gpu, Renderer};
 use crate::scene::object_set::Split;
-use crate::scene::{ObjectSet, Workcell};
+use crate::scene::{ObjectSet, SceneSnapshot, Workcell};
 use crate::sim::Sim;
 
 enum Message {
-    Attempt(AttemptRecord),
+    /// An attempt and the scene (with the robot) it left.
+    Attempt(AttemptRecord, Box<SceneSnapshot>),
     Done(Result<EvalReport, String>),
 }
 
@@ -42,12 +44,16 @@ pub struct EvalPanel {
     vis: TextureSlot,
     vis_shown: Option<usize>,
     message: String,
+    /// The scene after the latest attempt, drawn in the scene view.
+    scene: Option<SceneSnapshot>,
+    scene_view: SceneView,
+    renderer: Renderer,
 }
 
 impl EvalPanel {
     pub fn new(gpu: Arc<Gpu>, data_dir: PathBuf, object_set: Option<PathBuf>) -> Self {
         Self {
-            gpu,
+            gpu: gpu.clone(),
             data_dir,
             object_set,
             model: "affordance".into(),
@@ -62,6 +68,9 @@ impl EvalPanel {
             vis: TextureSlot::default(),
             vis_shown: None,
             message: "choose a model and a task, then run".into(),
+            scene: None,
+            scene_view: SceneView::default(),
+            renderer: Renderer::new((*gpu).clone()),
         }
     }
 
@@ -131,8 +140,8 @@ impl EvalPanel {
                     checkpoint,
                     command_line: "pickmap gui (eval panel)".into(),
                 };
-                run_eval(&mut sim, &mut renderer, &mut policy, &config, |a| {
-                    let _ = tx.send(Message::Attempt(a.clone()));
+                run_eval(&mut sim, &mut renderer, &mut policy, &config, |a, sim| {
+                    let _ = tx.send(Message::Attempt(a.clone(), Box::new(sim.snapshot(true))));
                 })
                 .map_err(|e| e.to_string())
             };
@@ -151,9 +160,10 @@ impl EvalPanel {
         let mut done = None;
         for m in rx.try_iter() {
             match m {
-                Message::Attempt(a) => {
+                Message::Attempt(a, scene) => {
                     self.selected = Some(self.attempts.len());
                     self.attempts.push(a);
+                    self.scene = Some(*scene);
                 }
                 Message::Done(r) => done = Some(r),
             }
@@ -240,24 +250,31 @@ impl EvalPanel {
                         }
                     });
             });
-            if let Some(i) = self.selected
-                && let Some(a) = self.attempts.get(i)
-            {
-                if self.vis_shown != Some(i)
-                    && let Ok(img) = image::open(self.vis_dir.join(&a.visualisation))
+            ui.vertical(|ui| {
+                if let Some(i) = self.selected
+                    && let Some(a) = self.attempts.get(i)
                 {
-                    self.vis.set_rgb(ui.ctx(), "eval vis", &img.to_rgb8(), true);
-                    self.vis_shown = Some(i);
+                    if self.vis_shown != Some(i)
+                        && let Ok(img) = image::open(self.vis_dir.join(&a.visualisation))
+                    {
+                        self.vis.set_rgb(ui.ctx(), "eval vis", &img.to_rgb8(), true);
+                        self.vis_shown = Some(i);
+                    }
+                    if let Some(scene) = &self.scene {
+                        let w = ui.available_width().clamp(200.0, 520.0);
+                        self.scene_view
+                            .ui(ui, &mut self.renderer, scene, Vec2::new(w, w * 0.6));
+                    }
+                    if let Some(t) = self.vis.get() {
+                        let size = t.size_vec2();
+                        let scale = (ui.available_width() / size.x).min(560.0 / size.y).min(2.0);
+                        ui.add(egui::Image::new((
+                            t.id(),
+                            Vec2::new(size.x * scale, size.y * scale),
+                        )));
+                    }
                 }
-                if let Some(t) = self.vis.get() {
-                    let size = t.size_vec2();
-                    let scale = (ui.available_width() / size.x).min(560.0 / size.y).min(2.0);
-                    ui.add(egui::Image::new((
-                        t.id(),
-                        Vec2::new(size.x * scale, size.y * scale),
-                    )));
-                }
-            }
+            });
         });
     }
 }
