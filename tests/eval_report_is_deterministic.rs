@@ -78,7 +78,7 @@ fn empty_bin_with_a_model_records_grasps_and_counts() {
         &mut renderer,
         &mut Policy::Model(net),
         &cfg,
-        |_| {},
+        |_, _| {},
     )
     .unwrap();
     assert_eq!(report.attempts.len(), 2);

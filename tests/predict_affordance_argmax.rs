@@ -51,8 +51,8 @@ fn a_suppressed_past_attempt_gives_way_to_the_next_peak() {
 
 #[test]
 fn nan_never_wins() {
-    let mut maps = maps_with_peaks(&[(1, (5, 5), 0.3)]);
-    maps[0][0] = f32::NAN;
+    let mut maps = maps_with_peaks(&[(1, (60, 60), 0.3)]);
+    maps[0][(64 * S + 64) as usize] = f32::NAN;
     assert_eq!(pick_from_heatmaps(&maps, &[], S, S).0, 1);
 }
 
