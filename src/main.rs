@@ -999,19 +999,12 @@ impl Drop for TorchTwin {
 
 fn bench_train(steps: usize, stock: bool, python: &str) -> Result<()> {
     use candle_core::{Device, Tensor};
-    use candle_nn::{AdamW, Optimizer, ParamsAdamW};
+    use candle_nn::Optimizer;
     use pickmap::model::loss::bce_with_logits;
     use pickmap::model::mini_unet::MiniUNet;
     let device = Device::Cpu;
     let (model, varmap) = MiniUNet::new_seeded(0, &device)?;
-    let mut opt = AdamW::new(
-        varmap.all_vars(),
-        ParamsAdamW {
-            lr: 1e-3,
-            weight_decay: 0.0,
-            ..Default::default()
-        },
-    )?;
+    let mut opt = pickmap::model::adam(varmap.all_vars(), 1e-3)?;
     // Fixed inputs: a smooth pattern and a target with one peak per image.
     let n = 8 * 3 * 128 * 128;
     let x = Tensor::from_vec(

@@ -11,7 +11,7 @@ use std::sync::mpsc::Sender;
 use std::time::Instant;
 
 use candle_core::{Device, Tensor};
-use candle_nn::{AdamW, Optimizer, ParamsAdamW};
+use candle_nn::Optimizer;
 use rand::SeedableRng;
 use rand::seq::SliceRandom;
 use rand_chacha::ChaCha8Rng;
@@ -207,14 +207,7 @@ pub fn train(
     });
     let kind = config.model;
     let (net, varmap) = Net::new_seeded(kind, config.seed, &device)?;
-    let mut opt = AdamW::new(
-        varmap.all_vars(),
-        ParamsAdamW {
-            lr: config.learning_rate,
-            weight_decay: 0.0,
-            ..Default::default()
-        },
-    )?;
+    let mut opt = crate::model::adam(varmap.all_vars(), config.learning_rate)?;
     let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
     let (test_x, test_y) = batch(kind, &test, None, &device)?;
     let vis_dir = config.out_dir.join("training_vis");

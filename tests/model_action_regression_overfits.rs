@@ -2,7 +2,7 @@
 //! are overfitted (MSE falls at least tenfold) and the recovered x, y land within 2 px of the dots.
 
 use candle_core::{Device, Tensor};
-use candle_nn::{AdamW, Optimizer, ParamsAdamW};
+use candle_nn::Optimizer;
 use pickmap::model::action_regression::ActionRegression;
 use pickmap::model::loss::mse;
 
@@ -31,15 +31,7 @@ fn four_dots_are_regressed() {
         .collect();
     let y = Tensor::from_vec(targets, (4, 3), &device).unwrap();
     let (model, varmap) = ActionRegression::new_seeded(0, &device).unwrap();
-    let mut opt = AdamW::new(
-        varmap.all_vars(),
-        ParamsAdamW {
-            lr: 1e-3,
-            weight_decay: 0.0,
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    let mut opt = pickmap::model::adam(varmap.all_vars(), 1e-3).unwrap();
     let loss_of = |m: &ActionRegression| {
         mse(&m.forward(&x, true).unwrap(), &y)
             .unwrap()

@@ -1,7 +1,7 @@
 //! MiniUNet learns: four small samples are overfitted (loss falls tenfold, each heat map peaks at its target).
 
 use candle_core::{Device, Tensor};
-use candle_nn::{AdamW, Optimizer, ParamsAdamW};
+use candle_nn::Optimizer;
 use pickmap::model::loss::bce_with_logits;
 use pickmap::model::mini_unet::MiniUNet;
 use pickmap::vision::gaussian::gaussian_map;
@@ -36,15 +36,7 @@ fn four_samples_are_overfitted() {
     let y = Tensor::from_vec(targets, (4, 1, S, S), &device).unwrap();
 
     let (model, varmap) = MiniUNet::new_seeded(0, &device).unwrap();
-    let mut opt = AdamW::new(
-        varmap.all_vars(),
-        ParamsAdamW {
-            lr: 1e-3,
-            weight_decay: 0.0,
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    let mut opt = pickmap::model::adam(varmap.all_vars(), 1e-3).unwrap();
     let loss_at = |m: &MiniUNet| {
         bce_with_logits(&m.forward(&x).unwrap(), &y)
             .unwrap()

@@ -19,6 +19,21 @@ use action_regression::ActionRegression;
 use init::ParamSpec;
 use mini_unet::MiniUNet;
 
+/// The homework's optimiser: Adam (candle's AdamW with no weight decay) at `learning_rate`.
+pub fn adam(
+    vars: Vec<candle_core::Var>,
+    learning_rate: f64,
+) -> candle_core::Result<candle_nn::AdamW> {
+    <candle_nn::AdamW as candle_nn::Optimizer>::new(
+        vars,
+        candle_nn::ParamsAdamW {
+            lr: learning_rate,
+            weight_decay: 0.0,
+            ..Default::default()
+        },
+    )
+}
+
 /// Which network a checkpoint or a training run is about.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
