@@ -12,6 +12,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
 use crate::camera::Camera;
+pub use crate::dataset::labels::file_hash;
 use crate::dataset::labels::{save_png_atomic, write_atomic};
 use crate::grasp::{ImageGrasp, ROTATION_BINS, WorldGrasp, bin_angle_deg};
 use crate::model::Net;
@@ -172,15 +173,6 @@ pub enum EvalError {
     Write { path: PathBuf, message: String },
     #[error("no objects to evaluate on")]
     NoObjects,
-}
-
-/// FNV-1a, 64 bit, of a file's bytes (a fingerprint, not a security hash).
-pub fn file_hash(path: &Path) -> Option<String> {
-    let bytes = std::fs::read(path).ok()?;
-    let h = bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
-        (h ^ b as u64).wrapping_mul(0x0100_0000_01b3)
-    });
-    Some(format!("{h:016x}"))
 }
 
 /// Runs an evaluation; `progress` hears about every attempt as it finishes, with the simulator as
@@ -357,12 +349,7 @@ fn attempt(
     record.timings.grasp_s = t.elapsed().as_secs_f64();
     record.success = outcome.success;
     record.object = outcome.object.clone();
-    record.failure_reason = outcome.reason.map(|r| {
-        serde_json::to_value(r)
-            .ok()
-            .and_then(|v| v.as_str().map(str::to_string))
-            .unwrap_or_default()
-    });
+    record.failure_reason = outcome.reason.map(|r| r.name().to_string());
     if place && outcome.success {
         let t = Instant::now();
         record.placed_in_tote_2 = Some(sim.execute_place().in_tote_2);

@@ -310,8 +310,7 @@ impl LabelSession {
         }
         let reason = outcome
             .reason
-            .and_then(|r| serde_json::to_value(r).ok())
-            .and_then(|v| v.as_str().map(str::to_string))
+            .map(|r| r.name().to_string())
             .unwrap_or_else(|| "held another object".into());
         self.message = format!("grasp failed ({reason}); the same scene again");
         self.load_scene()?;

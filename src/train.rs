@@ -120,13 +120,6 @@ pub struct BestInfo {
     pub labels_hash: String,
 }
 
-/// FNV-1a, 64 bit: a stable fingerprint of a file (not a security hash).
-fn fnv1a64(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
-        (h ^ b as u64).wrapping_mul(0x0100_0000_01b3)
-    })
-}
-
 /// Inputs and targets of a list of samples as tensors for `kind` (affordance transform or
 /// regression target), with optional augmentation.
 fn batch(
@@ -193,9 +186,10 @@ pub fn train(
     if samples.len() < 2 {
         return Err(TrainError::TooFew(samples.len()));
     }
-    let labels_hash = std::fs::read(config.labels_dir.join(crate::dataset::labels::LABELS_FILE))
-        .map(|b| format!("{:016x}", fnv1a64(&b)))
-        .unwrap_or_default();
+    let labels_hash = crate::dataset::labels::file_hash(
+        &config.labels_dir.join(crate::dataset::labels::LABELS_FILE),
+    )
+    .unwrap_or_default();
     let (train_idx, test_idx) = train_test_split(samples.len(), SPLIT_SEED);
     if test_idx.is_empty() || train_idx.is_empty() {
         return Err(TrainError::TooFew(samples.len()));

@@ -148,6 +148,16 @@ pub fn save_png_atomic(path: &Path, image: &image::RgbImage) -> Result<(), Label
     write_atomic(path, &bytes)
 }
 
+/// FNV-1a, 64 bit, of a file's bytes as 16 hex digits: a stable fingerprint of the labels or a
+/// checkpoint that made a result (not a security hash). None when the file cannot be read.
+pub fn file_hash(path: &Path) -> Option<String> {
+    let bytes = std::fs::read(path).ok()?;
+    let h = bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
+        (h ^ b as u64).wrapping_mul(0x0100_0000_01b3)
+    });
+    Some(format!("{h:016x}"))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -47,6 +47,8 @@ pub struct LabelPanel {
     pending_command: Option<LabelCommand>,
     pending_predict: bool,
     pending_use: Option<ImageGrasp>,
+    /// The heat-map textures need the current prediction uploaded.
+    heatmaps_dirty: bool,
 }
 
 impl LabelPanel {
@@ -78,6 +80,7 @@ impl LabelPanel {
             pending_command: None,
             pending_predict: false,
             pending_use: None,
+            heatmaps_dirty: false,
         }
     }
 
@@ -148,6 +151,7 @@ impl LabelPanel {
             Ok(p) => {
                 self.predicted = Some(p.grasp);
                 self.prediction = p.heatmaps.map(|h| (h, path.display().to_string()));
+                self.heatmaps_dirty = true;
                 self.camera_dirty = true;
             }
             Err(e) => self.error = Some(e),
@@ -284,10 +288,13 @@ impl LabelPanel {
             p.affordance
         ));
         let hover = ui.ctx().pointer_hover_pos();
+        let upload = std::mem::take(&mut self.heatmaps_dirty);
         ui.horizontal(|ui| {
             for k in 0..ROTATION_BINS {
-                let img = viridis_image(&p.heatmaps[k], p.width, p.height, 0.0, 1.0);
-                self.heatmap_textures[k].set_rgb(ui.ctx(), &format!("heatmap {k}"), &img, true);
+                if upload {
+                    let img = viridis_image(&p.heatmaps[k], p.width, p.height, 0.0, 1.0);
+                    self.heatmap_textures[k].set_rgb(ui.ctx(), &format!("heatmap {k}"), &img, true);
+                }
                 if let Some(t) = self.heatmap_textures[k].get() {
                     ui.vertical(|ui| {
                         let r = ui.add(egui::Image::new((t.id(), Vec2::splat(96.0))));

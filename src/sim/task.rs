@@ -56,6 +56,18 @@ pub enum FailureReason {
     Collision,
 }
 
+impl FailureReason {
+    /// The name used in reports (the same as its JSON form).
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Missed => "missed",
+            Self::Slipped => "slipped",
+            Self::Unreachable => "unreachable",
+            Self::Collision => "collision",
+        }
+    }
+}
+
 /// The result of a grasp attempt.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct GraspOutcome {
