@@ -8,7 +8,7 @@ use std::collections::BTreeMap;
 use candle_core::{D, Device, Module, Result, Tensor};
 use candle_nn::{Conv2d, Conv2dConfig, Linear, VarBuilder, VarMap};
 
-use super::fast_conv::conv3x3;
+use super::fast_conv::conv3x3_relu;
 use super::init::{ParamSpec, init_params, torch_default_bound};
 
 const ENCODER_CHANNELS: usize = 256;
@@ -78,23 +78,23 @@ impl ActionRegression {
         })
     }
 
-    /// Outputs in [0, 1] for a batch `N x 3 x H x W` (H, W divisible by 4); `fast` picks the im2col
+    /// Outputs in [0, 1] for a batch `N x 3 x H x W` (H, W divisible by 4); `fast` picks the GEMM
     /// convolutions of [`super::fast_conv`] (same function, much faster backward on the CPU).
     pub fn forward(&self, x: &Tensor, fast: bool) -> Result<Tensor> {
-        let conv = |layer: &Conv2d, x: &Tensor| -> Result<Tensor> {
+        let conv_relu = |layer: &Conv2d, x: &Tensor| -> Result<Tensor> {
             if fast {
-                conv3x3(
+                conv3x3_relu(
                     x,
                     layer.weight(),
                     layer.bias().expect("conv layers have biases"),
                 )
             } else {
-                layer.forward(x)
+                layer.forward(x)?.relu()
             }
         };
-        let x = conv(&self.inc, x)?.relu()?;
-        let x = conv(&self.down1, &x.max_pool2d(2)?)?.relu()?;
-        let features = conv(&self.down2, &x.max_pool2d(2)?)?.relu()?;
+        let x = conv_relu(&self.inc, x)?;
+        let x = conv_relu(&self.down1, &x.max_pool2d(2)?)?;
+        let features = conv_relu(&self.down2, &x.max_pool2d(2)?)?;
         let (n, c, h, w) = features.dims4()?;
         let flat = features.reshape((n, c, h * w))?;
         let mean = flat.mean(D::Minus1)?; // N x C

@@ -117,9 +117,9 @@ impl MiniUNet {
 
     /// The same function as [`MiniUNet::forward`] through the fast CPU ops of [`super::fast_conv`].
     pub fn forward_fast(&self, x: &Tensor) -> Result<Tensor> {
-        use super::fast_conv::{conv_transpose2x2, conv3x3};
-        let conv = |layer: &Conv2d, x: &Tensor| {
-            conv3x3(
+        use super::fast_conv::{conv_transpose2x2, conv3x3_relu};
+        let conv_relu = |layer: &Conv2d, x: &Tensor| {
+            conv3x3_relu(
                 x,
                 layer.weight(),
                 layer.bias().expect("conv layers have biases"),
@@ -132,13 +132,13 @@ impl MiniUNet {
                 layer.bias().expect("conv layers have biases"),
             )
         };
-        let x_inc = conv(&self.inc, x)?.relu()?;
-        let x_down1 = conv(&self.down1, &x_inc.max_pool2d(2)?)?.relu()?;
-        let x_down2 = conv(&self.down2, &x_down1.max_pool2d(2)?)?.relu()?;
+        let x_inc = conv_relu(&self.inc, x)?;
+        let x_down1 = conv_relu(&self.down1, &x_inc.max_pool2d(2)?)?;
+        let x_down2 = conv_relu(&self.down2, &x_down1.max_pool2d(2)?)?;
         let x_up1 = up(&self.upconv1, &x_down2)?;
-        let x_conv1 = conv(&self.conv1, &Tensor::cat(&[&x_up1, &x_down1], D::Minus(3))?)?.relu()?;
+        let x_conv1 = conv_relu(&self.conv1, &Tensor::cat(&[&x_up1, &x_down1], D::Minus(3))?)?;
         let x_up2 = up(&self.upconv2, &x_conv1)?;
-        let x_conv2 = conv(&self.conv2, &Tensor::cat(&[&x_up2, &x_inc], D::Minus(3))?)?.relu()?;
+        let x_conv2 = conv_relu(&self.conv2, &Tensor::cat(&[&x_up2, &x_inc], D::Minus(3))?)?;
         // The 1x1 output layer is already a plain matmul in candle.
         self.outc.forward(&x_conv2)
     }
