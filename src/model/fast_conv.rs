@@ -6,7 +6,7 @@
 
 use std::cell::RefCell;
 
-use candle_core::{CpuStorage, CustomOp2, CustomOp3, Layout, Result, Shape, Tensor};
+use candle_core::{CpuStorage, CustomOp1, CustomOp2, CustomOp3, Layout, Result, Shape, Tensor};
 use gemm::Parallelism;
 use rayon::prelude::*;
 
@@ -208,6 +208,9 @@ struct Conv3x3GradWeight;
 /// `grad * (out > 0)`: the ReLU gradient taken from the op's output.
 struct ReluMask;
 
+/// `N x O x H x W -> O`: the bias gradient (candle's `sum((0, 2, 3))` runs on one thread).
+struct ChannelSum;
+
 fn dims_checked(x: &Layout, weight: &Layout, op: &'static str) -> Result<(usize, Geometry)> {
     let (n, c, h, w) = x.shape().dims4()?;
     let (o, wc, kh, kw) = weight.shape().dims4()?;
@@ -297,7 +300,7 @@ impl CustomOp3 for Conv3x3 {
             None
         };
         let grad_weight = x.contiguous()?.apply_op2_no_bwd(&grad, &Conv3x3GradWeight)?;
-        let grad_bias = grad.sum((0, 2, 3))?;
+        let grad_bias = grad.apply_op1_no_bwd(&ChannelSum)?;
         Ok((grad_x, Some(grad_weight), Some(grad_bias)))
     }
 }
@@ -331,6 +334,30 @@ impl CustomOp2 for ReluMask {
                 }
             });
         Ok((CpuStorage::F32(masked), gl.shape().clone()))
+    }
+}
+
+impl CustomOp1 for ChannelSum {
+    fn name(&self) -> &'static str {
+        "channel_sum"
+    }
+
+    fn cpu_fwd(&self, storage: &CpuStorage, layout: &Layout) -> Result<(CpuStorage, Shape)> {
+        let grad = contiguous_f32(storage, layout, self.name())?;
+        let (n, o, h, w) = layout.shape().dims4()?;
+        let hw = h * w;
+        let sums = (0..o)
+            .into_par_iter()
+            .map(|c| {
+                (0..n)
+                    .map(|i| {
+                        let plane = &grad[(i * o + c) * hw..(i * o + c + 1) * hw];
+                        plane.iter().map(|v| *v as f64).sum::<f64>()
+                    })
+                    .sum::<f64>() as f32
+            })
+            .collect();
+        Ok((CpuStorage::F32(sums), Shape::from(o)))
     }
 }
 
