@@ -175,14 +175,30 @@ pub enum EvalError {
     NoObjects,
 }
 
-/// Runs an evaluation; `progress` hears about every attempt as it finishes, with the simulator as
-/// the attempt left it (the GUI draws its scene).
+/// What a caller hears while an evaluation runs.
+pub trait EvalObserver {
+    /// After every attempt, with the simulator as the attempt left it.
+    fn attempt(&mut self, record: &AttemptRecord, sim: &Sim);
+
+    /// After every physics step of a grasp or a place (the GUI streams the moving scene from here).
+    fn step(&mut self, _sim: &Sim) {}
+}
+
+/// A closure hears only the finished attempts.
+impl<F: FnMut(&AttemptRecord, &Sim)> EvalObserver for F {
+    fn attempt(&mut self, record: &AttemptRecord, sim: &Sim) {
+        self(record, sim)
+    }
+}
+
+/// Runs an evaluation; `observer` hears about every attempt as it finishes (and, if it wants, every
+/// physics step).
 pub fn run_eval(
     sim: &mut Sim,
     renderer: &mut Renderer,
     policy: &mut Policy,
     config: &EvalConfig,
-    mut progress: impl FnMut(&AttemptRecord, &Sim),
+    observer: &mut dyn EvalObserver,
 ) -> Result<EvalReport, EvalError> {
     if config.objects.is_empty() {
         return Err(EvalError::NoObjects);
@@ -217,8 +233,9 @@ pub fn run_eval(
                         seed,
                         false,
                         &vis_dir.join(format!("{name}_{i}.png")),
+                        observer,
                     )?;
-                    progress(&record, sim);
+                    observer.attempt(&record, sim);
                     attempts.push(record);
                 }
             }
@@ -242,9 +259,10 @@ pub fn run_eval(
                     config.seed,
                     true,
                     &vis_dir.join(format!("{i}.png")),
+                    observer,
                 )?;
                 past.push(record.image_grasp);
-                progress(&record, sim);
+                observer.attempt(&record, sim);
                 attempts.push(record);
             }
             counts = Some(sim.counts());
@@ -301,6 +319,7 @@ fn attempt(
     scene_seed: u64,
     place: bool,
     vis_path: &Path,
+    observer: &mut dyn EvalObserver,
 ) -> Result<AttemptRecord, EvalError> {
     let obs = renderer.observe(&sim.snapshot(false), camera)?;
     let rgb = obs.rgb_image();
@@ -345,14 +364,17 @@ fn attempt(
     };
     record.world_grasp = Some(world);
     let t = Instant::now();
-    let outcome = sim.execute_grasp(&world);
+    let outcome = sim.execute_grasp_observed(&world, &mut |sim: &Sim| observer.step(sim));
     record.timings.grasp_s = t.elapsed().as_secs_f64();
     record.success = outcome.success;
     record.object = outcome.object.clone();
     record.failure_reason = outcome.reason.map(|r| r.name().to_string());
     if place && outcome.success {
         let t = Instant::now();
-        record.placed_in_tote_2 = Some(sim.execute_place().in_tote_2);
+        record.placed_in_tote_2 = Some(
+            sim.execute_place_observed(&mut |sim: &Sim| observer.step(sim))
+                .in_tote_2,
+        );
         record.timings.place_s = t.elapsed().as_secs_f64();
     }
     Ok(record)

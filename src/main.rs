@@ -925,9 +925,15 @@ fn eval(args: EvalArgs) -> Result<()> {
     let mut sim = load_sim(&set, &objects)?;
     let mut renderer = Renderer::new(Gpu::headless()?);
     let mut policy = policy;
-    let report = run_eval(&mut sim, &mut renderer, &mut policy, &config, |a, _| {
-        println!("attempt {}", a.summary_line())
-    })?;
+    let report = run_eval(
+        &mut sim,
+        &mut renderer,
+        &mut policy,
+        &config,
+        &mut |a: &pickmap::eval::AttemptRecord, _: &pickmap::sim::Sim| {
+            println!("attempt {}", a.summary_line())
+        },
+    )?;
     println!("{}", report.summary());
     println!(
         "wrote {}",

@@ -7,7 +7,8 @@ use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
 use crate::eval::{
-    EMPTY_BIN_SEED, EvalConfig, EvalError, EvalReport, EvalTask, Policy, random_policy, run_eval,
+    AttemptRecord, EMPTY_BIN_SEED, EvalConfig, EvalError, EvalReport, EvalTask, Policy,
+    random_policy, run_eval,
 };
 use crate::labeling::{LabelingConfig, LabelingError, label_with_oracle};
 use crate::model::{ModelError, ModelKind, Net};
@@ -225,7 +226,13 @@ pub fn run_pipeline(
                 checkpoint: checkpoint.clone(),
                 command_line: format!("pipeline{}", if config.quick { " --quick" } else { "" }),
             };
-            let report = run_eval(&mut sim, renderer, &mut policy, &eval_config, |_, _| {})?;
+            let report = run_eval(
+                &mut sim,
+                renderer,
+                &mut policy,
+                &eval_config,
+                &mut |_: &AttemptRecord, _: &Sim| {},
+            )?;
             log(&format!(
                 "{name} {} (seed {seed}): {}/{} successes{}",
                 task.name(),

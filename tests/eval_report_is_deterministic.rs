@@ -3,7 +3,34 @@
 
 mod common;
 
-use pickmap::eval::{EvalConfig, EvalTask, Policy, random_policy, run_eval};
+use pickmap::eval::{
+    AttemptRecord, EvalConfig, EvalObserver, EvalTask, Policy, random_policy, run_eval,
+};
+use pickmap::sim::Sim;
+
+/// Counts attempts and physics steps, and steps that were not seen one by one within an attempt.
+#[derive(Default)]
+struct Seen {
+    attempts: usize,
+    steps: usize,
+    gaps: usize,
+    last_step: Option<u64>,
+}
+
+impl EvalObserver for Seen {
+    fn attempt(&mut self, _: &AttemptRecord, _: &Sim) {
+        self.attempts += 1;
+        self.last_step = None;
+    }
+
+    fn step(&mut self, sim: &Sim) {
+        self.steps += 1;
+        if self.last_step.is_some_and(|s| s + 1 != sim.steps()) {
+            self.gaps += 1;
+        }
+        self.last_step = Some(sim.steps());
+    }
+}
 use pickmap::model::{ModelKind, Net};
 
 fn without_timings(mut v: serde_json::Value) -> serde_json::Value {
@@ -37,16 +64,18 @@ fn pick_training_twice_gives_the_same_report() {
     for run in 0..2 {
         let out = common::temp_dir(&format!("eval-{run}"));
         let cfg = config(EvalTask::PickTraining, &objects, out.path());
-        let mut seen = 0;
+        let mut seen = Seen::default();
         let report = run_eval(
             &mut sim,
             &mut renderer,
             &mut random_policy(7),
             &cfg,
-            |_, _| seen += 1,
+            &mut seen,
         )
         .unwrap();
-        assert_eq!(seen, 2);
+        assert_eq!(seen.attempts, 2);
+        assert!(seen.steps > 240, "only {} physics steps seen", seen.steps);
+        assert_eq!(seen.gaps, 0, "the step observer skipped physics steps");
         assert_eq!(report.attempts.len(), 2);
         // The homework seeds: object 0, attempts 0 and 1.
         assert_eq!(report.attempts[1].scene_seed, 10_001);
@@ -78,7 +107,7 @@ fn empty_bin_with_a_model_records_grasps_and_counts() {
         &mut renderer,
         &mut Policy::Model(net),
         &cfg,
-        |_, _| {},
+        &mut |_: &AttemptRecord, _: &Sim| {},
     )
     .unwrap();
     assert_eq!(report.attempts.len(), 2);

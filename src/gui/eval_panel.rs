@@ -1,19 +1,22 @@
-//! The eval panel: choose model, task, seed and failure suppression, run the homework evaluation on
-//! a worker thread, and watch the attempts, the running counts and each attempt's visualisation.
-//! It writes the same results.json as `pickmap eval`.
+//! The eval panel: choose model, checkpoint, task, seed and failure suppression, run the homework
+//! evaluation on a worker thread, watch the robot live in the scene view (paced to a chosen speed),
+//! the attempts, the running counts and each attempt's visualisation. It writes the same
+//! results.json as `pickmap eval`.
 
 use std::path::PathBuf;
 use std::sync::Arc;
-use std::sync::mpsc::Receiver;
+use std::sync::atomic::{AtomicU32, Ordering};
+use std::sync::mpsc::{Receiver, Sender};
 use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
 
 use egui::Vec2;
 
 use super::scene_view::SceneView;
 use super::texture::TextureSlot;
 use crate::eval::{
-    AttemptRecord, EMPTY_BIN_SEED, EvalConfig, EvalReport, EvalTask, Policy, random_policy,
-    run_eval,
+    AttemptRecord, EMPTY_BIN_SEED, EvalConfig, EvalObserver, EvalReport, EvalTask, Policy,
+    random_policy, run_eval,
 };
 use crate::model::{ModelKind, Net};
 use crate::render::{Gpu, Renderer};
@@ -22,9 +25,67 @@ use crate::scene::{ObjectSet, SceneSnapshot, Workcell};
 use crate::sim::Sim;
 
 enum Message {
-    /// An attempt and the scene (with the robot) it left.
-    Attempt(AttemptRecord, Box<SceneSnapshot>),
+    /// The scene (with the robot) while a grasp or place runs.
+    Frame(Box<SceneSnapshot>),
+    /// An attempt, the scene it left and the objects still in tote 1.
+    Attempt(AttemptRecord, Box<SceneSnapshot>, usize),
     Done(Result<EvalReport, String>),
+}
+
+/// Playback speeds offered: simulated seconds per wall second; 0 runs as fast as the CPU allows.
+const SPEEDS: [(f32, &str); 4] = [(1.0, "1x"), (4.0, "4x"), (16.0, "16x"), (0.0, "max")];
+
+/// Frames sent to the window at most this often (the window repaints at about this rate).
+const FRAME_INTERVAL: Duration = Duration::from_millis(16);
+
+/// The worker's observer: streams scenes to the window and paces the simulation to the chosen speed.
+struct LiveStream {
+    tx: Sender<Message>,
+    /// `f32` bits of the current speed (the window may change it mid-run).
+    speed: Arc<AtomicU32>,
+    last_frame: Option<Instant>,
+    /// Wall clock and simulated time when pacing (re)started.
+    pace_origin: Option<(Instant, f64, u32)>,
+}
+
+impl EvalObserver for LiveStream {
+    fn attempt(&mut self, record: &AttemptRecord, sim: &Sim) {
+        let _ = self.tx.send(Message::Attempt(
+            record.clone(),
+            Box::new(sim.snapshot(true)),
+            sim.counts().in_tote_1,
+        ));
+        self.pace_origin = None;
+    }
+
+    fn step(&mut self, sim: &Sim) {
+        if self
+            .last_frame
+            .is_none_or(|t| t.elapsed() >= FRAME_INTERVAL)
+        {
+            let _ = self.tx.send(Message::Frame(Box::new(sim.snapshot(true))));
+            self.last_frame = Some(Instant::now());
+        }
+        let bits = self.speed.load(Ordering::Relaxed);
+        let speed = f32::from_bits(bits) as f64;
+        if speed <= 0.0 {
+            self.pace_origin = None;
+            return;
+        }
+        // Restart the clock when the speed changes, so a change takes effect at once.
+        let (wall0, sim0, _) =
+            *self
+                .pace_origin
+                .get_or_insert((Instant::now(), sim.time_s(), bits));
+        if self.pace_origin.is_some_and(|(_, _, b)| b != bits) {
+            self.pace_origin = Some((Instant::now(), sim.time_s(), bits));
+            return;
+        }
+        let due = Duration::from_secs_f64(((sim.time_s() - sim0) / speed).max(0.0));
+        if let Some(wait) = due.checked_sub(wall0.elapsed()) {
+            std::thread::sleep(wait);
+        }
+    }
 }
 
 pub struct EvalPanel {
@@ -36,15 +97,23 @@ pub struct EvalPanel {
     pub task: EvalTask,
     pub seed: u64,
     pub n_past_actions: usize,
+    /// Checkpoint to load; empty means `<data>/<model>/best.safetensors`.
+    pub checkpoint: String,
+    /// Playback speed shared with the worker (`f32` bits, see [`SPEEDS`]).
+    speed: Arc<AtomicU32>,
     running: Option<(Receiver<Message>, JoinHandle<()>)>,
     pub attempts: Vec<AttemptRecord>,
     pub report: Option<EvalReport>,
+    /// Objects in tote 1 after the latest attempt.
+    objects_left: Option<usize>,
+    /// Live scenes received during the current run.
+    pub frames: usize,
     vis_dir: PathBuf,
     selected: Option<usize>,
     vis: TextureSlot,
     vis_shown: Option<usize>,
     message: String,
-    /// The scene after the latest attempt, drawn in the scene view.
+    /// The latest scene from the worker, drawn in the scene view.
     scene: Option<SceneSnapshot>,
     scene_view: SceneView,
     renderer: Renderer,
@@ -60,9 +129,13 @@ impl EvalPanel {
             task: EvalTask::PickTraining,
             seed: EMPTY_BIN_SEED,
             n_past_actions: 0,
+            checkpoint: String::new(),
+            speed: Arc::new(AtomicU32::new(1f32.to_bits())),
             running: None,
             attempts: Vec::new(),
             report: None,
+            objects_left: None,
+            frames: 0,
             vis_dir: PathBuf::new(),
             selected: None,
             vis: TextureSlot::default(),
@@ -72,6 +145,21 @@ impl EvalPanel {
             scene_view: SceneView::default(),
             renderer: Renderer::new((*gpu).clone()),
         }
+    }
+
+    /// Simulated seconds per wall second (0: as fast as possible); also applies to a running eval.
+    pub fn set_speed(&self, sim_s_per_wall_s: f32) {
+        self.speed
+            .store(sim_s_per_wall_s.max(0.0).to_bits(), Ordering::Relaxed);
+    }
+
+    pub fn is_running(&self) -> bool {
+        self.running.is_some()
+    }
+
+    /// Where the current or last run writes its PNGs and results.json.
+    pub fn vis_dir(&self) -> &std::path::Path {
+        &self.vis_dir
     }
 
     pub fn status(&self) -> String {
@@ -90,18 +178,15 @@ impl EvalPanel {
             self.seed,
             self.n_past_actions,
         );
+        let (checkpoint_choice, speed) = (self.checkpoint.trim().to_string(), self.speed.clone());
         let (data_dir, set_dir) = (
             self.data_dir.clone(),
             self.object_set
                 .clone()
                 .unwrap_or_else(ObjectSet::default_dir),
         );
-        self.vis_dir = if model == "random" {
-            PathBuf::from("out/random")
-        } else {
-            data_dir.join(&model)
-        }
-        .join(task.vis_dir_name());
+        // Random runs go to <data>/random/ (eval folders there are ignored by git like the others).
+        self.vis_dir = data_dir.join(&model).join(task.vis_dir_name());
         let out_dir = self.vis_dir.parent().map(PathBuf::from).unwrap_or_default();
         let worker = std::thread::spawn(move || {
             let run = || -> Result<EvalReport, String> {
@@ -115,7 +200,11 @@ impl EvalPanel {
                     (random_policy(seed), None)
                 } else {
                     let kind: ModelKind = model.parse()?;
-                    let path = data_dir.join(kind.name()).join("best.safetensors");
+                    let path = if checkpoint_choice.is_empty() {
+                        data_dir.join(kind.name()).join("best.safetensors")
+                    } else {
+                        PathBuf::from(&checkpoint_choice)
+                    };
                     let (net, _) = Net::load(kind, &path, &candle_core::Device::Cpu)
                         .map_err(|e| e.to_string())?;
                     (Policy::Model(net), Some(path))
@@ -140,16 +229,22 @@ impl EvalPanel {
                     checkpoint,
                     command_line: "pickmap gui (eval panel)".into(),
                 };
-                run_eval(&mut sim, &mut renderer, &mut policy, &config, |a, sim| {
-                    let _ = tx.send(Message::Attempt(a.clone(), Box::new(sim.snapshot(true))));
-                })
-                .map_err(|e| e.to_string())
+                let mut stream = LiveStream {
+                    tx: tx.clone(),
+                    speed,
+                    last_frame: None,
+                    pace_origin: None,
+                };
+                run_eval(&mut sim, &mut renderer, &mut policy, &config, &mut stream)
+                    .map_err(|e| e.to_string())
             };
             let result = run();
             let _ = tx.send(Message::Done(result));
         });
         self.attempts.clear();
         self.report = None;
+        self.objects_left = None;
+        self.frames = 0;
         self.selected = None;
         self.message = format!("running {} with {}", self.task.name(), self.model);
         self.running = Some((rx, worker));
@@ -160,7 +255,12 @@ impl EvalPanel {
         let mut done = None;
         for m in rx.try_iter() {
             match m {
-                Message::Attempt(a, scene) => {
+                Message::Frame(scene) => {
+                    self.frames += 1;
+                    self.scene = Some(*scene);
+                }
+                Message::Attempt(a, scene, left) => {
+                    self.objects_left = Some(left);
                     self.selected = Some(self.attempts.len());
                     self.attempts.push(a);
                     self.scene = Some(*scene);
@@ -170,11 +270,16 @@ impl EvalPanel {
         }
         let successes = self.attempts.iter().filter(|a| a.success).count();
         self.message = format!(
-            "{} with {}: {} attempts, {} successes",
+            "{} with {}: {} attempts, {} successes ({:.0}%){}",
             self.task.name(),
             self.model,
             self.attempts.len(),
-            successes
+            successes,
+            100.0 * successes as f64 / self.attempts.len().max(1) as f64,
+            match (self.task, self.objects_left) {
+                (EvalTask::EmptyBin, Some(left)) => format!(", {left} objects left in tote 1"),
+                _ => String::new(),
+            }
         );
         if let Some(r) = done {
             if let Some((_, worker)) = self.running.take() {
@@ -203,8 +308,7 @@ impl EvalPanel {
     pub fn ui(&mut self, ui: &mut egui::Ui) {
         self.poll();
         if self.running.is_some() {
-            ui.ctx()
-                .request_repaint_after(std::time::Duration::from_millis(200));
+            ui.ctx().request_repaint_after(FRAME_INTERVAL * 2);
         }
         ui.add_enabled_ui(self.running.is_none(), |ui| {
             ui.horizontal(|ui| {
@@ -229,6 +333,24 @@ impl EvalPanel {
                     self.start();
                 }
             });
+            ui.horizontal(|ui| {
+                ui.label("checkpoint");
+                ui.add(
+                    egui::TextEdit::singleline(&mut self.checkpoint)
+                        .hint_text("data/<model>/best.safetensors")
+                        .desired_width(360.0),
+                );
+            });
+        });
+        ui.horizontal(|ui| {
+            // The speed can change while a run goes on; "max" skips the animation.
+            ui.label("speed");
+            let current = f32::from_bits(self.speed.load(Ordering::Relaxed));
+            for (value, name) in SPEEDS {
+                if ui.selectable_label(current == value, name).clicked() {
+                    self.set_speed(value);
+                }
+            }
         });
         ui.horizontal_top(|ui| {
             ui.vertical(|ui| {
@@ -251,6 +373,11 @@ impl EvalPanel {
                     });
             });
             ui.vertical(|ui| {
+                if let Some(scene) = &self.scene {
+                    let w = ui.available_width().clamp(200.0, 520.0);
+                    self.scene_view
+                        .ui(ui, &mut self.renderer, scene, Vec2::new(w, w * 0.6));
+                }
                 if let Some(i) = self.selected
                     && let Some(a) = self.attempts.get(i)
                 {
@@ -259,11 +386,6 @@ impl EvalPanel {
                     {
                         self.vis.set_rgb(ui.ctx(), "eval vis", &img.to_rgb8(), true);
                         self.vis_shown = Some(i);
-                    }
-                    if let Some(scene) = &self.scene {
-                        let w = ui.available_width().clamp(200.0, 520.0);
-                        self.scene_view
-                            .ui(ui, &mut self.renderer, scene, Vec2::new(w, w * 0.6));
                     }
                     if let Some(t) = self.vis.get() {
                         let size = t.size_vec2();

@@ -244,7 +244,11 @@ impl CustomOp3 for Conv3x3 {
             contiguous_f32(bs, bl, self.name())?,
         );
         if bias.len() != g.o {
-            candle_core::bail!("conv3x3: bias has {} values for {} channels", bias.len(), g.o)
+            candle_core::bail!(
+                "conv3x3: bias has {} values for {} channels",
+                bias.len(),
+                g.o
+            )
         }
         let (hw, k) = (g.hw(), g.c * 9);
         let par = Geometry::parallelism(n);
@@ -299,7 +303,9 @@ impl CustomOp3 for Conv3x3 {
         } else {
             None
         };
-        let grad_weight = x.contiguous()?.apply_op2_no_bwd(&grad, &Conv3x3GradWeight)?;
+        let grad_weight = x
+            .contiguous()?
+            .apply_op2_no_bwd(&grad, &Conv3x3GradWeight)?;
         let grad_bias = grad.apply_op1_no_bwd(&ChannelSum)?;
         Ok((grad_x, Some(grad_weight), Some(grad_bias)))
     }
@@ -322,7 +328,11 @@ impl CustomOp2 for ReluMask {
             contiguous_f32(os, ol, self.name())?,
         );
         if grad.len() != out.len() {
-            candle_core::bail!("relu_mask: {} gradients for {} outputs", grad.len(), out.len())
+            candle_core::bail!(
+                "relu_mask: {} gradients for {} outputs",
+                grad.len(),
+                out.len()
+            )
         }
         let mut masked = vec![0f32; grad.len()];
         masked
@@ -480,14 +490,20 @@ impl CustomOp2 for Conv3x3GradWeight {
 /// 3x3 convolution with padding 1 and stride 1 (PyTorch semantics): `x` is `N x C x H x W`,
 /// `weight` `O x C x 3 x 3`, `bias` `O`.
 pub fn conv3x3(x: &Tensor, weight: &Tensor, bias: &Tensor) -> Result<Tensor> {
-    x.contiguous()?
-        .apply_op3(&weight.contiguous()?, &bias.contiguous()?, Conv3x3 { relu: false })
+    x.contiguous()?.apply_op3(
+        &weight.contiguous()?,
+        &bias.contiguous()?,
+        Conv3x3 { relu: false },
+    )
 }
 
 /// `relu(conv3x3(x, weight, bias))` in one op (the ReLU gradient reuses the op's output).
 pub fn conv3x3_relu(x: &Tensor, weight: &Tensor, bias: &Tensor) -> Result<Tensor> {
-    x.contiguous()?
-        .apply_op3(&weight.contiguous()?, &bias.contiguous()?, Conv3x3 { relu: true })
+    x.contiguous()?.apply_op3(
+        &weight.contiguous()?,
+        &bias.contiguous()?,
+        Conv3x3 { relu: true },
+    )
 }
 
 /// ConvTranspose2d with kernel 2 and stride 2 (PyTorch semantics): `x` is `N x C x H x W`,

@@ -417,10 +417,18 @@ impl Task {
     }
 
     /// Runs the task to its end.
-    pub fn run(mut self, sim: &mut Sim) -> TaskResult {
+    pub fn run(self, sim: &mut Sim) -> TaskResult {
+        self.run_observed(sim, &mut |_: &Sim| {})
+    }
+
+    /// Runs the task to its end, calling `observer` after every physics step (the GUI streams scenes
+    /// from it; headless callers pass a no-op).
+    pub fn run_observed(mut self, sim: &mut Sim, observer: &mut dyn FnMut(&Sim)) -> TaskResult {
         // Bounded: no sequence here takes a minute of simulated time.
         for _ in 0..(60.0 / DT_S) as usize {
-            if let TaskStatus::Finished(r) = self.step(sim) {
+            let status = self.step(sim);
+            observer(sim);
+            if let TaskStatus::Finished(r) = status {
                 return r;
             }
         }
@@ -438,8 +446,17 @@ pub enum TaskResult {
 impl Sim {
     /// Runs the homework grasp sequence headless. Unreachable poses are an outcome, not an error.
     pub fn execute_grasp(&mut self, grasp: &WorldGrasp) -> GraspOutcome {
+        self.execute_grasp_observed(grasp, &mut |_: &Sim| {})
+    }
+
+    /// [`Sim::execute_grasp`], calling `observer` after every physics step.
+    pub fn execute_grasp_observed(
+        &mut self,
+        grasp: &WorldGrasp,
+        observer: &mut dyn FnMut(&Sim),
+    ) -> GraspOutcome {
         match Task::grasp(self, grasp) {
-            Ok(task) => match task.run(self) {
+            Ok(task) => match task.run_observed(self, observer) {
                 TaskResult::Grasp(g) => g,
                 TaskResult::Place(_) => unreachable!("a grasp task ends with a grasp outcome"),
             },
@@ -458,7 +475,12 @@ impl Sim {
 
     /// Runs the homework place sequence headless.
     pub fn execute_place(&mut self) -> PlaceOutcome {
-        match Task::place(self).run(self) {
+        self.execute_place_observed(&mut |_: &Sim| {})
+    }
+
+    /// [`Sim::execute_place`], calling `observer` after every physics step.
+    pub fn execute_place_observed(&mut self, observer: &mut dyn FnMut(&Sim)) -> PlaceOutcome {
+        match Task::place(self).run_observed(self, observer) {
             TaskResult::Place(p) => p,
             TaskResult::Grasp(_) => unreachable!("a place task ends with a place outcome"),
         }
