@@ -1,7 +1,8 @@
 //! The fast CPU convolutions give the stock candle outputs and parameter gradients (within 1e-5 relative).
 
 use candle_core::{Device, Tensor};
-use pickmap::model::fast_conv::{conv_transpose2x2, conv3x3};
+use pickmap::model::fast_conv::{conv_transpose2x2, conv3x3, conv3x3_relu};
+use pickmap::model::fast_pool::{max_pool2x2, max_pool2x2_stock_ops};
 use pickmap::model::loss::bce_with_logits;
 use pickmap::model::mini_unet::MiniUNet;
 
@@ -48,6 +49,9 @@ fn single_ops_match_candle() {
         .broadcast_add(&b.reshape((1, 7, 1, 1)).unwrap())
         .unwrap();
     assert!(relative(&conv3x3(&x, &w, &b).unwrap(), &stock) < 1e-5);
+    let stock_relu = stock.relu().unwrap();
+    assert!(relative(&conv3x3_relu(&x, &w, &b).unwrap(), &stock_relu) < 1e-5);
+    assert!(relative(&max_pool2x2(&x).unwrap(), &x.max_pool2d(2).unwrap()) < 1e-7);
     let wt = tensor(&[5, 4, 2, 2], 0.4);
     let bt = tensor(&[4], 0.5);
     let stock = x
@@ -86,4 +90,55 @@ fn mini_unet_outputs_and_every_gradient_match() {
         let r = relative(f, s);
         assert!(r < 1e-5, "{name}: gradients differ by {r}");
     }
+}
+
+#[test]
+fn single_op_gradients_match_candle() {
+    // Windows that tie are all zeros after the ReLU, whose gradient is cut there either way.
+    let x = candle_core::Var::from_tensor(&tensor(&[2, 5, 8, 6], 0.8)).unwrap();
+    let w = candle_core::Var::from_tensor(&tensor(&[7, 5, 3, 3], 0.9)).unwrap();
+    let b = candle_core::Var::from_tensor(&tensor(&[7], 1.0)).unwrap();
+    let target = tensor(&[2, 7, 4, 3], 1.1);
+    let loss = |pooled: Tensor| (pooled - &target).unwrap().sqr().unwrap().sum_all().unwrap();
+    let conv = x
+        .conv2d(&w, 1, 1, 1, 1)
+        .unwrap()
+        .broadcast_add(&b.reshape((1, 7, 1, 1)).unwrap())
+        .unwrap()
+        .relu()
+        .unwrap();
+    let stock = loss(max_pool2x2_stock_ops(&conv).unwrap()).backward().unwrap();
+    let fast = loss(max_pool2x2(&conv3x3_relu(&x, &w, &b).unwrap()).unwrap())
+        .backward()
+        .unwrap();
+    for (name, var) in [("x", &x), ("weight", &w), ("bias", &b)] {
+        let r = relative(fast.get(var).unwrap(), stock.get(var).unwrap());
+        assert!(r < 1e-5, "{name}: gradients differ by {r}");
+    }
+}
+
+#[test]
+fn max_pool_gradient_is_the_hand_computed_one_and_candle_max_pool2d_gets_a_quarter() {
+    // One 2x2 window, unique maximum 0.5 at (1, 0); loss (max - 2)^2 has gradient 2 (0.5 - 2) = -3
+    // there and 0 elsewhere.
+    let x = candle_core::Var::from_tensor(
+        &Tensor::from_vec(vec![0.1f32, -0.3, 0.5, 0.2], (1, 1, 2, 2), &Device::Cpu).unwrap(),
+    )
+    .unwrap();
+    let loss = |pooled: Tensor| pooled.affine(1.0, -2.0).unwrap().sqr().unwrap().sum_all().unwrap();
+    let grad = |g: candle_core::backprop::GradStore| {
+        g.get(&x).unwrap().flatten_all().unwrap().to_vec1::<f32>().unwrap()
+    };
+    let expected = vec![0.0, 0.0, -3.0, 0.0];
+    assert_eq!(grad(loss(max_pool2x2(&x).unwrap()).backward().unwrap()), expected);
+    assert_eq!(
+        grad(loss(max_pool2x2_stock_ops(&x).unwrap()).backward().unwrap()),
+        expected
+    );
+    // candle 0.11's max_pool2d: a quarter of it. If this starts failing, candle was fixed and the
+    // stock path could use max_pool2d again.
+    assert_eq!(
+        grad(loss(x.max_pool2d(2).unwrap()).backward().unwrap()),
+        vec![0.0, 0.0, -0.75, 0.0]
+    );
 }

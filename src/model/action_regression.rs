@@ -9,6 +9,7 @@ use candle_core::{D, Device, Module, Result, Tensor};
 use candle_nn::{Conv2d, Conv2dConfig, Linear, VarBuilder, VarMap};
 
 use super::fast_conv::conv3x3_relu;
+use super::fast_pool::{max_pool2x2, max_pool2x2_stock_ops};
 use super::init::{ParamSpec, init_params, torch_default_bound};
 
 const ENCODER_CHANNELS: usize = 256;
@@ -92,9 +93,16 @@ impl ActionRegression {
                 layer.forward(x)?.relu()
             }
         };
+        let pool = |x: &Tensor| {
+            if fast {
+                max_pool2x2(x)
+            } else {
+                max_pool2x2_stock_ops(x)
+            }
+        };
         let x = conv_relu(&self.inc, x)?;
-        let x = conv_relu(&self.down1, &x.max_pool2d(2)?)?;
-        let features = conv_relu(&self.down2, &x.max_pool2d(2)?)?;
+        let x = conv_relu(&self.down1, &pool(&x)?)?;
+        let features = conv_relu(&self.down2, &pool(&x)?)?;
         let (n, c, h, w) = features.dims4()?;
         let flat = features.reshape((n, c, h * w))?;
         let mean = flat.mean(D::Minus1)?; // N x C

@@ -97,11 +97,13 @@ impl MiniUNet {
         })
     }
 
-    /// Logits for a batch `N x 3 x H x W` (H, W divisible by 4), through candle's stock conv ops.
+    /// Logits for a batch `N x 3 x H x W` (H, W divisible by 4), through candle's stock ops (max
+    /// pooling built from reshapes: `Tensor::max_pool2d`'s gradient is wrong, see [`super::fast_pool`]).
     pub fn forward(&self, x: &Tensor) -> Result<Tensor> {
+        use super::fast_pool::max_pool2x2_stock_ops as pool;
         let x_inc = self.inc.forward(x)?.relu()?;
-        let x_down1 = self.down1.forward(&x_inc.max_pool2d(2)?)?.relu()?;
-        let x_down2 = self.down2.forward(&x_down1.max_pool2d(2)?)?.relu()?;
+        let x_down1 = self.down1.forward(&pool(&x_inc)?)?.relu()?;
+        let x_down2 = self.down2.forward(&pool(&x_down1)?)?.relu()?;
         let x_up1 = self.upconv1.forward(&x_down2)?;
         let x_conv1 = self
             .conv1
@@ -118,6 +120,7 @@ impl MiniUNet {
     /// The same function as [`MiniUNet::forward`] through the fast CPU ops of [`super::fast_conv`].
     pub fn forward_fast(&self, x: &Tensor) -> Result<Tensor> {
         use super::fast_conv::{conv_transpose2x2, conv3x3_relu};
+        use super::fast_pool::max_pool2x2;
         let conv_relu = |layer: &Conv2d, x: &Tensor| {
             conv3x3_relu(
                 x,
@@ -133,8 +136,8 @@ impl MiniUNet {
             )
         };
         let x_inc = conv_relu(&self.inc, x)?;
-        let x_down1 = conv_relu(&self.down1, &x_inc.max_pool2d(2)?)?;
-        let x_down2 = conv_relu(&self.down2, &x_down1.max_pool2d(2)?)?;
+        let x_down1 = conv_relu(&self.down1, &max_pool2x2(&x_inc)?)?;
+        let x_down2 = conv_relu(&self.down2, &max_pool2x2(&x_down1)?)?;
         let x_up1 = up(&self.upconv1, &x_down2)?;
         let x_conv1 = conv_relu(&self.conv1, &Tensor::cat(&[&x_up1, &x_down1], D::Minus(3))?)?;
         let x_up2 = up(&self.upconv2, &x_conv1)?;

@@ -4,6 +4,7 @@
 pub mod action_regression;
 pub mod checkpoint;
 pub mod fast_conv;
+pub mod fast_pool;
 pub mod init;
 pub mod loss;
 pub mod mini_unet;
