@@ -25,9 +25,22 @@ pub struct PipelineConfig {
     pub seed: u64,
 }
 
+/// Affordance epochs of the quick pipeline: with the homework protocol (Adam 1e-3, augmentation,
+/// seed 0) the epoch-15 checkpoint is the first that picks clearly better than random (5 of 15 on
+/// pick_training against the random baseline's 1, measured on the dev machine); epoch 10's still
+/// peaks in an image corner.
+pub const QUICK_AFFORDANCE_EPOCHS: usize = 16;
+
+/// Action-regression epochs of the quick pipeline (plumbing only: it learns little in 201).
+pub const QUICK_REGRESSION_EPOCHS: usize = 2;
+
 impl PipelineConfig {
     fn epochs(&self, kind: ModelKind) -> usize {
-        if self.quick { 2 } else { kind.default_epochs() }
+        match (self.quick, kind) {
+            (false, _) => kind.default_epochs(),
+            (true, ModelKind::Affordance) => QUICK_AFFORDANCE_EPOCHS,
+            (true, ModelKind::ActionRegression) => QUICK_REGRESSION_EPOCHS,
+        }
     }
 
     /// pick_training keeps the homework's 3 attempts even when quick (it is the check against the

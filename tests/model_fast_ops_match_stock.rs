@@ -99,7 +99,14 @@ fn single_op_gradients_match_candle() {
     let w = candle_core::Var::from_tensor(&tensor(&[7, 5, 3, 3], 0.9)).unwrap();
     let b = candle_core::Var::from_tensor(&tensor(&[7], 1.0)).unwrap();
     let target = tensor(&[2, 7, 4, 3], 1.1);
-    let loss = |pooled: Tensor| (pooled - &target).unwrap().sqr().unwrap().sum_all().unwrap();
+    let loss = |pooled: Tensor| {
+        (pooled - &target)
+            .unwrap()
+            .sqr()
+            .unwrap()
+            .sum_all()
+            .unwrap()
+    };
     let conv = x
         .conv2d(&w, 1, 1, 1, 1)
         .unwrap()
@@ -107,7 +114,9 @@ fn single_op_gradients_match_candle() {
         .unwrap()
         .relu()
         .unwrap();
-    let stock = loss(max_pool2x2_stock_ops(&conv).unwrap()).backward().unwrap();
+    let stock = loss(max_pool2x2_stock_ops(&conv).unwrap())
+        .backward()
+        .unwrap();
     let fast = loss(max_pool2x2(&conv3x3_relu(&x, &w, &b).unwrap()).unwrap())
         .backward()
         .unwrap();
@@ -125,12 +134,28 @@ fn max_pool_gradient_is_the_hand_computed_one_and_candle_max_pool2d_gets_a_quart
         &Tensor::from_vec(vec![0.1f32, -0.3, 0.5, 0.2], (1, 1, 2, 2), &Device::Cpu).unwrap(),
     )
     .unwrap();
-    let loss = |pooled: Tensor| pooled.affine(1.0, -2.0).unwrap().sqr().unwrap().sum_all().unwrap();
+    let loss = |pooled: Tensor| {
+        pooled
+            .affine(1.0, -2.0)
+            .unwrap()
+            .sqr()
+            .unwrap()
+            .sum_all()
+            .unwrap()
+    };
     let grad = |g: candle_core::backprop::GradStore| {
-        g.get(&x).unwrap().flatten_all().unwrap().to_vec1::<f32>().unwrap()
+        g.get(&x)
+            .unwrap()
+            .flatten_all()
+            .unwrap()
+            .to_vec1::<f32>()
+            .unwrap()
     };
     let expected = vec![0.0, 0.0, -3.0, 0.0];
-    assert_eq!(grad(loss(max_pool2x2(&x).unwrap()).backward().unwrap()), expected);
+    assert_eq!(
+        grad(loss(max_pool2x2(&x).unwrap()).backward().unwrap()),
+        expected
+    );
     assert_eq!(
         grad(loss(max_pool2x2_stock_ops(&x).unwrap()).backward().unwrap()),
         expected

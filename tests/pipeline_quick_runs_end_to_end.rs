@@ -1,12 +1,17 @@
-//! `pipeline --quick` (the CI-sized homework): oracle labels, two epochs of each model, the three
-//! evaluations for both models and the random baseline, and a Markdown report, with numbers that
-//! add up. (Two epochs do not train a useful affordance model yet; the README says so. This test
-//! checks the pipeline, not the learning.)
+//! `pipeline --quick` (the CI-sized homework): oracle labels, 16 epochs of the affordance model and
+//! 2 of action regression, the three evaluations for both models and the random baseline, and a
+//! Markdown report, with numbers that add up; the affordance model must beat random grasps on
+//! pick_training by at least `MARGIN` successes of 15.
 
 mod common;
 
 use pickmap::eval::EvalTask;
 use pickmap::pipeline::{PipelineConfig, run_pipeline};
+
+/// Successes (of 15) by which the quick affordance model must beat the random baseline on
+/// pick_training. Measured on the dev machine: 5 against 1; the slack allows for another CPU's
+/// floating-point path through 16 epochs of training.
+const MARGIN: usize = 2;
 
 #[test]
 fn quick_pipeline_writes_labels_models_evaluations_and_report() {
@@ -52,6 +57,14 @@ fn quick_pipeline_writes_labels_models_evaluations_and_report() {
             "{policy}: every object is counted"
         );
     }
+    let learned = report.eval("affordance", EvalTask::PickTraining).unwrap();
+    let random = report.eval("random", EvalTask::PickTraining).unwrap();
+    assert!(
+        learned.successes >= random.successes + MARGIN,
+        "the quick affordance model picked {} of 15, random {} (margin {MARGIN})",
+        learned.successes,
+        random.successes
+    );
     let md = std::fs::read_to_string(&report.report_path).unwrap();
     assert!(md.contains("| affordance | pick_training |"), "{md}");
     assert!(md.contains("loss_curve.png"));

@@ -42,6 +42,8 @@ pub struct LabelPanel {
     prediction: Option<(AffordancePrediction, String)>,
     predicted: Option<ImageGrasp>,
     model_kind: ModelKind,
+    /// Checkpoint to predict with; empty means `<data>/<model>/best.safetensors`.
+    pub checkpoint: String,
     data_dir: PathBuf,
     camera_dirty: bool,
     pending_command: Option<LabelCommand>,
@@ -75,6 +77,7 @@ impl LabelPanel {
             prediction: None,
             predicted: None,
             model_kind: ModelKind::Affordance,
+            checkpoint: String::new(),
             data_dir,
             camera_dirty: true,
             pending_command: None,
@@ -138,10 +141,13 @@ impl LabelPanel {
 
     fn run_prediction(&mut self) {
         let Some(session) = &self.session else { return };
-        let path = self
-            .data_dir
-            .join(self.model_kind.name())
-            .join("best.safetensors");
+        let path = match self.checkpoint.trim() {
+            "" => self
+                .data_dir
+                .join(self.model_kind.name())
+                .join("best.safetensors"),
+            chosen => PathBuf::from(chosen),
+        };
         let result = Net::load(self.model_kind, &path, &candle_core::Device::Cpu)
             .map_err(|e| e.to_string())
             .and_then(|(net, _)| {
@@ -251,6 +257,14 @@ impl LabelPanel {
                     {
                         self.pending_use = Some(g);
                     }
+                });
+                ui.horizontal(|ui| {
+                    ui.label("checkpoint");
+                    ui.add(
+                        egui::TextEdit::singleline(&mut self.checkpoint)
+                            .hint_text("data/<model>/best.safetensors")
+                            .desired_width(300.0),
+                    );
                 });
             });
         });

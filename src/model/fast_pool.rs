@@ -53,10 +53,10 @@ impl CustomOp1 for MaxPool2x2 {
     }
 
     fn bwd(&self, arg: &Tensor, _res: &Tensor, grad_res: &Tensor) -> Result<Option<Tensor>> {
-        Ok(Some(
-            arg.contiguous()?
-                .apply_op2_no_bwd(&grad_res.contiguous()?, &MaxPool2x2Grad)?,
-        ))
+        Ok(Some(arg.contiguous()?.apply_op2_no_bwd(
+            &grad_res.contiguous()?,
+            &MaxPool2x2Grad,
+        )?))
     }
 }
 
