@@ -176,7 +176,8 @@ fn label_scene(
             Some(FailureReason::Slipped) => stats.slipped += 1,
             Some(FailureReason::Unreachable) => stats.unreachable += 1,
             Some(FailureReason::Collision) => stats.collision += 1,
-            None => stats.missed += 1, // held something else
+            // Held nothing new (something else, or an object wedged from before).
+            Some(FailureReason::StuckInGripper) | None => stats.missed += 1,
         }
     }
     Ok((false, candidates.len().min(config.max_tries)))

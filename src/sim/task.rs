@@ -52,6 +52,9 @@ pub enum FailureReason {
     Slipped,
     /// No joint solution for the grasp or approach pose.
     Unreachable,
+    /// The object between the pads at home was already there with the jaw fully open, before the
+    /// descent: something wedged in the open jaw (a place cannot release it), so nothing was picked.
+    StuckInGripper,
     /// The arm or palm hit an object on the way down, and the grasp failed.
     Collision,
 }
@@ -63,6 +66,7 @@ impl FailureReason {
             Self::Missed => "missed",
             Self::Slipped => "slipped",
             Self::Unreachable => "unreachable",
+            Self::StuckInGripper => "stuck_in_gripper",
             Self::Collision => "collision",
         }
     }
@@ -139,6 +143,8 @@ pub struct Task {
     touched_on_descent: bool,
     held_after_close: Option<usize>,
     held_at_start: Option<usize>,
+    /// What was still between the pads once the jaw had opened fully (a wedged object).
+    held_after_open: Option<usize>,
     unreachable: Option<Unreachable>,
 }
 
@@ -272,6 +278,7 @@ impl Task {
             touched_on_descent: false,
             held_after_close: None,
             held_at_start: None,
+            held_after_open: None,
             unreachable: None,
         }
     }
@@ -346,6 +353,7 @@ impl Task {
             self.last_opening_m = None;
             self.segments.pop_front();
             match phase {
+                Phase::Open => self.held_after_open = sim.object_between_pads(),
                 Phase::Close => self.held_after_close = sim.object_between_pads(),
                 Phase::Lift => {
                     let home = JointMove::new(
@@ -384,9 +392,12 @@ impl Task {
                 let held = sim
                     .object_between_pads()
                     .filter(|&i| sim.object_position(&sim.objects()[i]).z > HELD_HEIGHT_M);
-                let success = opening_m > CLOSED_OPENING_M && held.is_some();
+                let stuck = held.is_some() && held == self.held_after_open;
+                let success = opening_m > CLOSED_OPENING_M && held.is_some() && !stuck;
                 let reason = if success {
                     None
+                } else if stuck {
+                    Some(FailureReason::StuckInGripper)
                 } else if self.touched_on_descent {
                     Some(FailureReason::Collision)
                 } else if self.held_after_close.is_some() {
