@@ -63,7 +63,7 @@ impl PipelineConfig {
 
     fn empty_bin_attempts(&self) -> usize {
         if self.quick {
-            10
+            5
         } else {
             crate::eval::EMPTY_BIN_ATTEMPTS
         }

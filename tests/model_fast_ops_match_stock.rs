@@ -167,3 +167,41 @@ fn max_pool_gradient_is_the_hand_computed_one_and_candle_max_pool2d_gets_a_quart
         vec![0.0, 0.0, -0.75, 0.0]
     );
 }
+
+#[test]
+fn fast_gradients_are_bit_identical_on_one_thread_and_on_many() {
+    let run = |threads: usize| -> Vec<Vec<u32>> {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let (model, varmap) = MiniUNet::new_seeded(5, &Device::Cpu).unwrap();
+            let x = tensor(&[4, 3, 16, 16], 1.2).affine(0.5, 0.5).unwrap();
+            let y = tensor(&[4, 1, 16, 16], 1.3).affine(0.5, 0.5).unwrap();
+            let grads = bce_with_logits(&model.forward_fast(&x).unwrap(), &y)
+                .unwrap()
+                .backward()
+                .unwrap();
+            let data = varmap.data().lock().unwrap();
+            let mut named: Vec<_> = data.iter().collect();
+            named.sort_by(|a, b| a.0.cmp(b.0));
+            named
+                .into_iter()
+                .map(|(_, v)| {
+                    grads
+                        .get(v.as_tensor())
+                        .unwrap()
+                        .flatten_all()
+                        .unwrap()
+                        .to_vec1::<f32>()
+                        .unwrap()
+                        .iter()
+                        .map(|g| g.to_bits())
+                        .collect()
+                })
+                .collect()
+        })
+    };
+    assert!(run(1) == run(3), "gradients depend on the thread count");
+}

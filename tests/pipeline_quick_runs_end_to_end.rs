@@ -50,7 +50,7 @@ fn quick_pipeline_writes_labels_models_evaluations_and_report() {
         let bin = report
             .eval(policy, EvalTask::EmptyBin)
             .expect("empty_bin ran");
-        assert!(bin.attempts.len() <= 10);
+        assert!(bin.attempts.len() <= 5);
         assert_eq!(
             bin.objects_left.unwrap() + bin.objects_moved.unwrap() + bin.objects_lost.unwrap(),
             15,

@@ -449,40 +449,39 @@ impl CustomOp2 for Conv3x3GradWeight {
         let g = Geometry { c, o, h, w };
         let (hw, k) = (g.hw(), c * 9);
         let par = Geometry::parallelism(n);
-        // One partial sum per rayon task, added up at the end (the GEMMs themselves accumulate).
-        let dw = x
+        // One partial sum per image, added up in image order: the same bits whatever the thread
+        // count or work stealing did (training is reproducible from its seed).
+        let partials: Vec<Vec<f32>> = x
             .par_chunks(c * hw)
             .zip(grad.par_chunks(o * hw))
-            .fold(
-                || vec![0f32; o * k],
-                |mut dw, (x_n, grad_n)| {
-                    with_scratch(k * g.tile_rows() * w, |scratch| {
-                        for (y0, y1) in g.tiles() {
-                            let tn = (y1 - y0) * w;
-                            let cols = &mut scratch[..k * tn];
-                            im2col_tile(x_n, g, y0, y1, cols);
-                            // dw (o x k) += grad_n[:, tile] (o x tn) * cols^T (tn x k)
-                            gemm_f32(
-                                (o, k, tn),
-                                &mut dw,
-                                k,
-                                true,
-                                &grad_n[y0 * w..],
-                                (hw, 1),
-                                cols,
-                                (1, tn),
-                                par,
-                            );
-                        }
-                    });
-                    dw
-                },
-            )
-            .reduce_with(|mut a, b| {
-                a.iter_mut().zip(&b).for_each(|(a, b)| *a += b);
-                a
+            .map(|(x_n, grad_n)| {
+                let mut dw = vec![0f32; o * k];
+                with_scratch(k * g.tile_rows() * w, |scratch| {
+                    for (y0, y1) in g.tiles() {
+                        let tn = (y1 - y0) * w;
+                        let cols = &mut scratch[..k * tn];
+                        im2col_tile(x_n, g, y0, y1, cols);
+                        // dw (o x k) += grad_n[:, tile] (o x tn) * cols^T (tn x k)
+                        gemm_f32(
+                            (o, k, tn),
+                            &mut dw,
+                            k,
+                            true,
+                            &grad_n[y0 * w..],
+                            (hw, 1),
+                            cols,
+                            (1, tn),
+                            par,
+                        );
+                    }
+                });
+                dw
             })
-            .unwrap_or_else(|| vec![0f32; o * k]);
+            .collect();
+        let mut dw = vec![0f32; o * k];
+        for partial in &partials {
+            dw.iter_mut().zip(partial).for_each(|(a, b)| *a += b);
+        }
         Ok((CpuStorage::F32(dw), Shape::from((o, c, 3, 3))))
     }
 }
