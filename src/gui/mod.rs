@@ -66,6 +66,9 @@ pub struct App {
     frames: u32,
     screenshot_requested: bool,
     frame_times_ms: Vec<f64>,
+    /// Wall time between the starts of successive frames (ms): the whole frame as a user sees it.
+    frame_intervals_ms: Vec<f64>,
+    last_frame_start: Option<std::time::Instant>,
 }
 
 impl App {
@@ -84,6 +87,8 @@ impl App {
             frames: 0,
             screenshot_requested: false,
             frame_times_ms: Vec::new(),
+            frame_intervals_ms: Vec::new(),
+            last_frame_start: None,
         };
         if app.options.start_training {
             app.train.start();
@@ -98,6 +103,10 @@ impl App {
     /// Draws one frame into `ui` (the window's root, or a test harness).
     pub fn draw(&mut self, ui: &mut egui::Ui) {
         let start = std::time::Instant::now();
+        if let Some(last) = self.last_frame_start.replace(start) {
+            self.frame_intervals_ms
+                .push((start - last).as_secs_f64() * 1e3);
+        }
         egui::Panel::top("tabs").show(ui, |ui| {
             ui.horizontal(|ui| {
                 ui.heading("pickmap");
@@ -165,11 +174,17 @@ impl eframe::App for App {
 
     fn on_exit(&mut self) {
         if let Some(path) = &self.options.frame_times {
-            let text: String = self
-                .frame_times_ms
-                .iter()
-                .map(|t| format!("{t:.3}\n"))
-                .collect();
+            // work_ms: the UI thread's own work in `draw`; interval_ms: since the previous frame began
+            // (empty for the first frame).
+            let mut text = String::from("work_ms,interval_ms\n");
+            for (i, t) in self.frame_times_ms.iter().enumerate() {
+                let interval = i
+                    .checked_sub(1)
+                    .and_then(|k| self.frame_intervals_ms.get(k))
+                    .map(|v| format!("{v:.3}"))
+                    .unwrap_or_default();
+                text.push_str(&format!("{t:.3},{interval}\n"));
+            }
             if let Err(e) = std::fs::write(path, text) {
                 eprintln!("frame times not written to {}: {e}", path.display());
             }
