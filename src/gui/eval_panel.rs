@@ -12,6 +12,7 @@ use std::time::{Duration, Instant};
 
 use egui::Vec2;
 
+use super::checkpoint_field::{checkpoint_field, chosen_checkpoint};
 use super::scene_view::SceneView;
 use super::texture::TextureSlot;
 use crate::eval::{
@@ -72,15 +73,15 @@ impl EvalObserver for LiveStream {
             self.pace_origin = None;
             return;
         }
-        // Restart the clock when the speed changes, so a change takes effect at once.
-        let (wall0, sim0, _) =
-            *self
-                .pace_origin
-                .get_or_insert((Instant::now(), sim.time_s(), bits));
-        if self.pace_origin.is_some_and(|(_, _, b)| b != bits) {
-            self.pace_origin = Some((Instant::now(), sim.time_s(), bits));
-            return;
-        }
+        // (Re)start the clock at an attempt's first step and whenever the speed changes, so a change
+        // takes effect at once.
+        let (wall0, sim0) = match self.pace_origin {
+            Some((wall0, sim0, b)) if b == bits => (wall0, sim0),
+            _ => {
+                self.pace_origin = Some((Instant::now(), sim.time_s(), bits));
+                return;
+            }
+        };
         let due = Duration::from_secs_f64(((sim.time_s() - sim0) / speed).max(0.0));
         if let Some(wait) = due.checked_sub(wall0.elapsed()) {
             std::thread::sleep(wait);
@@ -178,7 +179,7 @@ impl EvalPanel {
             self.seed,
             self.n_past_actions,
         );
-        let (checkpoint_choice, speed) = (self.checkpoint.trim().to_string(), self.speed.clone());
+        let (checkpoint_choice, speed) = (self.checkpoint.clone(), self.speed.clone());
         let (data_dir, set_dir) = (
             self.data_dir.clone(),
             self.object_set
@@ -200,11 +201,7 @@ impl EvalPanel {
                     (random_policy(seed), None)
                 } else {
                     let kind: ModelKind = model.parse()?;
-                    let path = if checkpoint_choice.is_empty() {
-                        data_dir.join(kind.name()).join("best.safetensors")
-                    } else {
-                        PathBuf::from(&checkpoint_choice)
-                    };
+                    let path = chosen_checkpoint(&checkpoint_choice, kind, &data_dir);
                     let (net, _) = Net::load(kind, &path, &candle_core::Device::Cpu)
                         .map_err(|e| e.to_string())?;
                     (Policy::Model(net), Some(path))
@@ -333,14 +330,7 @@ impl EvalPanel {
                     self.start();
                 }
             });
-            ui.horizontal(|ui| {
-                ui.label("checkpoint");
-                ui.add(
-                    egui::TextEdit::singleline(&mut self.checkpoint)
-                        .hint_text("data/<model>/best.safetensors")
-                        .desired_width(360.0),
-                );
-            });
+            checkpoint_field(ui, &mut self.checkpoint, 360.0);
         });
         ui.horizontal(|ui| {
             // The speed can change while a run goes on; "max" skips the animation.

@@ -7,6 +7,7 @@ use std::sync::Arc;
 use egui::{Color32, Vec2};
 
 use super::camera_view::{camera_key_commands, camera_view};
+use super::checkpoint_field::{checkpoint_field, chosen_checkpoint};
 use super::scene_view::SceneView;
 use super::texture::TextureSlot;
 use crate::grasp::{ImageGrasp, ROTATION_BINS, bin_angle_deg};
@@ -141,13 +142,7 @@ impl LabelPanel {
 
     fn run_prediction(&mut self) {
         let Some(session) = &self.session else { return };
-        let path = match self.checkpoint.trim() {
-            "" => self
-                .data_dir
-                .join(self.model_kind.name())
-                .join("best.safetensors"),
-            chosen => PathBuf::from(chosen),
-        };
+        let path = chosen_checkpoint(&self.checkpoint, self.model_kind, &self.data_dir);
         let result = Net::load(self.model_kind, &path, &candle_core::Device::Cpu)
             .map_err(|e| e.to_string())
             .and_then(|(net, _)| {
@@ -258,14 +253,7 @@ impl LabelPanel {
                         self.pending_use = Some(g);
                     }
                 });
-                ui.horizontal(|ui| {
-                    ui.label("checkpoint");
-                    ui.add(
-                        egui::TextEdit::singleline(&mut self.checkpoint)
-                            .hint_text("data/<model>/best.safetensors")
-                            .desired_width(300.0),
-                    );
-                });
+                checkpoint_field(ui, &mut self.checkpoint, 300.0);
             });
         });
         if let Some((x, y)) = clicked {

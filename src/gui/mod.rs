@@ -2,6 +2,7 @@
 //! over the headless core. Long work runs on worker threads; panels poll channels and draw.
 
 mod camera_view;
+mod checkpoint_field;
 mod eval_panel;
 mod label_panel;
 mod scene_view;

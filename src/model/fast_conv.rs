@@ -57,6 +57,21 @@ impl Geometry {
         (0..h.div_ceil(rows)).map(move |t| (t * rows, ((t + 1) * rows).min(h)))
     }
 
+    /// Rows of the im2col matrix (`c * 9`).
+    fn k(&self) -> usize {
+        self.c * 9
+    }
+
+    /// Calls `f(y0, y1, cols)` for each tile of output rows, `cols` being this thread's scratch
+    /// sized `k x (y1 - y0) * w` (its contents are left from earlier tiles).
+    fn for_each_tile(&self, mut f: impl FnMut(usize, usize, &mut [f32])) {
+        with_scratch(self.k() * self.tile_rows() * self.w, |scratch| {
+            for (y0, y1) in self.tiles() {
+                f(y0, y1, &mut scratch[..self.k() * (y1 - y0) * self.w]);
+            }
+        });
+    }
+
     /// GEMM threading: across images when there are enough of them, inside each GEMM otherwise.
     fn parallelism(n: usize) -> Parallelism {
         if n >= rayon::current_num_threads() {
@@ -250,7 +265,7 @@ impl CustomOp3 for Conv3x3 {
                 g.o
             )
         }
-        let (hw, k) = (g.hw(), g.c * 9);
+        let (hw, k) = (g.hw(), g.k());
         let par = Geometry::parallelism(n);
         let mut out = vec![0f32; n * g.o * hw];
         out.par_chunks_mut(g.o * hw)
@@ -259,23 +274,21 @@ impl CustomOp3 for Conv3x3 {
                 for (row, b) in out_n.chunks_mut(hw).zip(bias) {
                     row.fill(*b);
                 }
-                with_scratch(k * g.tile_rows() * g.w, |scratch| {
-                    for (y0, y1) in g.tiles() {
-                        let cols = &mut scratch[..k * (y1 - y0) * g.w];
-                        im2col_tile(x_n, g, y0, y1, cols);
-                        let tn = (y1 - y0) * g.w;
-                        gemm_f32(
-                            (g.o, tn, k),
-                            &mut out_n[y0 * g.w..],
-                            hw,
-                            true,
-                            weight,
-                            (k, 1),
-                            cols,
-                            (tn, 1),
-                            par,
-                        );
-                    }
+                g.for_each_tile(|y0, y1, cols| {
+                    im2col_tile(x_n, g, y0, y1, cols);
+                    let tn = (y1 - y0) * g.w;
+                    // out_n[:, tile] (o x tn) += weight (o x k) * cols (k x tn)
+                    gemm_f32(
+                        (g.o, tn, k),
+                        &mut out_n[y0 * g.w..],
+                        hw,
+                        true,
+                        weight,
+                        (k, 1),
+                        cols,
+                        (tn, 1),
+                        par,
+                    );
                 });
                 if self.relu {
                     out_n.iter_mut().for_each(|v| *v = v.max(0.0));
@@ -393,30 +406,27 @@ impl CustomOp2 for Conv3x3GradInput {
             candle_core::bail!("conv3x3_grad_input: {o} gradient channels for {wo} filters")
         }
         let g = Geometry { c, o, h, w };
-        let (hw, k) = (g.hw(), c * 9);
+        let (hw, k) = (g.hw(), g.k());
         let par = Geometry::parallelism(n);
         let mut dx = vec![0f32; n * c * hw];
         dx.par_chunks_mut(c * hw)
             .zip(grad.par_chunks(o * hw))
             .for_each(|(dx_n, grad_n)| {
-                with_scratch(k * g.tile_rows() * w, |scratch| {
-                    for (y0, y1) in g.tiles() {
-                        let tn = (y1 - y0) * w;
-                        let cols = &mut scratch[..k * tn];
-                        // cols (k x tn) = weight^T (k x o) * grad_n[:, tile] (o x tn)
-                        gemm_f32(
-                            (k, tn, o),
-                            cols,
-                            tn,
-                            false,
-                            weight,
-                            (1, k),
-                            &grad_n[y0 * w..],
-                            (hw, 1),
-                            par,
-                        );
-                        col2im_tile_add(cols, g, y0, y1, dx_n);
-                    }
+                g.for_each_tile(|y0, y1, cols| {
+                    let tn = (y1 - y0) * w;
+                    // cols (k x tn) = weight^T (k x o) * grad_n[:, tile] (o x tn)
+                    gemm_f32(
+                        (k, tn, o),
+                        cols,
+                        tn,
+                        false,
+                        weight,
+                        (1, k),
+                        &grad_n[y0 * w..],
+                        (hw, 1),
+                        par,
+                    );
+                    col2im_tile_add(cols, g, y0, y1, dx_n);
                 });
             });
         Ok((CpuStorage::F32(dx), Shape::from((n, c, h, w))))
@@ -447,7 +457,7 @@ impl CustomOp2 for Conv3x3GradWeight {
             )
         }
         let g = Geometry { c, o, h, w };
-        let (hw, k) = (g.hw(), c * 9);
+        let (hw, k) = (g.hw(), g.k());
         let par = Geometry::parallelism(n);
         // One partial sum per image, added up in image order: the same bits whatever the thread
         // count or work stealing did (training is reproducible from its seed).
@@ -456,24 +466,21 @@ impl CustomOp2 for Conv3x3GradWeight {
             .zip(grad.par_chunks(o * hw))
             .map(|(x_n, grad_n)| {
                 let mut dw = vec![0f32; o * k];
-                with_scratch(k * g.tile_rows() * w, |scratch| {
-                    for (y0, y1) in g.tiles() {
-                        let tn = (y1 - y0) * w;
-                        let cols = &mut scratch[..k * tn];
-                        im2col_tile(x_n, g, y0, y1, cols);
-                        // dw (o x k) += grad_n[:, tile] (o x tn) * cols^T (tn x k)
-                        gemm_f32(
-                            (o, k, tn),
-                            &mut dw,
-                            k,
-                            true,
-                            &grad_n[y0 * w..],
-                            (hw, 1),
-                            cols,
-                            (1, tn),
-                            par,
-                        );
-                    }
+                g.for_each_tile(|y0, y1, cols| {
+                    let tn = (y1 - y0) * w;
+                    im2col_tile(x_n, g, y0, y1, cols);
+                    // dw (o x k) += grad_n[:, tile] (o x tn) * cols^T (tn x k)
+                    gemm_f32(
+                        (o, k, tn),
+                        &mut dw,
+                        k,
+                        true,
+                        &grad_n[y0 * w..],
+                        (hw, 1),
+                        cols,
+                        (1, tn),
+                        par,
+                    );
                 });
                 dw
             })

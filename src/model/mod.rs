@@ -46,6 +46,11 @@ pub enum ModelKind {
 }
 
 impl ModelKind {
+    /// Where `train` leaves this kind's checkpoint under a data folder: `<data>/<name>/best.safetensors`.
+    pub fn default_checkpoint(self, data_dir: &Path) -> std::path::PathBuf {
+        data_dir.join(self.name()).join("best.safetensors")
+    }
+
     /// The homework's name (also the `data/<name>/` folder).
     pub fn name(self) -> &'static str {
         match self {
