@@ -20,7 +20,9 @@
 //! [`kinematics`] (URDF-chain and UR5 DH forward kinematics), [`render`] (the only module that
 //! names wgpu), [`observation`] and [`vision`].
 
+pub mod background;
 pub mod camera;
+pub mod collect;
 pub mod dataset;
 pub mod eval;
 pub mod grasp;

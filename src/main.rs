@@ -43,6 +43,9 @@ enum Command {
     Grasp(GraspArgs),
     /// Make grasp labels in the homework format (--headless: the oracle labels them).
     Label(LabelArgs),
+    /// Oracle labels in cluttered bins: empty seeded bins with the oracle, saving each success as a
+    /// label (homework format), on top of a copy of a base labels folder.
+    Collect(CollectArgs),
     /// Train a model on a labels folder (the homework protocol).
     Train(TrainArgs),
     /// Run a homework evaluation (pick_training, pick_testing, empty_bin) with a trained model.
@@ -181,6 +184,30 @@ struct LabelArgs {
     /// Oracle candidates tried on one scene before it is skipped.
     #[arg(long, default_value_t = 12)]
     max_tries: usize,
+}
+
+#[derive(Args)]
+struct CollectArgs {
+    /// Objects in every bin (default: the set's training split, so the test objects stay unseen).
+    #[arg(long, num_args = 1.., value_name = "NAME")]
+    objects: Vec<String>,
+    #[command(flatten)]
+    set: ObjectSetArg,
+    /// Bins to empty; scene k has seed first-seed + k.
+    #[arg(long, default_value_t = 60)]
+    scenes: usize,
+    /// Seed of the first bin (away from the labeling and evaluation seeds).
+    #[arg(long, default_value_t = 30_000_000)]
+    first_seed: u64,
+    /// Oracle attempts per bin.
+    #[arg(long, default_value_t = 10)]
+    attempts: usize,
+    /// Labels copied into the output first (empty string: none).
+    #[arg(long, default_value = "data/labels")]
+    base: PathBuf,
+    /// Output folder (must not hold a labels.json yet).
+    #[arg(long, default_value = "data/labels_clutter")]
+    out: PathBuf,
 }
 
 #[derive(Args)]
@@ -338,6 +365,7 @@ fn run(cli: Cli) -> Result<()> {
         Some(Command::Info(set)) => info(&set),
         Some(Command::Grasp(args)) => grasp(args),
         Some(Command::Train(args)) => train(args),
+        Some(Command::Collect(args)) => collect(args),
         Some(Command::Eval(args)) => eval(args),
         Some(Command::Pipeline(args)) => pipeline(args),
         Some(Command::ImportTorch { file, out }) => import_torch(&file, &out),
@@ -597,6 +625,56 @@ fn grasp(args: GraspArgs) -> Result<()> {
         )?;
         view.save(out.join("view.png"))?;
     }
+    Ok(())
+}
+
+fn collect(args: CollectArgs) -> Result<()> {
+    use pickmap::collect::{CollectConfig, collect_clutter_labels};
+    use pickmap::scene::object_set::Split;
+    let set = args.set.open()?;
+    let objects = if args.objects.is_empty() {
+        set.names_in(Split::Train)
+    } else {
+        object_names(&set, &args.objects)?
+    };
+    let mut sim = load_sim(&set, &objects)?;
+    let mut renderer = Renderer::new(Gpu::headless()?);
+    let config = CollectConfig {
+        objects,
+        scenes: args.scenes,
+        first_seed: args.first_seed,
+        attempts_per_scene: args.attempts,
+        base_dir: (!args.base.as_os_str().is_empty()).then(|| args.base.clone()),
+        out_dir: args.out.clone(),
+    };
+    let start = Instant::now();
+    let report = collect_clutter_labels(&mut sim, &mut renderer, &config, |p| {
+        if p.attempt == 0 {
+            println!("bin {} (seed {})", p.scene + 1, p.seed);
+        }
+    })
+    .with_context(|| format!("collecting clutter labels into {}", args.out.display()))?;
+    println!(
+        "\n{} bins, {} attempts, {} new labels ({} lifted another object than aimed at), {} base labels, {:.1} s",
+        report.scenes,
+        report.attempts,
+        report.labels_added,
+        report.wrong_object,
+        report.base_labels,
+        start.elapsed().as_secs_f64()
+    );
+    for (name, n) in &report.added_by_object {
+        println!("  {name:<18} +{n}");
+    }
+    let left: usize = report.left_per_scene.iter().sum();
+    println!(
+        "objects left in tote 1 after the bins: {left} of {}",
+        report.scenes * config.objects.len()
+    );
+    let path = args.out.join("collect_report.json");
+    std::fs::write(&path, serde_json::to_string_pretty(&report)?)
+        .with_context(|| format!("writing {}", path.display()))?;
+    println!("wrote {}", path.display());
     Ok(())
 }
 

@@ -3,7 +3,8 @@
 //! that object, so the next attempt tries another candidate or another object.
 
 use crate::camera::Camera;
-use crate::observation::GraspPixelError;
+use crate::grasp::ImageGrasp;
+use crate::observation::{GraspPixelError, Observation};
 use crate::oracle;
 use crate::render::{RenderError, Renderer};
 use crate::sim::Sim;
@@ -24,6 +25,8 @@ pub enum PickAttempt {
     NoPick,
     Tried {
         mask_id: u32,
+        /// The image grasp tried, on the observation the attempt returned.
+        image_grasp: ImageGrasp,
         grasp: GraspOutcome,
         place: Option<PlaceOutcome>,
     },
@@ -49,6 +52,17 @@ impl OraclePicker {
         renderer: &mut Renderer,
         camera: &Camera,
     ) -> Result<PickAttempt, PickError> {
+        self.attempt_observed(sim, renderer, camera)
+            .map(|(_, attempt)| attempt)
+    }
+
+    /// [`Self::attempt`], also handing back the observation the pick was chosen on.
+    pub fn attempt_observed(
+        &mut self,
+        sim: &mut Sim,
+        renderer: &mut Renderer,
+        camera: &Camera,
+    ) -> Result<(Observation, PickAttempt), PickError> {
         let obs = renderer.observe(&sim.snapshot(false), camera)?;
         let Some((mask_id, candidate)) = oracle::next_pick(&obs, camera, &self.failures) else {
             for o in sim.objects() {
@@ -56,7 +70,7 @@ impl OraclePicker {
                 let n = oracle::candidates_with(&obs, camera, o.mask_id, false).len();
                 tracing::debug!(object = %o.name, pixels, candidates_without_clearance = n, "no pick left");
             }
-            return Ok(PickAttempt::NoPick);
+            return Ok((obs, PickAttempt::NoPick));
         };
         let world = obs.world_grasp(camera, &candidate.grasp)?;
         let grasp = sim.execute_grasp(&world);
@@ -74,10 +88,14 @@ impl OraclePicker {
         {
             tracing::warn!(object = %o.name, at = ?sim.object_position(o).coords.as_slice(), "placed object did not land in tote 2");
         }
-        Ok(PickAttempt::Tried {
-            mask_id,
-            grasp,
-            place,
-        })
+        Ok((
+            obs,
+            PickAttempt::Tried {
+                mask_id,
+                image_grasp: candidate.grasp,
+                grasp,
+                place,
+            },
+        ))
     }
 }

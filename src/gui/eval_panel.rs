@@ -15,6 +15,7 @@ use egui::Vec2;
 use super::checkpoint_field::{checkpoint_field, chosen_checkpoint};
 use super::scene_view::SceneView;
 use super::texture::TextureSlot;
+use crate::background::spawn_low_priority;
 use crate::eval::{
     AttemptRecord, EMPTY_BIN_SEED, EvalConfig, EvalObserver, EvalReport, EvalTask, Policy,
     random_policy, run_eval,
@@ -189,7 +190,7 @@ impl EvalPanel {
         // Random runs go to <data>/random/ (eval folders there are ignored by git like the others).
         self.vis_dir = data_dir.join(&model).join(task.vis_dir_name());
         let out_dir = self.vis_dir.parent().map(PathBuf::from).unwrap_or_default();
-        let worker = std::thread::spawn(move || {
+        let worker = spawn_low_priority("eval", move || {
             let run = || -> Result<EvalReport, String> {
                 let set = ObjectSet::open(&set_dir).map_err(|e| e.to_string())?;
                 let objects = match task {
@@ -238,6 +239,13 @@ impl EvalPanel {
             let result = run();
             let _ = tx.send(Message::Done(result));
         });
+        let worker = match worker {
+            Ok(w) => w,
+            Err(e) => {
+                self.message = format!("cannot start the evaluation thread: {e}");
+                return;
+            }
+        };
         self.attempts.clear();
         self.report = None;
         self.objects_left = None;

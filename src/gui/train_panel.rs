@@ -11,6 +11,7 @@ use egui::Vec2;
 use egui_plot::{Legend, Line, Plot, PlotPoints};
 
 use super::texture::TextureSlot;
+use crate::background::spawn_low_priority;
 use crate::model::ModelKind;
 use crate::train::{TrainConfig, TrainError, TrainEvent, train};
 use crate::vision::colormap::viridis_image;
@@ -96,9 +97,16 @@ impl TrainPanel {
         };
         let (tx, rx) = std::sync::mpsc::channel();
         let stop = Arc::new(AtomicBool::new(false));
+        // Low priority: the window (and a software rasteriser painting it) stays smooth.
         let worker = {
             let stop = stop.clone();
-            std::thread::spawn(move || train(&config, &tx, &stop))
+            match spawn_low_priority("train", move || train(&config, &tx, &stop)) {
+                Ok(w) => w,
+                Err(e) => {
+                    self.message = format!("cannot start the training thread: {e}");
+                    return;
+                }
+            }
         };
         self.history.clear();
         self.best = None;

@@ -1,0 +1,93 @@
+//! `collect` empties seeded bins with the oracle and saves each lift of the aimed-at object as a label
+//! in the homework format, on top of a copy of the base labels; same seeds, same labels; it never
+//! writes over an existing labels folder.
+
+mod common;
+
+use common::sim::{names, sim_with};
+use pickmap::collect::{CollectConfig, CollectError, collect_clutter_labels};
+use pickmap::dataset::labels::{Labels, image_name};
+
+const OBJECTS: [&str; 3] = ["YcbTomatoSoupCan", "YcbMediumClamp", "YcbMustardBottle"];
+
+fn run(
+    out: &std::path::Path,
+    base: &std::path::Path,
+) -> Result<pickmap::collect::CollectReport, CollectError> {
+    let mut renderer = common::renderer();
+    let mut sim = sim_with(&OBJECTS);
+    let config = CollectConfig {
+        objects: names(&OBJECTS),
+        scenes: 2,
+        first_seed: 30_000_000,
+        attempts_per_scene: 4,
+        base_dir: Some(base.to_path_buf()),
+        out_dir: out.to_path_buf(),
+    };
+    collect_clutter_labels(&mut sim, &mut renderer, &config, |_| {})
+}
+
+#[test]
+fn collects_labels_in_clutter_over_a_copy_of_the_base() {
+    let base = tempfile::tempdir().unwrap();
+    // A base of one homework label: the real file and image.
+    let shipped = Labels::load(std::path::Path::new("data/labels")).unwrap();
+    let first = shipped.by_object["YcbHammer"][0];
+    let mut one = Labels::default();
+    one.by_object.insert("YcbHammer".into(), vec![first]);
+    one.save(base.path()).unwrap();
+    std::fs::copy(
+        std::path::Path::new("data/labels").join(image_name("YcbHammer", 0)),
+        base.path().join(image_name("YcbHammer", 0)),
+    )
+    .unwrap();
+
+    let out = tempfile::tempdir().unwrap();
+    let report = run(out.path(), base.path()).unwrap();
+    assert_eq!(report.base_labels, 1);
+    assert_eq!(report.scenes, 2);
+    assert!(report.attempts >= 2 && report.attempts <= 8, "{report:?}");
+    assert!(
+        report.labels_added >= 2,
+        "the oracle lifts most objects of 3: {report:?}"
+    );
+
+    let labels = Labels::load(out.path()).unwrap();
+    assert_eq!(labels.total(), 1 + report.labels_added);
+    assert_eq!(
+        labels.by_object["YcbHammer"],
+        vec![first],
+        "the base is copied unchanged"
+    );
+    let added: usize = report.added_by_object.values().sum();
+    assert_eq!(added, report.labels_added);
+    for (object, grasps) in &labels.by_object {
+        for (i, g) in grasps.iter().enumerate() {
+            let img = image::open(out.path().join(image_name(object, i))).unwrap();
+            assert_eq!((img.width(), img.height()), (128, 128));
+            assert!(
+                (0.0..128.0).contains(&g.x) && (0.0..128.0).contains(&g.y),
+                "{g:?}"
+            );
+        }
+    }
+
+    // Same seeds, same labels.
+    let again = tempfile::tempdir().unwrap();
+    run(again.path(), base.path()).unwrap();
+    assert_eq!(
+        std::fs::read_to_string(again.path().join("labels.json")).unwrap(),
+        std::fs::read_to_string(out.path().join("labels.json")).unwrap()
+    );
+
+    // An existing labels folder is never written over.
+    let before = std::fs::read(out.path().join("labels.json")).unwrap();
+    assert!(matches!(
+        run(out.path(), base.path()),
+        Err(CollectError::OutputExists { .. })
+    ));
+    assert_eq!(
+        std::fs::read(out.path().join("labels.json")).unwrap(),
+        before
+    );
+}
