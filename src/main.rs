@@ -202,9 +202,12 @@ struct CollectArgs {
     /// Oracle attempts per bin.
     #[arg(long, default_value_t = 10)]
     attempts: usize,
-    /// Labels copied into the output first (empty string: none).
+    /// Labels copied into the output first.
     #[arg(long, default_value = "data/labels")]
     base: PathBuf,
+    /// Start from no labels (only the bins' own).
+    #[arg(long, conflicts_with = "base")]
+    no_base: bool,
     /// Output folder (must not hold a labels.json yet).
     #[arg(long, default_value = "data/labels_clutter")]
     out: PathBuf,
@@ -644,7 +647,7 @@ fn collect(args: CollectArgs) -> Result<()> {
         scenes: args.scenes,
         first_seed: args.first_seed,
         attempts_per_scene: args.attempts,
-        base_dir: (!args.base.as_os_str().is_empty()).then(|| args.base.clone()),
+        base_dir: (!args.no_base).then(|| args.base.clone()),
         out_dir: args.out.clone(),
     };
     let start = Instant::now();
