@@ -29,6 +29,7 @@ pub mod grasp;
 pub mod gui;
 pub mod kinematics;
 pub mod labeling;
+pub mod lr_schedule;
 pub mod model;
 pub mod observation;
 pub mod oracle;

@@ -213,7 +213,7 @@ pub fn train(
     let curve_path = config.out_dir.join("loss_curve.png");
     let mut history = String::from("epoch,train_loss,test_loss,learning_rate,saved\n");
     let mut points = Vec::new();
-    let (mut plateau_best, mut plateau_wait) = (f64::INFINITY, 0usize);
+    let mut plateau = crate::lr_schedule::ReduceLrOnPlateau::homework();
     let (mut best_saved, mut best_epoch) = (f64::INFINITY, None);
     let start = Instant::now();
     for epoch in 0..config.epochs {
@@ -250,16 +250,9 @@ pub fn train(
                 loss: test_loss,
             });
         }
-        // ReduceLROnPlateau(patience 3, factor 0.1) on the test loss.
-        if test_loss < plateau_best {
-            (plateau_best, plateau_wait) = (test_loss, 0);
-        } else {
-            plateau_wait += 1;
-            if plateau_wait > 3 {
-                opt.set_learning_rate(opt.learning_rate() * 0.1);
-                plateau_wait = 0;
-            }
-        }
+        // ReduceLROnPlateau(patience 3, factor 0.1) on the test loss, PyTorch's rule.
+        let next_rate = plateau.step(test_loss, opt.learning_rate());
+        opt.set_learning_rate(next_rate);
         let saved = epoch % 5 == 0 && test_loss < best_saved;
         let prediction = match kind {
             ModelKind::Affordance => candle_nn::ops::sigmoid(&test_out)?,
