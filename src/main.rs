@@ -959,19 +959,13 @@ fn pipeline(args: PipelineArgs) -> Result<()> {
 
 fn eval(args: EvalArgs) -> Result<()> {
     use pickmap::eval::{EvalConfig, EvalTask, Policy, random_policy, run_eval};
-    use pickmap::model::{ModelKind, Net};
+    use pickmap::model::Net;
     use pickmap::scene::object_set::Split;
     let set = args.set.open()?;
     let (policy, checkpoint, default_out) = match args.model.as_str() {
         "random" => (random_policy(args.seed), None, PathBuf::from("out/random")),
         name => {
-            let (kind, dir) = match name {
-                "affordance_improved" => (ModelKind::Affordance, "affordance_improved"),
-                other => {
-                    let kind: ModelKind = other.parse().map_err(anyhow::Error::msg)?;
-                    (kind, kind.name())
-                }
-            };
+            let (kind, dir) = pickmap::model::named_model(name).map_err(anyhow::Error::msg)?;
             let path = args
                 .checkpoint
                 .clone()

@@ -3,8 +3,6 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::model::ModelKind;
-
 /// A one-line "checkpoint" text field; leave it empty for `<data>/<model>/best.safetensors`.
 pub fn checkpoint_field(ui: &mut egui::Ui, text: &mut String, width: f32) {
     ui.horizontal(|ui| {
@@ -17,10 +15,10 @@ pub fn checkpoint_field(ui: &mut egui::Ui, text: &mut String, width: f32) {
     });
 }
 
-/// The checkpoint the field's `text` names, or `kind`'s default under `data_dir` when it is empty.
-pub fn chosen_checkpoint(text: &str, kind: ModelKind, data_dir: &Path) -> PathBuf {
+/// The checkpoint the field's `text` names, or `<data_dir>/<folder>/best.safetensors` when it is empty.
+pub fn chosen_checkpoint(text: &str, folder: &str, data_dir: &Path) -> PathBuf {
     match text.trim() {
-        "" => kind.default_checkpoint(data_dir),
+        "" => data_dir.join(folder).join("best.safetensors"),
         chosen => PathBuf::from(chosen),
     }
 }
@@ -33,11 +31,11 @@ mod tests {
     fn empty_means_the_kind_default_and_a_path_is_taken_as_typed() {
         let data = Path::new("data");
         assert_eq!(
-            chosen_checkpoint("  ", ModelKind::ActionRegression, data),
+            chosen_checkpoint("  ", "action_regression", data),
             Path::new("data/action_regression/best.safetensors")
         );
         assert_eq!(
-            chosen_checkpoint(" out/run/best.safetensors ", ModelKind::Affordance, data),
+            chosen_checkpoint(" out/run/best.safetensors ", "affordance", data),
             Path::new("out/run/best.safetensors")
         );
     }

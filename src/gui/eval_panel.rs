@@ -20,7 +20,7 @@ use crate::eval::{
     AttemptRecord, EMPTY_BIN_SEED, EvalConfig, EvalObserver, EvalReport, EvalTask, Policy,
     random_policy, run_eval,
 };
-use crate::model::{ModelKind, Net};
+use crate::model::{IMPROVED_MODEL, Net, named_model};
 use crate::render::{Gpu, Renderer};
 use crate::scene::object_set::Split;
 use crate::scene::{ObjectSet, SceneSnapshot, Workcell};
@@ -94,7 +94,7 @@ pub struct EvalPanel {
     gpu: Arc<Gpu>,
     data_dir: PathBuf,
     object_set: Option<PathBuf>,
-    /// "affordance", "action_regression" or "random".
+    /// "affordance", "affordance_improved", "action_regression" or "random".
     pub model: String,
     pub task: EvalTask,
     pub seed: u64,
@@ -201,8 +201,8 @@ impl EvalPanel {
                 let (mut policy, checkpoint) = if model == "random" {
                     (random_policy(seed), None)
                 } else {
-                    let kind: ModelKind = model.parse()?;
-                    let path = chosen_checkpoint(&checkpoint_choice, kind, &data_dir);
+                    let (kind, folder) = named_model(&model)?;
+                    let path = chosen_checkpoint(&checkpoint_choice, folder, &data_dir);
                     let (net, _) = Net::load(kind, &path, &candle_core::Device::Cpu)
                         .map_err(|e| e.to_string())?;
                     (Policy::Model(net), Some(path))
@@ -317,7 +317,7 @@ impl EvalPanel {
         }
         ui.add_enabled_ui(self.running.is_none(), |ui| {
             ui.horizontal(|ui| {
-                for m in ["affordance", "action_regression", "random"] {
+                for m in ["affordance", IMPROVED_MODEL, "action_regression", "random"] {
                     ui.selectable_value(&mut self.model, m.to_string(), m);
                 }
                 ui.separator();

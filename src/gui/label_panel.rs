@@ -142,7 +142,7 @@ impl LabelPanel {
 
     fn run_prediction(&mut self) {
         let Some(session) = &self.session else { return };
-        let path = chosen_checkpoint(&self.checkpoint, self.model_kind, &self.data_dir);
+        let path = chosen_checkpoint(&self.checkpoint, self.model_kind.name(), &self.data_dir);
         let result = Net::load(self.model_kind, &path, &candle_core::Device::Cpu)
             .map_err(|e| e.to_string())
             .and_then(|(net, _)| {

@@ -46,11 +46,6 @@ pub enum ModelKind {
 }
 
 impl ModelKind {
-    /// Where `train` leaves this kind's checkpoint under a data folder: `<data>/<name>/best.safetensors`.
-    pub fn default_checkpoint(self, data_dir: &Path) -> std::path::PathBuf {
-        data_dir.join(self.name()).join("best.safetensors")
-    }
-
     /// The homework's name (also the `data/<name>/` folder).
     pub fn name(self) -> &'static str {
         match self {
@@ -73,6 +68,19 @@ impl ModelKind {
             Self::ActionRegression => action_regression::param_specs(),
         }
     }
+}
+
+/// The affordance network trained on the clutter labels (`pickmap collect`), kept in its own folder.
+pub const IMPROVED_MODEL: &str = "affordance_improved";
+
+/// A model as `eval --model` names it: a kind's name, or [`IMPROVED_MODEL`]. Returns the network kind
+/// and the folder under the data folder that holds its checkpoint.
+pub fn named_model(name: &str) -> Result<(ModelKind, &'static str), String> {
+    if name == IMPROVED_MODEL {
+        return Ok((ModelKind::Affordance, IMPROVED_MODEL));
+    }
+    let kind: ModelKind = name.parse()?;
+    Ok((kind, kind.name()))
 }
 
 impl std::str::FromStr for ModelKind {
