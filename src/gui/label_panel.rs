@@ -164,9 +164,10 @@ impl LabelPanel {
             ui.label(self.error.clone().unwrap_or_default());
             return;
         };
-        // Animation: real time by default, scaled by the speed control.
+        // Animation: real time by default, scaled by the speed control; frames up to 0.25 s long (a
+        // software rasteriser paints 4-8 a second) still advance in real time, only more coarsely.
         if session.is_running() {
-            let dt = ui.input(|i| i.stable_dt).min(0.1);
+            let dt = ui.input(|i| i.stable_dt).min(0.25);
             let steps = ((dt * self.speed * 240.0).round() as usize).max(1);
             let r = session.tick(steps);
             self.note(r);

@@ -108,28 +108,38 @@ impl App {
             self.frame_intervals_ms
                 .push((start - last).as_secs_f64() * 1e3);
         }
-        egui::Panel::top("tabs").show(ui, |ui| {
-            ui.horizontal(|ui| {
-                ui.heading("pickmap");
-                ui.separator();
-                ui.selectable_value(&mut self.tab, Tab::Label, "Label");
-                ui.selectable_value(&mut self.tab, Tab::Train, "Train");
-                ui.selectable_value(&mut self.tab, Tab::Eval, "Evaluate");
+        // The panels leave their background to the window's clear colour (the same grey): on a software
+        // rasteriser every filled pixel is shaded, and a full-window fill is most of a frame's cost.
+        let style = ui.style().clone();
+        let bare = |frame: egui::Frame| frame.fill(egui::Color32::TRANSPARENT);
+        egui::Panel::top("tabs")
+            .frame(bare(egui::Frame::side_top_panel(&style)))
+            .show(ui, |ui| {
+                ui.horizontal(|ui| {
+                    ui.heading("pickmap");
+                    ui.separator();
+                    ui.selectable_value(&mut self.tab, Tab::Label, "Label");
+                    ui.selectable_value(&mut self.tab, Tab::Train, "Train");
+                    ui.selectable_value(&mut self.tab, Tab::Eval, "Evaluate");
+                });
             });
-        });
         let status = match self.tab {
             Tab::Label => self.label.status(),
             Tab::Train => self.train.status(),
             Tab::Eval => self.eval.status(),
         };
-        egui::Panel::bottom("status").show(ui, |ui| {
-            ui.label(status);
-        });
-        egui::CentralPanel::default().show(ui, |ui| match self.tab {
-            Tab::Label => self.label.ui(ui),
-            Tab::Train => self.train.ui(ui),
-            Tab::Eval => self.eval.ui(ui),
-        });
+        egui::Panel::bottom("status")
+            .frame(bare(egui::Frame::side_top_panel(&style)))
+            .show(ui, |ui| {
+                ui.label(status);
+            });
+        egui::CentralPanel::default()
+            .frame(bare(egui::Frame::central_panel(&style)))
+            .show(ui, |ui| match self.tab {
+                Tab::Label => self.label.ui(ui),
+                Tab::Train => self.train.ui(ui),
+                Tab::Eval => self.eval.ui(ui),
+            });
         self.frames += 1;
         // The UI thread's own work per frame (what makes a window feel stuck), not the idle wait.
         self.frame_times_ms
@@ -167,6 +177,10 @@ impl App {
 }
 
 impl eframe::App for App {
+    fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
+        visuals.panel_fill.to_normalized_gamma_f32()
+    }
+
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         self.draw(ui);
         let ctx = ui.ctx().clone();

@@ -13,6 +13,8 @@ pub struct SceneView {
     pub orbit: OrbitCamera,
     texture: TextureSlot,
     pub error: Option<String>,
+    /// What the texture shows, so an unchanged scene is not rendered again.
+    shown: Option<(SceneSnapshot, OrbitCamera, u32, u32)>,
 }
 
 impl SceneView {
@@ -46,12 +48,21 @@ impl SceneView {
             rect.width().max(16.0) as u32,
             rect.height().max(16.0) as u32,
         );
-        match renderer.render_view(snapshot, &self.orbit.camera(w, h)) {
-            Ok(image) => {
-                self.texture.set_rgba(ui.ctx(), "scene view", &image);
-                self.error = None;
+        let unchanged = self.shown.as_ref().is_some_and(|(shown, orbit, sw, sh)| {
+            (*sw, *sh) == (w, h) && *orbit == self.orbit && shown.same_poses_as(snapshot)
+        });
+        if !unchanged {
+            match renderer.render_view(snapshot, &self.orbit.camera(w, h)) {
+                Ok(image) => {
+                    self.texture.set_rgba(ui.ctx(), "scene view", &image);
+                    self.error = None;
+                    self.shown = Some((snapshot.clone(), self.orbit, w, h));
+                }
+                Err(e) => {
+                    self.error = Some(format!("scene view: {e}"));
+                    self.shown = None;
+                }
             }
-            Err(e) => self.error = Some(format!("scene view: {e}")),
         }
         if let Some(t) = self.texture.get() {
             ui.painter_at(rect).image(

@@ -261,7 +261,9 @@ impl TrainPanel {
                         .collect();
                     Line::new(name.to_string(), points)
                 };
+                // No filled background: on a software rasteriser it is a third of the frame.
                 Plot::new("loss curves")
+                    .show_background(false)
                     .legend(Legend::default())
                     .width(plot_size.x)
                     .height(plot_size.y)

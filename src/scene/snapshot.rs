@@ -44,7 +44,52 @@ impl SceneSnapshot {
         }
     }
 
+    /// Whether `other` draws the same meshes at the same poses with the same mask ids (materials
+    /// belong to the meshes' parts): a view of it need not be rendered again.
+    pub fn same_poses_as(&self, other: &SceneSnapshot) -> bool {
+        self.items.len() == other.items.len()
+            && self.items.iter().zip(&other.items).all(|(a, b)| {
+                Arc::ptr_eq(&a.mesh, &b.mesh)
+                    && a.world_from_mesh == b.world_from_mesh
+                    && a.mask_id == b.mask_id
+            })
+    }
+
     pub fn extend(&mut self, other: SceneSnapshot) {
         self.items.extend(other.items);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::mesh::TriMesh;
+    use nalgebra::{Translation3, UnitQuaternion};
+
+    fn one(mesh: &Arc<TriMesh>, x: f64) -> SceneSnapshot {
+        SceneSnapshot {
+            items: vec![DrawItem {
+                mesh: mesh.clone(),
+                world_from_mesh: Isometry3::from_parts(
+                    Translation3::new(x, 0.0, 0.0),
+                    UnitQuaternion::identity(),
+                ),
+                material: Material::default(),
+                mask_id: 1,
+            }],
+        }
+    }
+
+    #[test]
+    fn same_poses_means_same_meshes_poses_and_ids() {
+        let cube = TriMesh::cuboid([0.1, 0.1, 0.1]);
+        let other_cube = TriMesh::cuboid([0.1, 0.1, 0.1]);
+        assert!(one(&cube, 0.5).same_poses_as(&one(&cube, 0.5)));
+        assert!(!one(&cube, 0.5).same_poses_as(&one(&cube, 0.5 + 1e-9)));
+        assert!(!one(&cube, 0.5).same_poses_as(&one(&other_cube, 0.5)));
+        assert!(!one(&cube, 0.5).same_poses_as(&SceneSnapshot::default()));
+        let mut relabelled = one(&cube, 0.5);
+        relabelled.items[0].mask_id = 2;
+        assert!(!one(&cube, 0.5).same_poses_as(&relabelled));
     }
 }
