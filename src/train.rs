@@ -6,7 +6,7 @@
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc::Sender;
 use std::time::Instant;
 
@@ -72,13 +72,18 @@ pub enum TrainEvent {
         saved: bool,
         elapsed_s: f64,
     },
-    /// The first test image's prediction (sigmoid, row-major) after an epoch, for a live heat map
-    /// (affordance model only).
+    /// After an epoch, the 8 rotations' heat maps (sigmoid, row-major, map `k` in the frame of the
+    /// image rotated by `-a_k`) of the requested test image, for a live strip (affordance model, and
+    /// only when a preview was asked for: see [`train_with_preview`]).
     Preview {
         epoch: usize,
+        test_index: usize,
+        test_count: usize,
+        /// Rotation bin of that image's label.
+        label_bin: usize,
         width: u32,
         height: u32,
-        heatmap: Vec<f32>,
+        heatmaps: Vec<Vec<f32>>,
     },
     Finished {
         best_epoch: Option<usize>,
@@ -180,6 +185,18 @@ pub fn train(
     config: &TrainConfig,
     events: &Sender<TrainEvent>,
     stop: &Arc<AtomicBool>,
+) -> Result<f64, TrainError> {
+    train_with_preview(config, events, stop, None)
+}
+
+/// [`train`], also sending after every epoch the 8-rotation heat maps of test image
+/// `preview.load()` (clamped to the test split; the caller may change it while training runs). It
+/// costs one 8-image forward pass an epoch.
+pub fn train_with_preview(
+    config: &TrainConfig,
+    events: &Sender<TrainEvent>,
+    stop: &Arc<AtomicBool>,
+    preview: Option<&AtomicUsize>,
 ) -> Result<f64, TrainError> {
     let device = Device::Cpu;
     let samples = load_samples(&config.labels_dir)?;
@@ -317,14 +334,19 @@ pub fn train(
             saved,
             elapsed_s: start.elapsed().as_secs_f64(),
         });
-        if kind == ModelKind::Affordance {
-            let (_, _, h, w) = prediction.dims4()?;
-            let heatmap = prediction.get(0)?.flatten_all()?.to_vec1::<f32>()?;
+        if let (Net::Affordance(model), Some(request)) = (&net, preview) {
+            let test_index = request.load(Ordering::Relaxed).min(test.len() - 1);
+            let sample = test[test_index];
+            let p = crate::model::predict::predict_affordance(model, &sample.image, &[])?;
+            let (width, height) = sample.image.dimensions();
             let _ = events.send(TrainEvent::Preview {
                 epoch,
-                width: w as u32,
-                height: h as u32,
-                heatmap,
+                test_index,
+                test_count: test.len(),
+                label_bin: sample.grasp.nearest_bin(),
+                width,
+                height,
+                heatmaps: p.heatmaps,
             });
         }
     }

@@ -57,3 +57,54 @@ fn a_two_epoch_run_appears_in_the_panel() {
     assert!(p.history.iter().all(|e| e.test_loss.is_finite()));
     assert!(p.status().starts_with("finished"), "{}", p.status());
 }
+
+#[test]
+fn an_affordance_epoch_fills_the_eight_map_strip() {
+    let labels = common::temp_dir("gui-train-strip-labels");
+    let mut list = Vec::new();
+    for i in 0..10u32 {
+        let img = image::RgbImage::from_pixel(128, 128, image::Rgb([90, 90, 95 + i as u8]));
+        img.save(labels.path().join(format!("YcbHammer_{i}_rgb.png")))
+            .unwrap();
+        list.push(serde_json::json!([30 + 5 * i, 40, 45.0]));
+    }
+    std::fs::write(
+        labels.path().join("labels.json"),
+        serde_json::json!({ "YcbHammer": list }).to_string(),
+    )
+    .unwrap();
+    let out = common::temp_dir("gui-train-strip-out");
+    let config = TrainConfig {
+        epochs: 1,
+        ..TrainConfig::homework(
+            ModelKind::Affordance,
+            labels.path().into(),
+            out.path().into(),
+        )
+    };
+    let panel = TrainPanel::new(labels.path().into(), out.path().into());
+    let (tx, rx) = std::sync::mpsc::channel();
+    pickmap::train::train_with_preview(
+        &config,
+        &tx,
+        &Arc::new(AtomicBool::new(false)),
+        Some(&panel.preview_index),
+    )
+    .unwrap();
+    let mut h = Harness::builder()
+        .with_size(Vec2::new(1200.0, 700.0))
+        .build_ui_state(|ui, p: &mut TrainPanel| p.ui(ui), panel);
+    h.run_steps(1);
+    for e in rx.try_iter() {
+        h.state_mut().feed(e);
+        h.run_steps(1);
+    }
+    let strip = h
+        .state()
+        .preview
+        .as_ref()
+        .expect("a preview after the epoch");
+    assert_eq!(strip.heatmaps.len(), 8);
+    assert_eq!(strip.label_bin, 2, "45 degrees is bin 2");
+    assert_eq!((strip.test_index, strip.test_count), (0, 1));
+}

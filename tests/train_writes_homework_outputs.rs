@@ -4,10 +4,10 @@
 mod common;
 
 use std::sync::Arc;
-use std::sync::atomic::AtomicBool;
+use std::sync::atomic::{AtomicBool, AtomicUsize};
 
 use pickmap::model::ModelKind;
-use pickmap::train::{TrainConfig, TrainEvent, train};
+use pickmap::train::{TrainConfig, TrainEvent, train, train_with_preview};
 
 /// Ten labels on simple images: a bright square where the grasp is.
 fn labels_folder() -> tempfile::TempDir {
@@ -49,7 +49,15 @@ fn one_epoch_writes_checkpoint_sidecar_vis_and_history() {
         )
     };
     let (tx, rx) = std::sync::mpsc::channel();
-    let best = train(&config, &tx, &Arc::new(AtomicBool::new(false))).unwrap();
+    // Asks for test image 5 of a 1-image test split: the preview clamps to image 0.
+    let preview = AtomicUsize::new(5);
+    let best = train_with_preview(
+        &config,
+        &tx,
+        &Arc::new(AtomicBool::new(false)),
+        Some(&preview),
+    )
+    .unwrap();
     assert!(best.is_finite());
     let events: Vec<TrainEvent> = rx.try_iter().collect();
     assert!(
@@ -65,14 +73,30 @@ fn one_epoch_writes_checkpoint_sidecar_vis_and_history() {
             ..
         }
     )));
-    assert!(events.iter().any(|e| matches!(
-        e,
-        TrainEvent::Preview {
-            width: 128,
-            height: 128,
-            ..
-        }
-    )));
+    let previews: Vec<&TrainEvent> = events
+        .iter()
+        .filter(|e| matches!(e, TrainEvent::Preview { .. }))
+        .collect();
+    assert_eq!(previews.len(), 1, "one preview per epoch");
+    let TrainEvent::Preview {
+        epoch: 0,
+        test_index: 0,
+        test_count: 1,
+        label_bin,
+        width: 128,
+        height: 128,
+        heatmaps,
+    } = previews[0]
+    else {
+        panic!("{:?}", previews[0]);
+    };
+    assert!(*label_bin < 8);
+    assert_eq!(heatmaps.len(), 8, "one map per rotation");
+    assert!(
+        heatmaps
+            .iter()
+            .all(|m| m.len() == 128 * 128 && m.iter().all(|v| (0.0..=1.0).contains(v)))
+    );
     for file in [
         "best.safetensors",
         "best.json",

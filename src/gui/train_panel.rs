@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc::Receiver;
 use std::thread::JoinHandle;
 
@@ -13,9 +13,20 @@ use egui_plot::{Legend, Line, Plot, PlotPoints};
 use super::texture::TextureSlot;
 use crate::background::spawn_low_priority;
 use crate::model::ModelKind;
-use crate::train::{TrainConfig, TrainError, TrainEvent, train};
+use crate::train::{TrainConfig, TrainError, TrainEvent, train_with_preview};
 use crate::vision::colormap::viridis_image;
 use crate::vision::plot::HistoryPoint;
+
+/// The last 8-rotation heat maps received.
+pub struct PreviewStrip {
+    pub epoch: usize,
+    pub test_index: usize,
+    pub test_count: usize,
+    pub label_bin: usize,
+    pub width: u32,
+    pub height: u32,
+    pub heatmaps: Vec<Vec<f32>>,
+}
 
 struct Running {
     events: Receiver<TrainEvent>,
@@ -36,7 +47,9 @@ pub struct TrainPanel {
     pub best: Option<(usize, f64)>,
     total_epochs: usize,
     heatmap: TextureSlot,
-    preview: Option<(u32, u32, Vec<f32>)>,
+    /// Test image whose 8 heat maps the worker sends after each epoch (shared with it).
+    pub preview_index: Arc<AtomicUsize>,
+    pub preview: Option<PreviewStrip>,
     preview_dirty: bool,
     message: String,
 }
@@ -56,6 +69,7 @@ impl TrainPanel {
             best: None,
             total_epochs: 0,
             heatmap: TextureSlot::default(),
+            preview_index: Arc::new(AtomicUsize::new(0)),
             preview: None,
             preview_dirty: false,
             message: String::new(),
@@ -100,7 +114,9 @@ impl TrainPanel {
         // Low priority: the window (and a software rasteriser painting it) stays smooth.
         let worker = {
             let stop = stop.clone();
-            match spawn_low_priority("train", move || train(&config, &tx, &stop)) {
+            let preview = self.preview_index.clone();
+            let job = move || train_with_preview(&config, &tx, &stop, Some(&preview));
+            match spawn_low_priority("train", job) {
                 Ok(w) => w,
                 Err(e) => {
                     self.message = format!("cannot start the training thread: {e}");
@@ -156,12 +172,23 @@ impl TrainPanel {
                 );
             }
             TrainEvent::Preview {
+                epoch,
+                test_index,
+                test_count,
+                label_bin,
                 width,
                 height,
-                heatmap,
-                ..
+                heatmaps,
             } => {
-                self.preview = Some((width, height, heatmap));
+                self.preview = Some(PreviewStrip {
+                    epoch,
+                    test_index,
+                    test_count,
+                    label_bin,
+                    width,
+                    height,
+                    heatmaps,
+                });
                 self.preview_dirty = true;
             }
             TrainEvent::Finished {
@@ -248,51 +275,103 @@ impl TrainPanel {
                 self.out_dir().join("best.safetensors").display()
             ),
         });
-        ui.horizontal_top(|ui| {
-            let plot_size = Vec2::new((ui.available_width() - 280.0).max(300.0), 360.0);
-            ui.vertical(|ui| {
-                ui.label("log10 loss per epoch (train, test) and log10 learning rate");
-                let line = |name: &str, f: fn(&HistoryPoint) -> f64| {
-                    let points: PlotPoints = self
-                        .history
-                        .iter()
-                        .filter(|p| f(p) > 0.0)
-                        .map(|p| [p.epoch as f64, f(p).log10()])
-                        .collect();
-                    Line::new(name.to_string(), points)
-                };
-                // No filled background: on a software rasteriser it is a third of the frame.
-                Plot::new("loss curves")
-                    .show_background(false)
-                    .legend(Legend::default())
-                    .width(plot_size.x)
-                    .height(plot_size.y)
-                    .show(ui, |plot| {
-                        plot.line(line("train loss", |p| p.train_loss));
-                        plot.line(line("test loss", |p| p.test_loss));
-                        plot.line(line("learning rate", |p| p.learning_rate));
-                    });
+        let plot_size = Vec2::new(ui.available_width().max(300.0), 300.0);
+        ui.label("log10 loss per epoch (train, test) and log10 learning rate");
+        let line = |name: &str, f: fn(&HistoryPoint) -> f64| {
+            let points: PlotPoints = self
+                .history
+                .iter()
+                .filter(|p| f(p) > 0.0)
+                .map(|p| [p.epoch as f64, f(p).log10()])
+                .collect();
+            Line::new(name.to_string(), points)
+        };
+        // No filled background: on a software rasteriser it is a third of the frame.
+        Plot::new("loss curves")
+            .show_background(false)
+            .legend(Legend::default())
+            .width(plot_size.x)
+            .height(plot_size.y)
+            .show(ui, |plot| {
+                plot.line(line("train loss", |p| p.train_loss));
+                plot.line(line("test loss", |p| p.test_loss));
+                plot.line(line("learning rate", |p| p.learning_rate));
             });
-            ui.vertical(|ui| {
-                ui.label("first test image, live prediction");
-                if self.preview_dirty
-                    && let Some((w, h, v)) = &self.preview
-                {
-                    let img = viridis_image(v, *w, *h, 0.0, 1.0);
-                    self.heatmap.set_rgb(ui.ctx(), "train preview", &img, true);
-                    self.preview_dirty = false;
-                }
-                match self.heatmap.get() {
-                    Some(t) => {
-                        ui.add(egui::Image::new((t.id(), Vec2::splat(256.0))));
-                    }
-                    None => {
-                        ui.label("(appears after the first epoch)");
-                    }
-                }
-            });
-        });
+        self.preview_ui(ui);
     }
+
+    /// The live strip: the chosen test image's heat maps for the 8 rotations, the label's bin framed.
+    fn preview_ui(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal(|ui| {
+            ui.label("live heat maps of the 8 rotations (a_k = 22.5 k, label's bin framed) for");
+            let mut index = self.preview_index.load(Ordering::Relaxed);
+            let max = self.preview.as_ref().map_or(usize::MAX, |p| p.test_count.max(1) - 1);
+            if ui
+                .add(
+                    egui::DragValue::new(&mut index)
+                        .range(0..=max)
+                        .prefix("test image "),
+                )
+                .changed()
+            {
+                self.preview_index.store(index, Ordering::Relaxed);
+            }
+            match &self.preview {
+                Some(p) => ui.label(format!(
+                    "(showing image {} of {} after epoch {}; a new choice shows after the next epoch)",
+                    p.test_index,
+                    p.test_count,
+                    p.epoch
+                )),
+                None => ui.label("(appears after the first epoch of an affordance run)"),
+            };
+        });
+        if self.preview_dirty
+            && let Some(p) = &self.preview
+        {
+            let img = heatmap_strip(p);
+            self.heatmap.set_rgb(ui.ctx(), "train preview", &img, true);
+            self.preview_dirty = false;
+        }
+        if let Some(t) = self.heatmap.get() {
+            let [w, h] = t.size();
+            // 96 px tiles: readable, and a software rasteriser shades about half the pixels of 128.
+            let scale = (ui.available_width() / w as f32).min(0.75);
+            ui.add(egui::Image::new((
+                t.id(),
+                Vec2::new(w as f32, h as f32) * scale,
+            )));
+        }
+    }
+}
+
+/// The 8 heat maps side by side (viridis, 4 px dark gaps), the label's bin framed in white.
+pub fn heatmap_strip(p: &PreviewStrip) -> image::RgbImage {
+    const GAP: u32 = 4;
+    let (w, h) = (p.width, p.height);
+    let n = p.heatmaps.len() as u32;
+    let mut strip =
+        image::RgbImage::from_pixel(n * (w + GAP) + GAP, h + 2 * GAP, image::Rgb([20, 20, 20]));
+    for (k, map) in p.heatmaps.iter().enumerate() {
+        let x0 = GAP + k as u32 * (w + GAP);
+        if k == p.label_bin {
+            for y in 0..h + 2 * GAP {
+                for x in x0 - GAP / 2..x0 + w + GAP / 2 {
+                    let edge = y < GAP / 2 || y >= h + GAP + GAP / 2 || x < x0 || x >= x0 + w;
+                    if edge {
+                        strip.put_pixel(x, y, image::Rgb([255, 255, 255]));
+                    }
+                }
+            }
+        }
+        image::imageops::replace(
+            &mut strip,
+            &viridis_image(map, w, h, 0.0, 1.0),
+            x0 as i64,
+            GAP as i64,
+        );
+    }
+    strip
 }
 
 /// Reads a `history.csv` written by training (missing or malformed rows are skipped).
@@ -312,4 +391,38 @@ pub fn read_history(path: &Path) -> Vec<HistoryPoint> {
             })
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn strip_puts_each_rotation_in_its_tile_and_frames_the_label_bin() {
+        let (w, h) = (4u32, 3u32);
+        let heatmaps: Vec<Vec<f32>> = (0..8).map(|k| vec![k as f32 / 7.0; 12]).collect();
+        let strip = heatmap_strip(&PreviewStrip {
+            epoch: 0,
+            test_index: 0,
+            test_count: 1,
+            label_bin: 2,
+            width: w,
+            height: h,
+            heatmaps: heatmaps.clone(),
+        });
+        assert_eq!(strip.dimensions(), (8 * (w + 4) + 4, h + 8));
+        for k in 0..8u32 {
+            let tile = viridis_image(&heatmaps[k as usize], w, h, 0.0, 1.0);
+            let x0 = 4 + k * (w + 4);
+            assert_eq!(
+                strip.get_pixel(x0 + 1, 4 + 1),
+                tile.get_pixel(1, 1),
+                "tile {k}"
+            );
+            // Just left of the tile: white frame for the label's bin, dark gap otherwise.
+            let left = *strip.get_pixel(x0 - 1, 5);
+            let white = image::Rgb([255, 255, 255]);
+            assert_eq!(left == white, k == 2, "tile {k}");
+        }
+    }
 }
