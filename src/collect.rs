@@ -1,6 +1,7 @@
-//! Oracle labels in clutter (`pickmap collect`): bins of several objects emptied by the oracle, every
-//! grasp that lifts the object it aimed at saved as a label in the homework format, so a model can be
-//! trained on crowded bins and not only on the homework's one-object scenes.
+//! Labels from trials in clutter (`pickmap collect`): bins of several objects emptied by the oracle
+//! (every lift of the object it aimed at is a label) or by a trained model trying grasps itself
+//! (self-supervised: every lift is a label), saved in the homework format, so a model can be trained
+//! on crowded bins and not only on the homework's one-object scenes.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -9,8 +10,13 @@ use serde::Serialize;
 
 use crate::camera::Camera;
 use crate::dataset::labels::{LABELS_FILE, Labels, LabelsError, image_name, save_png_atomic};
+use crate::grasp::ImageGrasp;
+use crate::model::Net;
+use crate::model::predict::predict;
+use crate::observation::Observation;
 use crate::oracle_picker::{OraclePicker, PickAttempt, PickError};
 use crate::render::Renderer;
+use crate::sim::task::GraspOutcome;
 use crate::sim::{Sim, SimError};
 
 #[derive(Debug, Clone)]
@@ -46,6 +52,33 @@ pub enum CollectError {
     Sim(#[from] SimError),
     #[error(transparent)]
     Pick(#[from] PickError),
+    #[error(transparent)]
+    Render(#[from] crate::render::RenderError),
+    #[error("the model failed on attempt {attempt} of bin {scene}: {source}")]
+    Model {
+        scene: usize,
+        attempt: usize,
+        source: candle_core::Error,
+    },
+}
+
+/// Who chooses the grasps.
+pub enum CollectPolicy {
+    /// The oracle (ground truth); a label needs the lifted object to be the one it aimed at.
+    Oracle,
+    /// A trained network, with failure suppression over its last `n_past_actions` attempts in the
+    /// bin; any lift is a label (the robot's own successful trial).
+    Model { net: Net, n_past_actions: usize },
+}
+
+/// One attempt of either policy.
+struct Trial {
+    observation: Observation,
+    grasp: ImageGrasp,
+    /// The object the policy aimed at, when it knows (the oracle).
+    aimed_at: Option<String>,
+    /// None when the grasp pixel had no usable depth (nothing was executed).
+    outcome: Option<GraspOutcome>,
 }
 
 /// Counts of a collection run.
@@ -81,6 +114,17 @@ pub fn collect_clutter_labels(
     sim: &mut Sim,
     renderer: &mut Renderer,
     config: &CollectConfig,
+    progress: impl FnMut(&CollectProgress),
+) -> Result<CollectReport, CollectError> {
+    collect_labels(sim, renderer, config, &mut CollectPolicy::Oracle, progress)
+}
+
+/// [`collect_clutter_labels`] with any [`CollectPolicy`].
+pub fn collect_labels(
+    sim: &mut Sim,
+    renderer: &mut Renderer,
+    config: &CollectConfig,
+    policy: &mut CollectPolicy,
     mut progress: impl FnMut(&CollectProgress),
 ) -> Result<CollectReport, CollectError> {
     let out_json = config.out_dir.join(LABELS_FILE);
@@ -99,38 +143,88 @@ pub fn collect_clutter_labels(
         let seed = config.first_seed + scene as u64;
         sim.reset(seed, &config.objects)?;
         let mut picker = OraclePicker::new(config.objects.len());
+        let mut past: Vec<ImageGrasp> = Vec::new();
         for attempt in 0..config.attempts_per_scene {
-            let (obs, outcome) = picker.attempt_observed(sim, renderer, &camera)?;
-            let PickAttempt::Tried {
-                mask_id,
-                image_grasp,
-                grasp,
-                ..
-            } = outcome
-            else {
-                break;
+            let trial = match policy {
+                CollectPolicy::Oracle => match picker.attempt_observed(sim, renderer, &camera)? {
+                    (_, PickAttempt::NoPick) => None,
+                    (
+                        observation,
+                        PickAttempt::Tried {
+                            mask_id,
+                            image_grasp,
+                            grasp,
+                            ..
+                        },
+                    ) => Some(Trial {
+                        observation,
+                        grasp: image_grasp,
+                        aimed_at: sim
+                            .objects()
+                            .iter()
+                            .find(|o| o.mask_id == mask_id)
+                            .map(|o| o.name.clone()),
+                        outcome: Some(grasp),
+                    }),
+                },
+                // Like empty_bin, the model stops when tote 1 is empty (the oracle stops when it
+                // sees nothing it can grasp).
+                CollectPolicy::Model { .. } if sim.counts().in_tote_1 == 0 => None,
+                CollectPolicy::Model {
+                    net,
+                    n_past_actions,
+                } => {
+                    let observation = renderer.observe(&sim.snapshot(false), &camera)?;
+                    let recent = &past[past.len().saturating_sub(*n_past_actions)..];
+                    let grasp = predict(net, &observation.rgb_image(), recent)
+                        .map_err(|source| CollectError::Model {
+                            scene,
+                            attempt,
+                            source,
+                        })?
+                        .grasp;
+                    past.push(grasp);
+                    let outcome = observation.world_grasp(&camera, &grasp).ok().map(|world| {
+                        let outcome = sim.execute_grasp(&world);
+                        if outcome.success {
+                            sim.execute_place();
+                        }
+                        outcome
+                    });
+                    Some(Trial {
+                        observation,
+                        grasp,
+                        aimed_at: None,
+                        outcome,
+                    })
+                }
             };
+            let Some(trial) = trial else { break };
             report.attempts += 1;
-            let target = sim
-                .objects()
-                .iter()
-                .find(|o| o.mask_id == mask_id)
-                .map(|o| o.name.clone());
-            let labelled = grasp.success && grasp.object.is_some() && grasp.object == target;
-            if grasp.success && !labelled {
+            let lifted = trial
+                .outcome
+                .as_ref()
+                .filter(|o| o.success)
+                .and_then(|o| o.object.clone());
+            let labelled = match (&lifted, &trial.aimed_at) {
+                (Some(held), Some(aimed)) => held == aimed,
+                (Some(_), None) => true,
+                (None, _) => false,
+            };
+            if lifted.is_some() && !labelled {
                 report.wrong_object += 1;
             }
-            if let (true, Some(name)) = (labelled, &target) {
+            if let (true, Some(name)) = (labelled, &lifted) {
                 let index = labels.count(name);
                 save_png_atomic(
                     &config.out_dir.join(image_name(name, index)),
-                    &obs.rgb_image(),
+                    &trial.observation.rgb_image(),
                 )?;
                 labels
                     .by_object
                     .entry(name.clone())
                     .or_default()
-                    .push(image_grasp);
+                    .push(trial.grasp);
                 labels.save(&config.out_dir)?;
                 report.labels_added += 1;
                 *report.added_by_object.entry(name.clone()).or_default() += 1;
@@ -139,7 +233,7 @@ pub fn collect_clutter_labels(
                 scene,
                 seed,
                 attempt,
-                target,
+                target: trial.aimed_at.or(lifted),
                 labelled,
             });
         }

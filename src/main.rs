@@ -94,6 +94,9 @@ struct TrainArgs {
     /// Adam's learning rate (the homework's is 1e-3).
     #[arg(long = "learning-rate", alias = "lr", default_value_t = 1e-3)]
     learning_rate: f64,
+    /// Start from this checkpoint (same model kind) instead of a fresh seeded network.
+    #[arg(long, value_name = "CHECKPOINT")]
+    init: Option<PathBuf>,
 }
 
 #[derive(Args, Default)]
@@ -211,6 +214,13 @@ struct CollectArgs {
     /// Output folder (must not hold a labels.json yet).
     #[arg(long, default_value = "data/labels_clutter")]
     out: PathBuf,
+    /// Self-supervised: an affordance checkpoint chooses the grasps instead of the oracle, and every
+    /// grasp that lifts an object becomes a label.
+    #[arg(long, value_name = "CHECKPOINT")]
+    policy: Option<PathBuf>,
+    /// Failure suppression for --policy: the last K attempts in the bin (alias --n_past_actions).
+    #[arg(long, alias = "n_past_actions", default_value_t = 5)]
+    n_past_actions: usize,
 }
 
 #[derive(Args)]
@@ -632,7 +642,7 @@ fn grasp(args: GraspArgs) -> Result<()> {
 }
 
 fn collect(args: CollectArgs) -> Result<()> {
-    use pickmap::collect::{CollectConfig, collect_clutter_labels};
+    use pickmap::collect::{CollectConfig, CollectPolicy, collect_labels};
     use pickmap::scene::object_set::Split;
     let set = args.set.open()?;
     let objects = if args.objects.is_empty() {
@@ -650,8 +660,23 @@ fn collect(args: CollectArgs) -> Result<()> {
         base_dir: (!args.no_base).then(|| args.base.clone()),
         out_dir: args.out.clone(),
     };
+    let mut policy = match &args.policy {
+        None => CollectPolicy::Oracle,
+        Some(path) => {
+            let (net, _) = pickmap::model::Net::load(
+                pickmap::model::ModelKind::Affordance,
+                path,
+                &candle_core::Device::Cpu,
+            )
+            .with_context(|| format!("loading the --policy checkpoint {}", path.display()))?;
+            CollectPolicy::Model {
+                net,
+                n_past_actions: args.n_past_actions,
+            }
+        }
+    };
     let start = Instant::now();
-    let report = collect_clutter_labels(&mut sim, &mut renderer, &config, |p| {
+    let report = collect_labels(&mut sim, &mut renderer, &config, &mut policy, |p| {
         if p.attempt == 0 {
             println!("bin {} (seed {})", p.scene + 1, p.seed);
         }
@@ -1195,6 +1220,7 @@ fn train(args: TrainArgs) -> Result<()> {
         augmentation: args.augmentation,
         seed: args.seed,
         learning_rate: args.learning_rate,
+        init_checkpoint: args.init.clone(),
         ..homework
     };
     let (tx, rx) = std::sync::mpsc::channel();

@@ -39,6 +39,10 @@ pub struct TrainConfig {
     pub learning_rate: f64,
     pub augmentation: bool,
     pub seed: u64,
+    /// Start from this checkpoint instead of the seeded initialisation (a further round on more
+    /// labels); None is the homework's fresh start.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub init_checkpoint: Option<PathBuf>,
 }
 
 impl TrainConfig {
@@ -53,6 +57,7 @@ impl TrainConfig {
             learning_rate: 1e-3,
             augmentation: true,
             seed: 0,
+            init_checkpoint: None,
         }
     }
 }
@@ -217,7 +222,10 @@ pub fn train_with_preview(
         test: test.len(),
     });
     let kind = config.model;
-    let (net, varmap) = Net::new_seeded(kind, config.seed, &device)?;
+    let (net, varmap) = match &config.init_checkpoint {
+        Some(path) => Net::load(kind, path, &device)?,
+        None => Net::new_seeded(kind, config.seed, &device)?,
+    };
     let mut opt = crate::model::adam(varmap.all_vars(), config.learning_rate)?;
     let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
     let (test_x, test_y) = batch(kind, &test, None, &device)?;

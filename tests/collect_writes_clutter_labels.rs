@@ -91,3 +91,50 @@ fn collects_labels_in_clutter_over_a_copy_of_the_base() {
         before
     );
 }
+
+#[test]
+fn a_trained_model_collects_its_own_successes() {
+    let net = pickmap::model::Net::load(
+        pickmap::model::ModelKind::Affordance,
+        std::path::Path::new("data/affordance_improved/best.safetensors"),
+        &candle_core::Device::Cpu,
+    )
+    .unwrap()
+    .0;
+    let mut policy = pickmap::collect::CollectPolicy::Model {
+        net,
+        n_past_actions: 5,
+    };
+    let out = tempfile::tempdir().unwrap();
+    let config = CollectConfig {
+        objects: names(&OBJECTS),
+        scenes: 1,
+        first_seed: 31_000_000,
+        attempts_per_scene: 4,
+        base_dir: None,
+        out_dir: out.path().to_path_buf(),
+    };
+    let mut renderer = common::renderer();
+    let mut sim = sim_with(&OBJECTS);
+    let mut labelled_events = 0;
+    let report =
+        pickmap::collect::collect_labels(&mut sim, &mut renderer, &config, &mut policy, |p| {
+            labelled_events += p.labelled as usize;
+            if p.labelled {
+                assert!(OBJECTS.contains(&p.target.as_deref().unwrap()), "{p:?}");
+            }
+        })
+        .unwrap();
+    assert_eq!(
+        report.wrong_object, 0,
+        "a model aims at no object in particular"
+    );
+    assert!(report.attempts >= 1 && report.attempts <= 4, "{report:?}");
+    assert_eq!(report.labels_added, labelled_events);
+    assert!(
+        report.labels_added >= 1,
+        "the shipped model lifts something in 4 tries: {report:?}"
+    );
+    let labels = Labels::load(out.path()).unwrap();
+    assert_eq!(labels.total(), report.labels_added);
+}

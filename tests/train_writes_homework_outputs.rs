@@ -181,3 +181,69 @@ fn action_regression_trains_and_saves_its_own_checkpoint() {
     let vis = image::open(out.path().join("training_vis/000.png")).unwrap();
     assert_eq!((vis.width(), vis.height()), (128, 128));
 }
+
+#[test]
+fn init_starts_from_a_checkpoint_and_is_recorded() {
+    let labels = labels_folder();
+    let first = common::temp_dir("train-init-first");
+    let config = TrainConfig {
+        epochs: 1,
+        ..TrainConfig::homework(
+            ModelKind::ActionRegression,
+            labels.path().to_path_buf(),
+            first.path().to_path_buf(),
+        )
+    };
+    let (tx, _rx) = std::sync::mpsc::channel();
+    train(&config, &tx, &Arc::new(AtomicBool::new(false))).unwrap();
+    let init = first.path().join("best.safetensors");
+
+    // A rate of 0 leaves the weights where they started, so the new checkpoint equals the init.
+    let second = common::temp_dir("train-init-second");
+    let config = TrainConfig {
+        epochs: 1,
+        learning_rate: 0.0,
+        init_checkpoint: Some(init.clone()),
+        seed: 7, // would give other weights if the seeded initialisation were used
+        ..TrainConfig::homework(
+            ModelKind::ActionRegression,
+            labels.path().to_path_buf(),
+            second.path().to_path_buf(),
+        )
+    };
+    train(&config, &tx, &Arc::new(AtomicBool::new(false))).unwrap();
+    let device = candle_core::Device::Cpu;
+    let specs = ModelKind::ActionRegression.param_specs();
+    let a = pickmap::model::checkpoint::load(&init, &specs, &device).unwrap();
+    let b =
+        pickmap::model::checkpoint::load(&second.path().join("best.safetensors"), &specs, &device)
+            .unwrap();
+    for (name, ta) in &a {
+        let (va, vb) = (
+            ta.flatten_all().unwrap().to_vec1::<f32>().unwrap(),
+            b[name].flatten_all().unwrap().to_vec1::<f32>().unwrap(),
+        );
+        assert!(
+            va.iter().zip(&vb).all(|(x, y)| x.to_bits() == y.to_bits()),
+            "{name}"
+        );
+    }
+    let info: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(second.path().join("best.json")).unwrap())
+            .unwrap();
+    assert_eq!(
+        info["config"]["init_checkpoint"],
+        init.to_string_lossy().as_ref()
+    );
+    // A checkpoint of the other kind is refused with the file named.
+    let wrong = TrainConfig {
+        init_checkpoint: Some(init.clone()),
+        ..TrainConfig::homework(
+            ModelKind::Affordance,
+            labels.path().into(),
+            second.path().into(),
+        )
+    };
+    let err = train(&wrong, &tx, &Arc::new(AtomicBool::new(false))).unwrap_err();
+    assert!(err.to_string().contains("best.safetensors"), "{err}");
+}
