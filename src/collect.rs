@@ -68,7 +68,10 @@ pub enum CollectPolicy {
     Oracle,
     /// A trained network, with failure suppression over its last `n_past_actions` attempts in the
     /// bin; any lift is a label (the robot's own successful trial).
-    Model { net: Net, n_past_actions: usize },
+    Model {
+        net: Box<Net>,
+        n_past_actions: usize,
+    },
 }
 
 /// One attempt of either policy.

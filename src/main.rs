@@ -670,7 +670,7 @@ fn collect(args: CollectArgs) -> Result<()> {
             )
             .with_context(|| format!("loading the --policy checkpoint {}", path.display()))?;
             CollectPolicy::Model {
-                net,
+                net: Box::new(net),
                 n_past_actions: args.n_past_actions,
             }
         }

@@ -102,7 +102,7 @@ fn a_trained_model_collects_its_own_successes() {
     .unwrap()
     .0;
     let mut policy = pickmap::collect::CollectPolicy::Model {
-        net,
+        net: Box::new(net),
         n_past_actions: 5,
     };
     let out = tempfile::tempdir().unwrap();
