@@ -427,6 +427,15 @@ fn run(cli: Cli) -> Result<()> {
     }
 }
 
+/// The requested objects (checked against the set), or the set's training split when none are named.
+fn requested_or_training(set: &ObjectSet, requested: &[String]) -> Result<Vec<String>> {
+    if requested.is_empty() {
+        Ok(set.names_in(pickmap::scene::object_set::Split::Train))
+    } else {
+        object_names(set, requested)
+    }
+}
+
 fn object_names(set: &ObjectSet, requested: &[String]) -> Result<Vec<String>> {
     if requested.is_empty() {
         return Ok(set.names.clone());
@@ -643,13 +652,8 @@ fn grasp(args: GraspArgs) -> Result<()> {
 
 fn collect(args: CollectArgs) -> Result<()> {
     use pickmap::collect::{CollectConfig, CollectPolicy, collect_labels};
-    use pickmap::scene::object_set::Split;
     let set = args.set.open()?;
-    let objects = if args.objects.is_empty() {
-        set.names_in(Split::Train)
-    } else {
-        object_names(&set, &args.objects)?
-    };
+    let objects = requested_or_training(&set, &args.objects)?;
     let mut sim = load_sim(&set, &objects)?;
     let mut renderer = Renderer::new(Gpu::headless()?);
     let config = CollectConfig {
@@ -708,13 +712,8 @@ fn collect(args: CollectArgs) -> Result<()> {
 
 fn label(args: LabelArgs) -> Result<()> {
     use pickmap::labeling::{LabelingConfig, label_with_oracle};
-    use pickmap::scene::object_set::Split;
     let set = args.set.open()?;
-    let objects = if args.objects.is_empty() {
-        set.names_in(Split::Train)
-    } else {
-        object_names(&set, &args.objects)?
-    };
+    let objects = requested_or_training(&set, &args.objects)?;
     let mut sim = load_sim(&set, &objects)?;
     let mut renderer = Renderer::new(Gpu::headless()?);
     let config = LabelingConfig {
@@ -1286,7 +1285,7 @@ fn train(args: TrainArgs) -> Result<()> {
                 out.display()
             )),
             TrainEvent::Stopped { epoch } => say(format!("stopped before epoch {epoch}")),
-            TrainEvent::Preview { .. } => {}
+            TrainEvent::Preview(_) => {}
         }
     }
     bar.finish_and_clear();

@@ -62,6 +62,20 @@ impl TrainConfig {
     }
 }
 
+/// The 8 rotations' heat maps of one test image after an epoch, for a live strip.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HeatmapPreview {
+    pub epoch: usize,
+    pub test_index: usize,
+    pub test_count: usize,
+    /// Rotation bin of that image's label.
+    pub label_bin: usize,
+    pub width: u32,
+    pub height: u32,
+    /// Sigmoid, row-major; map `k` in the frame of the image rotated by `-a_k`.
+    pub heatmaps: Vec<Vec<f32>>,
+}
+
 /// What a running training reports.
 #[derive(Debug, Clone, PartialEq)]
 pub enum TrainEvent {
@@ -77,19 +91,9 @@ pub enum TrainEvent {
         saved: bool,
         elapsed_s: f64,
     },
-    /// After an epoch, the 8 rotations' heat maps (sigmoid, row-major, map `k` in the frame of the
-    /// image rotated by `-a_k`) of the requested test image, for a live strip (affordance model, and
-    /// only when a preview was asked for: see [`train_with_preview`]).
-    Preview {
-        epoch: usize,
-        test_index: usize,
-        test_count: usize,
-        /// Rotation bin of that image's label.
-        label_bin: usize,
-        width: u32,
-        height: u32,
-        heatmaps: Vec<Vec<f32>>,
-    },
+    /// After an epoch, the requested test image's 8 heat maps (affordance model, and only when a
+    /// preview was asked for: see [`train_with_preview`]).
+    Preview(HeatmapPreview),
     Finished {
         best_epoch: Option<usize>,
         best_test_loss: f64,
@@ -347,7 +351,7 @@ pub fn train_with_preview(
             let sample = test[test_index];
             let p = crate::model::predict::predict_affordance(model, &sample.image, &[])?;
             let (width, height) = sample.image.dimensions();
-            let _ = events.send(TrainEvent::Preview {
+            let _ = events.send(TrainEvent::Preview(HeatmapPreview {
                 epoch,
                 test_index,
                 test_count: test.len(),
@@ -355,7 +359,7 @@ pub fn train_with_preview(
                 width,
                 height,
                 heatmaps: p.heatmaps,
-            });
+            }));
         }
     }
     let _ = events.send(TrainEvent::Finished {

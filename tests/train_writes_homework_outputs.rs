@@ -7,7 +7,7 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicUsize};
 
 use pickmap::model::ModelKind;
-use pickmap::train::{TrainConfig, TrainEvent, train, train_with_preview};
+use pickmap::train::{HeatmapPreview, TrainConfig, TrainEvent, train, train_with_preview};
 
 /// Ten labels on simple images: a bright square where the grasp is.
 fn labels_folder() -> tempfile::TempDir {
@@ -73,12 +73,15 @@ fn one_epoch_writes_checkpoint_sidecar_vis_and_history() {
             ..
         }
     )));
-    let previews: Vec<&TrainEvent> = events
+    let previews: Vec<&HeatmapPreview> = events
         .iter()
-        .filter(|e| matches!(e, TrainEvent::Preview { .. }))
+        .filter_map(|e| match e {
+            TrainEvent::Preview(p) => Some(p),
+            _ => None,
+        })
         .collect();
     assert_eq!(previews.len(), 1, "one preview per epoch");
-    let TrainEvent::Preview {
+    let HeatmapPreview {
         epoch: 0,
         test_index: 0,
         test_count: 1,

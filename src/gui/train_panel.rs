@@ -13,20 +13,9 @@ use egui_plot::{Legend, Line, Plot, PlotPoints};
 use super::texture::TextureSlot;
 use crate::background::spawn_low_priority;
 use crate::model::ModelKind;
-use crate::train::{TrainConfig, TrainError, TrainEvent, train_with_preview};
+use crate::train::{HeatmapPreview, TrainConfig, TrainError, TrainEvent, train_with_preview};
 use crate::vision::colormap::viridis_image;
 use crate::vision::plot::HistoryPoint;
-
-/// The last 8-rotation heat maps received.
-pub struct PreviewStrip {
-    pub epoch: usize,
-    pub test_index: usize,
-    pub test_count: usize,
-    pub label_bin: usize,
-    pub width: u32,
-    pub height: u32,
-    pub heatmaps: Vec<Vec<f32>>,
-}
 
 struct Running {
     events: Receiver<TrainEvent>,
@@ -49,7 +38,8 @@ pub struct TrainPanel {
     heatmap: TextureSlot,
     /// Test image whose 8 heat maps the worker sends after each epoch (shared with it).
     pub preview_index: Arc<AtomicUsize>,
-    pub preview: Option<PreviewStrip>,
+    /// The last heat maps received.
+    pub preview: Option<HeatmapPreview>,
     preview_dirty: bool,
     message: String,
 }
@@ -171,24 +161,8 @@ impl TrainPanel {
                     self.total_epochs.max(epoch + 1)
                 );
             }
-            TrainEvent::Preview {
-                epoch,
-                test_index,
-                test_count,
-                label_bin,
-                width,
-                height,
-                heatmaps,
-            } => {
-                self.preview = Some(PreviewStrip {
-                    epoch,
-                    test_index,
-                    test_count,
-                    label_bin,
-                    width,
-                    height,
-                    heatmaps,
-                });
+            TrainEvent::Preview(p) => {
+                self.preview = Some(p);
                 self.preview_dirty = true;
             }
             TrainEvent::Finished {
@@ -346,7 +320,7 @@ impl TrainPanel {
 }
 
 /// The 8 heat maps side by side (viridis, 4 px dark gaps), the label's bin framed in white.
-pub fn heatmap_strip(p: &PreviewStrip) -> image::RgbImage {
+pub fn heatmap_strip(p: &HeatmapPreview) -> image::RgbImage {
     const GAP: u32 = 4;
     let (w, h) = (p.width, p.height);
     let n = p.heatmaps.len() as u32;
@@ -355,14 +329,10 @@ pub fn heatmap_strip(p: &PreviewStrip) -> image::RgbImage {
     for (k, map) in p.heatmaps.iter().enumerate() {
         let x0 = GAP + k as u32 * (w + GAP);
         if k == p.label_bin {
-            for y in 0..h + 2 * GAP {
-                for x in x0 - GAP / 2..x0 + w + GAP / 2 {
-                    let edge = y < GAP / 2 || y >= h + GAP + GAP / 2 || x < x0 || x >= x0 + w;
-                    if edge {
-                        strip.put_pixel(x, y, image::Rgb([255, 255, 255]));
-                    }
-                }
-            }
+            // A white rectangle GAP / 2 wider than the tile on each side; the tile covers its middle.
+            let frame = image::RgbImage::from_pixel(w + GAP, h + GAP, image::Rgb([255, 255, 255]));
+            let (fx, fy) = ((x0 - GAP / 2) as i64, (GAP / 2) as i64);
+            image::imageops::replace(&mut strip, &frame, fx, fy);
         }
         image::imageops::replace(
             &mut strip,
@@ -401,7 +371,7 @@ mod tests {
     fn strip_puts_each_rotation_in_its_tile_and_frames_the_label_bin() {
         let (w, h) = (4u32, 3u32);
         let heatmaps: Vec<Vec<f32>> = (0..8).map(|k| vec![k as f32 / 7.0; 12]).collect();
-        let strip = heatmap_strip(&PreviewStrip {
+        let strip = heatmap_strip(&HeatmapPreview {
             epoch: 0,
             test_index: 0,
             test_count: 1,
