@@ -4,10 +4,9 @@
 
 mod common;
 
-use egui::{Event, Key, Modifiers, PointerButton, Pos2, Vec2};
+use egui::{Key, Vec2};
 use egui_kittest::Harness;
-use egui_kittest::kittest::Queryable;
-use pickmap::gui::{App, AppOptions, CAMERA_VIEW_LABEL, Tab};
+use pickmap::gui::App;
 use pickmap::session::LabelEvent;
 
 const FRAME_S: f32 = 1.0 / 60.0;
@@ -15,20 +14,7 @@ const FRAME_S: f32 = 1.0 / 60.0;
 #[test]
 fn an_oracle_grasp_plays_in_real_time_and_the_next_scene_follows() {
     let labels = common::temp_dir("gui-label-time");
-    let gpu = pickmap::render::Gpu::headless().expect("a Vulkan adapter (lavapipe in CI)");
-    let app = App::new(
-        gpu,
-        AppOptions {
-            tab: Tab::Label,
-            labels_dir: labels.path().to_path_buf(),
-            data_dir: labels.path().to_path_buf(),
-            object_set: None,
-            screenshot: None,
-            screenshot_after_frames: 0,
-            frame_times: None,
-            start_training: false,
-        },
-    );
+    let app = common::gui::label_app(labels.path());
     let mut h = Harness::builder()
         .with_size(Vec2::new(1400.0, 900.0))
         .with_step_dt(FRAME_S)
@@ -48,22 +34,7 @@ fn an_oracle_grasp_plays_in_real_time_and_the_next_scene_follows() {
         .clone();
     let camera = pickmap::camera::Camera::homework_top_down();
     let best = pickmap::oracle::candidates(&obs, &camera, 1)[0].grasp;
-    let rect = h.get_by_label(CAMERA_VIEW_LABEL).rect();
-    let zoom = h.state().label.zoom;
-    let pos = Pos2::new(
-        rect.min.x + (best.x as f32 + 0.5) * zoom,
-        rect.min.y + (best.y as f32 + 0.5) * zoom,
-    );
-    h.event(Event::PointerMoved(pos));
-    for pressed in [true, false] {
-        h.event(Event::PointerButton {
-            pos,
-            button: PointerButton::Primary,
-            pressed,
-            modifiers: Modifiers::NONE,
-        });
-        h.run_steps(1);
-    }
+    common::gui::click_pixel(&mut h, best.x as u32, best.y as u32);
     for _ in 0..best.nearest_bin() {
         h.key_press(Key::D);
         h.run_steps(1);

@@ -4,28 +4,14 @@
 
 mod common;
 
-use egui::{Event, Key, Modifiers, PointerButton, Pos2, Vec2};
+use egui::{Key, Vec2};
 use egui_kittest::Harness;
-use egui_kittest::kittest::Queryable;
 use pickmap::grasp::ImageGrasp;
-use pickmap::gui::{App, AppOptions, CAMERA_VIEW_LABEL, Tab};
+use pickmap::gui::App;
 use pickmap::session::LabelEvent;
 
 fn app(labels: &std::path::Path) -> App {
-    let gpu = pickmap::render::Gpu::headless().expect("a Vulkan adapter (lavapipe in CI)");
-    let mut app = App::new(
-        gpu,
-        AppOptions {
-            tab: Tab::Label,
-            labels_dir: labels.to_path_buf(),
-            data_dir: labels.to_path_buf(),
-            object_set: None,
-            screenshot: None,
-            screenshot_after_frames: 0,
-            frame_times: None,
-            start_training: false,
-        },
-    );
+    let mut app = common::gui::label_app(labels);
     app.label.animate = false; // confirm runs the grasp to its end at once
     app
 }
@@ -36,26 +22,6 @@ fn harness(app: App) -> Harness<'static, App> {
         .build_ui_state(|ui, app: &mut App| app.draw(ui), app);
     h.run_steps(2);
     h
-}
-
-/// Clicks image pixel `(x, y)` of the camera view.
-fn click_pixel(h: &mut Harness<'static, App>, x: u32, y: u32) {
-    let rect = h.get_by_label(CAMERA_VIEW_LABEL).rect();
-    let zoom = h.state().label.zoom;
-    let pos = Pos2::new(
-        rect.min.x + (x as f32 + 0.5) * zoom,
-        rect.min.y + (y as f32 + 0.5) * zoom,
-    );
-    h.event(Event::PointerMoved(pos));
-    for pressed in [true, false] {
-        h.event(Event::PointerButton {
-            pos,
-            button: PointerButton::Primary,
-            pressed,
-            modifiers: Modifiers::NONE,
-        });
-        h.run_steps(1);
-    }
 }
 
 fn press(h: &mut Harness<'static, App>, key: Key) {
@@ -86,7 +52,7 @@ fn click_d_d_enter_hands_the_core_that_pixel_at_45_degrees() {
         .find(|c| c.grasp.nearest_bin() == 2)
         .map(|c| c.grasp);
     let (x, y) = candidate.map_or((64, 64), |g| (g.x.round() as u32, g.y.round() as u32));
-    click_pixel(&mut h, x, y);
+    common::gui::click_pixel(&mut h, x, y);
     assert_eq!(pending(&h), Some(ImageGrasp::new(x as f64, y as f64, 0.0)));
     press(&mut h, Key::D);
     press(&mut h, Key::D);
@@ -135,7 +101,7 @@ fn a_from_zero_wraps_to_157_5_and_q_confirms_a_failing_grasp() {
             }
         }
     }
-    click_pixel(&mut h, x, y);
+    common::gui::click_pixel(&mut h, x, y);
     press(&mut h, Key::A);
     assert_eq!(pending(&h).unwrap().angle_deg, 157.5);
     press(&mut h, Key::Q);
@@ -152,7 +118,7 @@ fn a_from_zero_wraps_to_157_5_and_q_confirms_a_failing_grasp() {
     assert!(!labels.path().join("labels.json").exists());
     // The same scene comes back for another try, and Esc clears the grasp.
     assert_eq!(session.scene_seed(), Some(0));
-    click_pixel(&mut h, x, y);
+    common::gui::click_pixel(&mut h, x, y);
     press(&mut h, Key::Escape);
     assert_eq!(pending(&h), None);
 }

@@ -2,6 +2,7 @@
 #![allow(dead_code)]
 
 pub mod fixture;
+pub mod gui;
 pub mod sim;
 
 use std::path::PathBuf;

@@ -1,0 +1,44 @@
+//! The desktop app in a kittest harness: a label-mode window and clicks on camera pixels.
+
+use egui::{Event, Modifiers, PointerButton, Pos2};
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use pickmap::gui::{App, AppOptions, CAMERA_VIEW_LABEL, Tab};
+
+/// The app in label mode over `labels` (also its data folder), on the machine's adapter.
+pub fn label_app(labels: &std::path::Path) -> App {
+    let gpu = pickmap::render::Gpu::headless().expect("a Vulkan adapter (lavapipe in CI)");
+    App::new(
+        gpu,
+        AppOptions {
+            tab: Tab::Label,
+            labels_dir: labels.to_path_buf(),
+            data_dir: labels.to_path_buf(),
+            object_set: None,
+            screenshot: None,
+            screenshot_after_frames: 0,
+            frame_times: None,
+            start_training: false,
+        },
+    )
+}
+
+/// Clicks image pixel `(x, y)` of the camera view.
+pub fn click_pixel(h: &mut Harness<'static, App>, x: u32, y: u32) {
+    let rect = h.get_by_label(CAMERA_VIEW_LABEL).rect();
+    let zoom = h.state().label.zoom;
+    let pos = Pos2::new(
+        rect.min.x + (x as f32 + 0.5) * zoom,
+        rect.min.y + (y as f32 + 0.5) * zoom,
+    );
+    h.event(Event::PointerMoved(pos));
+    for pressed in [true, false] {
+        h.event(Event::PointerButton {
+            pos,
+            button: PointerButton::Primary,
+            pressed,
+            modifiers: Modifiers::NONE,
+        });
+        h.run_steps(1);
+    }
+}
