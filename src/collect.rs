@@ -1,7 +1,8 @@
 //! Labels from trials in clutter (`pickmap collect`): bins of several objects emptied by the oracle
 //! (every lift of the object it aimed at is a label) or by a trained model trying grasps itself
 //! (self-supervised: every lift is a label), saved in the homework format, so a model can be trained
-//! on crowded bins and not only on the homework's one-object scenes.
+//! on crowded bins and not only on the homework's one-object scenes. Grasps that missed, slipped or
+//! collided are kept too, in `failures.json` (negatives for training).
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -9,14 +10,17 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 use crate::camera::Camera;
-use crate::dataset::labels::{LABELS_FILE, Labels, LabelsError, image_name, save_png_atomic};
+use crate::dataset::labels::{
+    FAILURES_FILE, LABELS_FILE, Labels, LabelsError, failure_image_name, image_name,
+    save_png_atomic,
+};
 use crate::grasp::ImageGrasp;
 use crate::model::Net;
 use crate::model::predict::predict;
 use crate::observation::Observation;
 use crate::oracle_picker::{OraclePicker, PickAttempt, PickError};
 use crate::render::Renderer;
-use crate::sim::task::GraspOutcome;
+use crate::sim::task::{FailureReason, GraspOutcome};
 use crate::sim::{Sim, SimError};
 
 #[derive(Debug, Clone)]
@@ -97,6 +101,11 @@ pub struct CollectReport {
     pub base_labels: usize,
     /// New labels per object.
     pub added_by_object: BTreeMap<String, usize>,
+    /// Failed grasps saved in failures.json, per reason (missed, slipped, collision); unreachable
+    /// and stuck-in-gripper attempts say nothing about the pixel and are not kept.
+    pub failures_by_reason: BTreeMap<String, usize>,
+    /// Failures copied from the base folder.
+    pub base_failures: usize,
     /// Objects left in tote 1 at the end of each scene.
     pub left_per_scene: Vec<usize>,
 }
@@ -135,11 +144,16 @@ pub fn collect_labels(
         return Err(CollectError::OutputExists { path: out_json });
     }
     let mut report = CollectReport::default();
-    let mut labels = match &config.base_dir {
-        Some(base) => copy_base(base, &config.out_dir)?,
-        None => Labels::default(),
+    let (mut labels, mut failures) = match &config.base_dir {
+        Some(base) => (
+            copy_base(base, &config.out_dir, LABELS_FILE, image_name)?,
+            copy_base(base, &config.out_dir, FAILURES_FILE, failure_image_name)?,
+        ),
+        None => (Labels::default(), Labels::default()),
     };
     report.base_labels = labels.total();
+    report.base_failures = failures.total();
+    failures.save_file(&config.out_dir, FAILURES_FILE)?;
     labels.save(&config.out_dir)?;
     let camera = Camera::homework_top_down();
     for scene in 0..config.scenes {
@@ -217,6 +231,31 @@ pub fn collect_labels(
             if lifted.is_some() && !labelled {
                 report.wrong_object += 1;
             }
+            let failure =
+                trial.outcome.as_ref().and_then(|o| match o.reason {
+                    Some(
+                        FailureReason::Missed | FailureReason::Slipped | FailureReason::Collision,
+                    ) if !o.success => o.reason,
+                    _ => None,
+                });
+            if let Some(reason) = failure {
+                let name = reason.name();
+                let index = failures.count(name);
+                save_png_atomic(
+                    &config.out_dir.join(failure_image_name(name, index)),
+                    &trial.observation.rgb_image(),
+                )?;
+                failures
+                    .by_object
+                    .entry(name.to_string())
+                    .or_default()
+                    .push(trial.grasp);
+                failures.save_file(&config.out_dir, FAILURES_FILE)?;
+                *report
+                    .failures_by_reason
+                    .entry(name.to_string())
+                    .or_default() += 1;
+            }
             if let (true, Some(name)) = (labelled, &lifted) {
                 let index = labels.count(name);
                 save_png_atomic(
@@ -246,9 +285,15 @@ pub fn collect_labels(
     Ok(report)
 }
 
-/// Copies `base/labels.json` and every labelled image into `out`; returns the labels.
-fn copy_base(base: &Path, out: &Path) -> Result<Labels, CollectError> {
-    let labels = Labels::load(base)?;
+/// Copies `base/<file>` (labels.json or failures.json; a missing file is an empty set) and every
+/// image it names into `out`; returns its contents.
+fn copy_base(
+    base: &Path,
+    out: &Path,
+    file: &str,
+    image_name: fn(&str, usize) -> String,
+) -> Result<Labels, CollectError> {
+    let labels = Labels::load_file(base, file)?;
     for (object, grasps) in &labels.by_object {
         for index in 0..grasps.len() {
             let name = image_name(object, index);

@@ -698,6 +698,14 @@ fn collect(args: CollectArgs) -> Result<()> {
     for (name, n) in &report.added_by_object {
         println!("  {name:<18} +{n}");
     }
+    let failed: usize = report.failures_by_reason.values().sum();
+    println!(
+        "{failed} failed grasps kept in failures.json ({} from the base)",
+        report.base_failures
+    );
+    for (reason, n) in &report.failures_by_reason {
+        println!("  {reason:<18} +{n}");
+    }
     let left: usize = report.left_per_scene.iter().sum();
     println!(
         "objects left in tote 1 after the bins: {left} of {}",
@@ -1256,9 +1264,17 @@ fn train(args: TrainArgs) -> Result<()> {
     };
     for event in rx {
         match event {
-            TrainEvent::Started { train, test } => say(format!(
-                "training {} on {train} samples, testing on {test}, {} epochs",
+            TrainEvent::Started {
+                train,
+                test,
+                failures,
+            } => say(format!(
+                "training {} on {train} samples, testing on {test}{}, {} epochs",
                 config.model.name(),
+                match failures {
+                    0 => String::new(),
+                    n => format!(" ({n} of them failed grasps from failures.json)"),
+                },
                 config.epochs
             )),
             TrainEvent::Epoch {

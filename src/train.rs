@@ -2,7 +2,8 @@
 //! split, batch 8, Adam 1e-3, ReduceLROnPlateau (patience 3, factor 0.1) on the test loss, and every
 //! 5th epoch, if the test loss improved, `best.safetensors` + `best.json` + a `training_vis/NNN.png`;
 //! `history.csv` and `loss_curve.png` after every epoch. Events go out over a channel (the GUI draws
-//! them); a stop flag ends it cleanly.
+//! them); a stop flag ends it cleanly. A labels folder with `failures.json` (failed grasps from
+//! `pickmap collect`) adds them to the affordance training as negatives, split 90/10 the same way.
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -17,11 +18,13 @@ use rand::seq::SliceRandom;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
-use crate::dataset::samples::{DatasetError, Sample, load_samples};
+use crate::dataset::samples::{DatasetError, Sample, load_failures, load_samples};
 use crate::dataset::split::{SPLIT_SEED, train_test_split};
-use crate::dataset::transforms::{affordance_example, augment, recover_action, regression_target};
+use crate::dataset::transforms::{
+    affordance_example, augment, failed_affordance_example, recover_action, regression_target,
+};
 use crate::model::checkpoint;
-use crate::model::loss::{bce_with_logits, mse};
+use crate::model::loss::{bce_with_logits, mse, weighted_bce_with_logits};
 use crate::model::mini_unet::images_to_tensor;
 use crate::model::{ModelError, ModelKind, Net};
 use crate::vision::colormap::viridis_image;
@@ -79,9 +82,11 @@ pub struct HeatmapPreview {
 /// What a running training reports.
 #[derive(Debug, Clone, PartialEq)]
 pub enum TrainEvent {
+    /// Sample counts; `train` and `test` include the failed grasps, `failures` of them.
     Started {
         train: usize,
         test: usize,
+        failures: usize,
     },
     Epoch {
         epoch: usize,
@@ -132,18 +137,24 @@ pub struct BestInfo {
     pub config: TrainConfig,
     /// FNV-1a 64 of labels.json, to tell which labels trained it.
     pub labels_hash: String,
+    /// FNV-1a 64 of failures.json, when failed grasps trained it too.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub failures_hash: Option<String>,
 }
 
-/// Inputs and targets of a list of samples as tensors for `kind` (affordance transform or
-/// regression target), with optional augmentation.
+/// Inputs, targets and (when a failed grasp is among them) per-pixel loss weights of a list of
+/// samples as tensors for `kind` (affordance transform or regression target), with optional
+/// augmentation.
 fn batch(
     kind: ModelKind,
     samples: &[&Sample],
     mut rng: Option<&mut ChaCha8Rng>,
     device: &Device,
-) -> Result<(Tensor, Tensor), TrainError> {
+) -> Result<Batch, TrainError> {
     let mut inputs = Vec::with_capacity(samples.len());
     let mut targets = Vec::new();
+    let any_failed = samples.iter().any(|s| s.failed);
+    let mut weights = Vec::new();
     for s in samples {
         let (image, grasp) = match rng.as_deref_mut() {
             Some(r) => augment(&s.image, &s.grasp, r),
@@ -151,7 +162,17 @@ fn batch(
         };
         match kind {
             ModelKind::Affordance => {
-                let ex = affordance_example(&image, &grasp);
+                let ex = if s.failed {
+                    failed_affordance_example(&image, &grasp)
+                } else {
+                    affordance_example(&image, &grasp)
+                };
+                if any_failed {
+                    match &ex.weight {
+                        Some(w) => weights.extend_from_slice(w),
+                        None => weights.extend(std::iter::repeat_n(1.0f32, ex.target.len())),
+                    }
+                }
                 targets.extend_from_slice(&ex.target);
                 inputs.push(ex.input);
             }
@@ -164,21 +185,36 @@ fn batch(
     let (w, h) = inputs[0].dimensions();
     let refs: Vec<&image::RgbImage> = inputs.iter().collect();
     let x = images_to_tensor(&refs, device)?;
+    let map_shape = (samples.len(), 1, h as usize, w as usize);
     let y = match kind {
-        ModelKind::Affordance => {
-            Tensor::from_vec(targets, (samples.len(), 1, h as usize, w as usize), device)?
-        }
+        ModelKind::Affordance => Tensor::from_vec(targets, map_shape, device)?,
         ModelKind::ActionRegression => Tensor::from_vec(targets, (samples.len(), 3), device)?,
     };
-    Ok((x, y))
+    let weights = match any_failed {
+        true => Some(Tensor::from_vec(weights, map_shape, device)?),
+        false => None,
+    };
+    Ok(Batch { x, y, weights })
 }
 
-/// The network's output (affordance: logits; regression: sigmoid outputs) and the loss against `y`.
-fn output_and_loss(net: &Net, x: &Tensor, y: &Tensor) -> candle_core::Result<(Tensor, Tensor)> {
+struct Batch {
+    x: Tensor,
+    y: Tensor,
+    /// Per-pixel loss weights (affordance batches holding a failed grasp); None: all 1.
+    weights: Option<Tensor>,
+}
+
+/// The network's output (affordance: logits; regression: sigmoid outputs) and the loss against
+/// the batch's targets.
+fn output_and_loss(net: &Net, b: &Batch) -> candle_core::Result<(Tensor, Tensor)> {
+    let (x, y) = (&b.x, &b.y);
     match net {
         Net::Affordance(m) => {
             let logits = m.forward_fast(x)?;
-            let loss = bce_with_logits(&logits, y)?;
+            let loss = match &b.weights {
+                Some(w) => weighted_bce_with_logits(&logits, y, w)?,
+                None => bce_with_logits(&logits, y)?,
+            };
             Ok((logits, loss))
         }
         Net::ActionRegression(m) => {
@@ -221,9 +257,30 @@ pub fn train_with_preview(
         return Err(TrainError::TooFew(samples.len()));
     }
     let test: Vec<&Sample> = test_idx.iter().map(|&i| &samples[i]).collect();
+    // Failed grasps teach the affordance map only (a regression target has no "not here").
+    let failures = match config.model {
+        ModelKind::Affordance => load_failures(&config.labels_dir)?,
+        ModelKind::ActionRegression => Vec::new(),
+    };
+    let failures_hash = match failures.is_empty() {
+        true => None,
+        false => crate::dataset::labels::file_hash(
+            &config
+                .labels_dir
+                .join(crate::dataset::labels::FAILURES_FILE),
+        ),
+    };
+    let (failed_train, failed_test) = train_test_split(failures.len(), SPLIT_SEED);
+    let train_set: Vec<&Sample> = (train_idx.iter().map(|&i| &samples[i]))
+        .chain(failed_train.iter().map(|&i| &failures[i]))
+        .collect();
+    let test_set: Vec<&Sample> = (test.iter().copied())
+        .chain(failed_test.iter().map(|&i| &failures[i]))
+        .collect();
     let _ = events.send(TrainEvent::Started {
-        train: train_idx.len(),
-        test: test.len(),
+        train: train_set.len(),
+        test: test_set.len(),
+        failures: failures.len(),
     });
     let kind = config.model;
     let (net, varmap) = match &config.init_checkpoint {
@@ -232,7 +289,7 @@ pub fn train_with_preview(
     };
     let mut opt = crate::model::adam(varmap.all_vars(), config.learning_rate)?;
     let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
-    let (test_x, test_y) = batch(kind, &test, None, &device)?;
+    let test_batch = batch(kind, &test_set, None, &device)?;
     let vis_dir = config.out_dir.join("training_vis");
     std::fs::create_dir_all(&vis_dir).map_err(|e| TrainError::Write {
         path: vis_dir.clone(),
@@ -250,18 +307,18 @@ pub fn train_with_preview(
             let _ = events.send(TrainEvent::Stopped { epoch });
             break;
         }
-        let mut order = train_idx.clone();
+        let mut order: Vec<usize> = (0..train_set.len()).collect();
         order.shuffle(&mut rng);
         let (mut sum, mut count) = (0.0, 0usize);
         for chunk in order.chunks(config.batch_size) {
-            let batch_samples: Vec<&Sample> = chunk.iter().map(|&i| &samples[i]).collect();
-            let (x, y) = batch(
+            let batch_samples: Vec<&Sample> = chunk.iter().map(|&i| train_set[i]).collect();
+            let b = batch(
                 kind,
                 &batch_samples,
                 config.augmentation.then_some(&mut rng),
                 &device,
             )?;
-            let (_, loss) = output_and_loss(&net, &x, &y)?;
+            let (_, loss) = output_and_loss(&net, &b)?;
             let value = loss.to_scalar::<f32>()? as f64;
             if !value.is_finite() {
                 return Err(TrainError::NotFinite { epoch, loss: value });
@@ -271,7 +328,7 @@ pub fn train_with_preview(
             count += batch_samples.len();
         }
         let train_loss = sum / count.max(1) as f64;
-        let (test_out, test_loss) = output_and_loss(&net, &test_x, &test_y)?;
+        let (test_out, test_loss) = output_and_loss(&net, &test_batch)?;
         let test_loss = test_loss.to_scalar::<f32>()? as f64;
         if !test_loss.is_finite() {
             return Err(TrainError::NotFinite {
@@ -299,6 +356,7 @@ pub fn train_with_preview(
                 seed: config.seed,
                 config: config.clone(),
                 labels_hash: labels_hash.clone(),
+                failures_hash: failures_hash.clone(),
             };
             let json = serde_json::to_string_pretty(&info).expect("info serialises");
             crate::dataset::labels::write_atomic(
@@ -311,9 +369,11 @@ pub fn train_with_preview(
             })?;
             let vis_path = vis_dir.join(format!("{epoch:03}.png"));
             match kind {
-                ModelKind::Affordance => save_vis(&vis_path, &test_x, &prediction, &test_y)?,
+                ModelKind::Affordance => {
+                    save_vis(&vis_path, &test_batch.x, &prediction, &test_batch.y)?
+                }
                 ModelKind::ActionRegression => {
-                    save_regression_vis(&vis_path, &test_x, &prediction, &test_y)?
+                    save_regression_vis(&vis_path, &test_batch.x, &prediction, &test_batch.y)?
                 }
             }
         }

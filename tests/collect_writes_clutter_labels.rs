@@ -1,12 +1,12 @@
 //! `collect` empties seeded bins with the oracle and saves each lift of the aimed-at object as a label
-//! in the homework format, on top of a copy of the base labels; same seeds, same labels; it never
-//! writes over an existing labels folder.
+//! in the homework format, on top of a copy of the base labels, and each miss, slip or collision in
+//! failures.json; same seeds, same labels; it never writes over an existing labels folder.
 
 mod common;
 
 use common::sim::{names, sim_with};
 use pickmap::collect::{CollectConfig, CollectError, collect_clutter_labels};
-use pickmap::dataset::labels::{Labels, image_name};
+use pickmap::dataset::labels::{FAILURES_FILE, Labels, failure_image_name, image_name};
 
 const OBJECTS: [&str; 3] = ["YcbTomatoSoupCan", "YcbMediumClamp", "YcbMustardBottle"];
 
@@ -41,6 +41,17 @@ fn collects_labels_in_clutter_over_a_copy_of_the_base() {
         base.path().join(image_name("YcbHammer", 0)),
     )
     .unwrap();
+    // And one failed grasp (on the same image), which is copied too.
+    let mut base_failures = Labels::default();
+    base_failures
+        .by_object
+        .insert("slipped".into(), vec![first]);
+    base_failures.save_file(base.path(), FAILURES_FILE).unwrap();
+    std::fs::copy(
+        std::path::Path::new("data/labels").join(image_name("YcbHammer", 0)),
+        base.path().join(failure_image_name("slipped", 0)),
+    )
+    .unwrap();
 
     let out = tempfile::tempdir().unwrap();
     let report = run(out.path(), base.path()).unwrap();
@@ -61,6 +72,24 @@ fn collects_labels_in_clutter_over_a_copy_of_the_base() {
     );
     let added: usize = report.added_by_object.values().sum();
     assert_eq!(added, report.labels_added);
+    assert_eq!(report.base_failures, 1);
+    let failures = Labels::load_file(out.path(), FAILURES_FILE).unwrap();
+    let failed: usize = report.failures_by_reason.values().sum();
+    assert_eq!(failures.total(), 1 + failed);
+    assert_eq!(failures.by_object["slipped"][0], first);
+    assert!(
+        report.labels_added + failed <= report.attempts,
+        "each attempt is a label, a kept failure or neither: {report:?}"
+    );
+    for (reason, grasps) in &failures.by_object {
+        assert!(
+            ["missed", "slipped", "collision"].contains(&reason.as_str()),
+            "{reason}"
+        );
+        for i in 0..grasps.len() {
+            assert!(out.path().join(failure_image_name(reason, i)).is_file());
+        }
+    }
     for (object, grasps) in &labels.by_object {
         for (i, g) in grasps.iter().enumerate() {
             let img = image::open(out.path().join(image_name(object, i))).unwrap();
@@ -75,10 +104,12 @@ fn collects_labels_in_clutter_over_a_copy_of_the_base() {
     // Same seeds, same labels.
     let again = tempfile::tempdir().unwrap();
     run(again.path(), base.path()).unwrap();
-    assert_eq!(
-        std::fs::read_to_string(again.path().join("labels.json")).unwrap(),
-        std::fs::read_to_string(out.path().join("labels.json")).unwrap()
-    );
+    for file in ["labels.json", FAILURES_FILE] {
+        assert_eq!(
+            std::fs::read_to_string(again.path().join(file)).unwrap(),
+            std::fs::read_to_string(out.path().join(file)).unwrap()
+        );
+    }
 
     // An existing labels folder is never written over.
     let before = std::fs::read(out.path().join("labels.json")).unwrap();
@@ -137,4 +168,11 @@ fn a_trained_model_collects_its_own_successes() {
     );
     let labels = Labels::load(out.path()).unwrap();
     assert_eq!(labels.total(), report.labels_added);
+    let failed: usize = report.failures_by_reason.values().sum();
+    assert_eq!(
+        Labels::load_file(out.path(), FAILURES_FILE)
+            .unwrap()
+            .total(),
+        failed
+    );
 }

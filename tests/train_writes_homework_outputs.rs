@@ -61,7 +61,14 @@ fn one_epoch_writes_checkpoint_sidecar_vis_and_history() {
     assert!(best.is_finite());
     let events: Vec<TrainEvent> = rx.try_iter().collect();
     assert!(
-        matches!(events[0], TrainEvent::Started { train: 9, test: 1 }),
+        matches!(
+            events[0],
+            TrainEvent::Started {
+                train: 9,
+                test: 1,
+                failures: 0
+            }
+        ),
         "{:?}",
         events[0]
     );

@@ -1,4 +1,6 @@
-//! `labels.json` (`{"YcbHammer": [[x, y, angle_deg], ...], ...}`) and `<Name>_<i>_rgb.png`, written atomically.
+//! `labels.json` (`{"YcbHammer": [[x, y, angle_deg], ...], ...}`) and `<Name>_<i>_rgb.png`, written
+//! atomically; failed grasps, when recorded, in `failures.json` (same format, keyed by failure reason)
+//! and `failed_<reason>_<i>_rgb.png`, which homework loaders never look at.
 
 use std::collections::BTreeMap;
 use std::io::Write;
@@ -7,6 +9,8 @@ use std::path::{Path, PathBuf};
 use crate::grasp::ImageGrasp;
 
 pub const LABELS_FILE: &str = "labels.json";
+/// Failed grasps of a trial-and-error collection (negatives for training).
+pub const FAILURES_FILE: &str = "failures.json";
 
 #[derive(Debug, thiserror::Error)]
 pub enum LabelsError {
@@ -35,7 +39,13 @@ pub enum LabelsError {
     Image { path: PathBuf, message: String },
 }
 
-/// Labels per object, in the order they were made.
+/// Name of the image of failure `index` of kind `reason` (in [`FAILURES_FILE`]).
+pub fn failure_image_name(reason: &str, index: usize) -> String {
+    format!("failed_{reason}_{index}_rgb.png")
+}
+
+/// Labels per object (or, in [`FAILURES_FILE`], failed grasps per failure reason), in the order
+/// they were made.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Labels {
     pub by_object: BTreeMap<String, Vec<ImageGrasp>>,
@@ -49,7 +59,12 @@ pub fn image_name(object: &str, index: usize) -> String {
 impl Labels {
     /// Reads `<dir>/labels.json`; a missing file is an empty label set (a fresh start).
     pub fn load(dir: &Path) -> Result<Self, LabelsError> {
-        let path = dir.join(LABELS_FILE);
+        Self::load_file(dir, LABELS_FILE)
+    }
+
+    /// Reads `<dir>/<file>` in the labels format; a missing file is an empty set.
+    pub fn load_file(dir: &Path, file: &str) -> Result<Self, LabelsError> {
+        let path = dir.join(file);
         let text = match std::fs::read_to_string(&path) {
             Ok(t) => t,
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Self::default()),
@@ -103,7 +118,12 @@ impl Labels {
 
     /// Writes `<dir>/labels.json` atomically (temporary file, then rename).
     pub fn save(&self, dir: &Path) -> Result<PathBuf, LabelsError> {
-        let path = dir.join(LABELS_FILE);
+        self.save_file(dir, LABELS_FILE)
+    }
+
+    /// Writes `<dir>/<file>` atomically.
+    pub fn save_file(&self, dir: &Path, file: &str) -> Result<PathBuf, LabelsError> {
+        let path = dir.join(file);
         write_atomic(&path, self.to_json().as_bytes())?;
         Ok(path)
     }

@@ -1,18 +1,24 @@
-//! A labels folder as training samples: each label's RGB image and grasp, checked on the way in.
+//! A labels folder as training samples: each label's RGB image and grasp (and, where the folder has
+//! `failures.json`, each failed grasp's), checked on the way in.
 
 use std::path::{Path, PathBuf};
 
-use super::labels::{Labels, LabelsError, image_name};
+use super::labels::{
+    FAILURES_FILE, LABELS_FILE, Labels, LabelsError, failure_image_name, image_name,
+};
 use crate::camera::IMAGE_SIZE;
 use crate::grasp::ImageGrasp;
 
 /// One labeled image.
 #[derive(Debug, Clone)]
 pub struct Sample {
+    /// The object (or, for a failure, the failure reason).
     pub object: String,
     pub index: usize,
     pub image: image::RgbImage,
     pub grasp: ImageGrasp,
+    /// A grasp that was tried and failed (a negative), not a label.
+    pub failed: bool,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -49,8 +55,29 @@ pub enum DatasetError {
 
 /// Loads every label of `dir` (homework layout) with its image, in object-name then label order.
 pub fn load_samples(dir: &Path) -> Result<Vec<Sample>, DatasetError> {
-    let labels = Labels::load(dir)?;
-    let labels_path = dir.join(super::labels::LABELS_FILE);
+    let out = load_list(dir, LABELS_FILE, image_name, false)?;
+    if out.is_empty() {
+        return Err(DatasetError::Empty {
+            dir: dir.to_path_buf(),
+        });
+    }
+    Ok(out)
+}
+
+/// Loads the failed grasps of `dir` (`failures.json`, reason then index order); none when the
+/// folder has no such file.
+pub fn load_failures(dir: &Path) -> Result<Vec<Sample>, DatasetError> {
+    load_list(dir, FAILURES_FILE, failure_image_name, true)
+}
+
+fn load_list(
+    dir: &Path,
+    file: &str,
+    name: fn(&str, usize) -> String,
+    failed: bool,
+) -> Result<Vec<Sample>, DatasetError> {
+    let labels = Labels::load_file(dir, file)?;
+    let labels_path = dir.join(file);
     let mut out = Vec::new();
     for (object, grasps) in &labels.by_object {
         for (index, grasp) in grasps.iter().enumerate() {
@@ -65,7 +92,7 @@ pub fn load_samples(dir: &Path) -> Result<Vec<Sample>, DatasetError> {
                     size: IMAGE_SIZE,
                 });
             }
-            let path = dir.join(image_name(object, index));
+            let path = dir.join(name(object, index));
             if !path.is_file() {
                 return Err(DatasetError::MissingImage {
                     path,
@@ -93,13 +120,9 @@ pub fn load_samples(dir: &Path) -> Result<Vec<Sample>, DatasetError> {
                 index,
                 image,
                 grasp: *grasp,
+                failed,
             });
         }
-    }
-    if out.is_empty() {
-        return Err(DatasetError::Empty {
-            dir: dir.to_path_buf(),
-        });
     }
     Ok(out)
 }

@@ -20,6 +20,9 @@ pub const MAX_ROTATION_DEG: f64 = 11.25;
 pub const FINGER_HALF_WIDTH_PX: f64 = 10.0;
 /// Spread of the affordance target (px).
 pub const TARGET_SIGMA_PX: f64 = 1.0;
+/// Radius of the disc around a failed grasp's centre where its bin is taught 0 (px): the pixels
+/// whose grasps would put the jaw within about a finger's width of the failed one.
+pub const FAILURE_RADIUS_PX: f64 = 3.0;
 
 /// The homework augmentation: with p = 0.7 a random affine (translation up to ±20 %, rotation up to
 /// ±11.25 degrees about the centre) moves the image and the two finger points; the grasp centre and
@@ -55,8 +58,12 @@ pub fn warp_grasp(map: &Affine2, grasp: &ImageGrasp) -> ImageGrasp {
 /// grasp is horizontal), and the target heat map with a Gaussian at the rotated grasp centre.
 pub struct AffordanceExample {
     pub input: RgbImage,
-    /// Row-major, same size as `input`, peak 1.
+    /// Row-major, same size as `input`, peak 1 (all 0 for a failed grasp).
     pub target: Vec<f32>,
+    /// Per-pixel loss weights: None for a label (every pixel counts, the homework loss); for a failed
+    /// grasp 1 on a disc of [`FAILURE_RADIUS_PX`] around its centre and 0 elsewhere, since a failure
+    /// says nothing about the rest of the image.
+    pub weight: Option<Vec<f32>>,
     pub bin: usize,
     pub rotated_centre: (f64, f64),
 }
@@ -69,9 +76,27 @@ pub fn affordance_example(image: &RgbImage, grasp: &ImageGrasp) -> AffordanceExa
     AffordanceExample {
         input: rotate_image(image, angle),
         target: gaussian_map(w, h, rotated_centre, TARGET_SIGMA_PX),
+        weight: None,
         bin,
         rotated_centre,
     }
+}
+
+/// The example of a grasp that was tried and failed: rotated like a label, target 0 and weight 1 on
+/// a disc around the rotated centre, weight 0 elsewhere.
+pub fn failed_affordance_example(image: &RgbImage, grasp: &ImageGrasp) -> AffordanceExample {
+    let mut ex = affordance_example(image, grasp);
+    let (w, h) = image.dimensions();
+    let (cx, cy) = ex.rotated_centre;
+    let r2 = FAILURE_RADIUS_PX * FAILURE_RADIUS_PX;
+    ex.weight = Some(
+        (0..h)
+            .flat_map(|y| (0..w).map(move |x| (x as f64, y as f64)))
+            .map(|(x, y)| f32::from((x - cx).powi(2) + (y - cy).powi(2) <= r2))
+            .collect(),
+    );
+    ex.target.fill(0.0);
+    ex
 }
 
 /// Action-regression target: `(x / 128, y / 128, (a mod 180) / 180)`.
@@ -175,6 +200,23 @@ mod tests {
         // Rotating the centre back by the bin angle returns the label.
         let back = rotate_point(ex.rotated_centre, bin_angle_deg(ex.bin), 128, 128);
         assert!((back.0 - g.x).abs() < 0.5 && (back.1 - g.y).abs() < 0.5);
+    }
+
+    #[test]
+    fn failed_example_teaches_zero_on_a_disc_only() {
+        let g = ImageGrasp::new(40.0, 64.0, 5.0); // bin 0: no rotation, the disc stays put
+        let ex = failed_affordance_example(&fingers_image(&g), &g);
+        assert_eq!(ex.bin, 0);
+        assert!(ex.target.iter().all(|&t| t == 0.0));
+        let w = ex.weight.unwrap();
+        // Pixels within 3 px of (40, 64): 29 (the integer points of a radius-3 disc).
+        assert_eq!(w.iter().filter(|&&v| v == 1.0).count(), 29);
+        assert_eq!(w[64 * 128 + 40], 1.0);
+        assert_eq!(w[64 * 128 + 43], 1.0);
+        assert_eq!(w[64 * 128 + 44], 0.0);
+        assert_eq!(w[62 * 128 + 42], 1.0); // 2^2 + 2^2 = 8 <= 9
+        assert_eq!(w[61 * 128 + 42], 0.0); // 2^2 + 3^2 = 13
+        assert!(affordance_example(&fingers_image(&g), &g).weight.is_none());
     }
 
     #[test]

@@ -135,8 +135,15 @@ impl TrainPanel {
     /// Takes one event of a training run (from the worker, or from a test).
     pub fn feed(&mut self, event: TrainEvent) {
         match event {
-            TrainEvent::Started { train, test } => {
-                self.message = format!("training on {train} samples, testing on {test}")
+            TrainEvent::Started {
+                train,
+                test,
+                failures,
+            } => {
+                self.message = format!("training on {train} samples, testing on {test}");
+                if failures > 0 {
+                    self.message += &format!(" ({failures} of them failed grasps)");
+                }
             }
             TrainEvent::Epoch {
                 epoch,

@@ -5,9 +5,23 @@ use candle_core::{Result, Tensor};
 
 /// Mean binary cross-entropy of `logits` against `targets` (same shape), computed stably.
 pub fn bce_with_logits(logits: &Tensor, targets: &Tensor) -> Result<Tensor> {
+    elementwise_bce(logits, targets)?.mean_all()
+}
+
+/// Binary cross-entropy weighted per element, `mean(w * bce)` over every element (weights 1 give
+/// [`bce_with_logits`]), so pixels of weight 0 do not move the model at all.
+pub fn weighted_bce_with_logits(
+    logits: &Tensor,
+    targets: &Tensor,
+    weights: &Tensor,
+) -> Result<Tensor> {
+    (elementwise_bce(logits, targets)? * weights)?.mean_all()
+}
+
+fn elementwise_bce(logits: &Tensor, targets: &Tensor) -> Result<Tensor> {
     let positive = logits.relu()?;
     let softplus_neg_abs = (logits.abs()?.neg()?.exp()? + 1.0)?.log()?;
-    (positive - (logits * targets)? + softplus_neg_abs)?.mean_all()
+    positive - (logits * targets)? + softplus_neg_abs
 }
 
 /// Mean squared error.
@@ -28,6 +42,23 @@ mod tests {
         )
         .unwrap();
         l.to_scalar::<f32>().unwrap()
+    }
+
+    #[test]
+    fn weights_scale_each_element() {
+        let d = Device::Cpu;
+        let x = Tensor::new(&[2.0f32, 2.0, 0.0], &d).unwrap();
+        let y = Tensor::new(&[1.0f32, 0.0, 1.0], &d).unwrap();
+        let w = Tensor::new(&[1.0f32, 0.0, 2.0], &d).unwrap();
+        let v = weighted_bce_with_logits(&x, &y, &w)
+            .unwrap()
+            .to_scalar::<f32>()
+            .unwrap();
+        // (0.126928 + 0 + 2 ln 2) / 3.
+        assert!(
+            (v - (0.126_928 + 2.0 * std::f32::consts::LN_2) / 3.0).abs() < 1e-5,
+            "{v}"
+        );
     }
 
     #[test]
