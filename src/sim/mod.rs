@@ -410,6 +410,38 @@ impl Sim {
             })
     }
 
+    /// Which arm or palm collider touches which object, with the contact's height: for debugging
+    /// descents that end in a collision.
+    pub fn arm_contact_report(&self) -> String {
+        let mut out = String::new();
+        let parts = (self.arm.colliders.iter().map(|c| ("arm", c)))
+            .chain(self.gripper.palm_colliders.iter().map(|c| ("palm", c)));
+        for (what, &c) in parts {
+            for pair in self.world.narrow_phase.contact_pairs_with(c) {
+                if !pair.has_any_active_contact() {
+                    continue;
+                }
+                let other = if pair.collider1 == c {
+                    pair.collider2
+                } else {
+                    pair.collider1
+                };
+                let name = self
+                    .objects
+                    .iter()
+                    .find(|o| o.colliders.contains(&other))
+                    .map_or("?", |o| o.name.as_str());
+                let z = self
+                    .world
+                    .colliders
+                    .get(c)
+                    .map(|col| col.position().translation.z);
+                out += &format!("{what} collider {c:?} (z {z:?}) touches {name}\n");
+            }
+        }
+        out
+    }
+
     /// Plain data for the renderer: ground, totes and objects, plus the robot and gripper if asked.
     pub fn snapshot(&self, with_robot: bool) -> SceneSnapshot {
         let mut s = self.workcell.environment_snapshot();

@@ -333,8 +333,13 @@ impl Task {
             }
         };
         sim.step();
-        if phase == Phase::Descend && sim.arm_touches_object() {
+        if phase == Phase::Descend && !self.touched_on_descent && sim.arm_touches_object() {
             self.touched_on_descent = true;
+            tracing::debug!(
+                t_s = t,
+                "first touch on the descent:\n{}",
+                sim.arm_contact_report()
+            );
         }
         self.elapsed_s = t;
         if done {
