@@ -7,6 +7,8 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
 use crate::camera::Camera;
@@ -27,6 +29,10 @@ use crate::sim::{Sim, SimError};
 pub struct CollectConfig {
     /// Objects dropped into every scene.
     pub objects: Vec<String>,
+    /// Domain randomisation: `extras_per_scene` of these (distinct, drawn with the scene's seed) join
+    /// each scene's objects.
+    pub extra_objects: Vec<String>,
+    pub extras_per_scene: usize,
     /// Scenes, with seeds `first_seed`, `first_seed + 1`, ...
     pub scenes: usize,
     pub first_seed: u64,
@@ -108,6 +114,8 @@ pub struct CollectReport {
     pub base_failures: usize,
     /// Objects left in tote 1 at the end of each scene.
     pub left_per_scene: Vec<usize>,
+    /// Objects dropped into the scenes, all together.
+    pub objects_dropped: usize,
 }
 
 /// One attempt, for progress reports.
@@ -158,8 +166,10 @@ pub fn collect_labels(
     let camera = Camera::homework_top_down();
     for scene in 0..config.scenes {
         let seed = config.first_seed + scene as u64;
-        sim.reset(seed, &config.objects)?;
-        let mut picker = OraclePicker::new(config.objects.len());
+        let objects = scene_objects(config, seed);
+        sim.reset(seed, &objects)?;
+        report.objects_dropped += objects.len();
+        let mut picker = OraclePicker::new(objects.len());
         let mut past: Vec<ImageGrasp> = Vec::new();
         for attempt in 0..config.attempts_per_scene {
             let trial = match policy {
@@ -285,6 +295,16 @@ pub fn collect_labels(
     Ok(report)
 }
 
+/// The objects of the scene with `seed`: the config's, then its seeded draw of extras.
+pub fn scene_objects(config: &CollectConfig, seed: u64) -> Vec<String> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let n = config.extras_per_scene.min(config.extra_objects.len());
+    let extras = rand::seq::index::sample(&mut rng, config.extra_objects.len(), n);
+    (config.objects.iter().cloned())
+        .chain(extras.iter().map(|i| config.extra_objects[i].clone()))
+        .collect()
+}
+
 /// Copies `base/<file>` (labels.json or failures.json; a missing file is an empty set) and every
 /// image it names into `out`; returns its contents.
 fn copy_base(
@@ -308,4 +328,40 @@ fn copy_base(
         }
     }
     Ok(labels)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn config(extras: usize) -> CollectConfig {
+        CollectConfig {
+            objects: vec!["YcbHammer".into(), "YcbPowerDrill".into()],
+            extra_objects: (0..10).map(|i| format!("Proc{i:03}")).collect(),
+            extras_per_scene: extras,
+            scenes: 1,
+            first_seed: 0,
+            attempts_per_scene: 1,
+            base_dir: None,
+            out_dir: PathBuf::new(),
+        }
+    }
+
+    #[test]
+    fn scene_objects_add_distinct_seeded_extras() {
+        assert_eq!(scene_objects(&config(0), 5), ["YcbHammer", "YcbPowerDrill"]);
+        let a = scene_objects(&config(4), 5);
+        assert_eq!(a.len(), 6);
+        assert_eq!(&a[..2], ["YcbHammer", "YcbPowerDrill"]);
+        let mut extras = a[2..].to_vec();
+        extras.sort();
+        extras.dedup();
+        assert_eq!(extras.len(), 4, "distinct: {a:?}");
+        assert_eq!(a, scene_objects(&config(4), 5), "same seed, same draw");
+        let draws: std::collections::BTreeSet<Vec<String>> =
+            (0..8).map(|seed| scene_objects(&config(4), seed)).collect();
+        assert!(draws.len() >= 6, "seeds draw different extras: {draws:?}");
+        // More extras than there are: all of them.
+        assert_eq!(scene_objects(&config(50), 1).len(), 12);
+    }
 }

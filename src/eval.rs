@@ -155,6 +155,9 @@ pub struct EvalReport {
     pub objects_left: Option<usize>,
     pub objects_moved: Option<usize>,
     pub objects_lost: Option<usize>,
+    /// empty_bin: which objects were left in tote 1, and which ended outside both totes.
+    pub left_in_tote_1: Option<Vec<String>>,
+    pub lost_objects: Option<Vec<String>>,
     pub wall_s: f64,
 }
 
@@ -215,7 +218,7 @@ pub fn run_eval(
     let _ = std::fs::remove_file(&results_path);
     let camera = Camera::homework_top_down();
     let mut attempts = Vec::new();
-    let mut counts = None;
+    let (mut counts, mut names) = (None, None);
     match config.task {
         EvalTask::PickTraining | EvalTask::PickTesting => {
             for (n, name) in config.objects.iter().enumerate() {
@@ -266,6 +269,7 @@ pub fn run_eval(
                 attempts.push(record);
             }
             counts = Some(sim.counts());
+            names = Some(sim.names_left_and_lost());
         }
     }
     let mut per_object: BTreeMap<String, ObjectResult> = BTreeMap::new();
@@ -300,6 +304,8 @@ pub fn run_eval(
         objects_left: counts.map(|c| c.in_tote_1),
         objects_moved: counts.map(|c| c.in_tote_2),
         objects_lost: counts.map(|c| c.elsewhere),
+        left_in_tote_1: names.as_ref().map(|n| n.0.clone()),
+        lost_objects: names.map(|n| n.1),
         wall_s: start.elapsed().as_secs_f64(),
     };
     let json = serde_json::to_string_pretty(&report).expect("report serialises");
@@ -460,6 +466,11 @@ impl EvalReport {
             (self.objects_left, self.objects_moved, self.objects_lost)
         {
             s += &format!("objects left in tote 1: {l}, moved to tote 2: {m}, lost: {o}\n");
+            for (what, names) in [("left", &self.left_in_tote_1), ("lost", &self.lost_objects)] {
+                if let Some(names) = names.as_ref().filter(|n| !n.is_empty()) {
+                    s += &format!("  {what}: {}\n", names.join(", "));
+                }
+            }
         }
         s += &format!("wall time {:.1} s", self.wall_s);
         s

@@ -46,6 +46,21 @@ enum Command {
     /// Oracle labels in cluttered bins: empty seeded bins with the oracle, saving each success as a
     /// label (homework format), on top of a copy of a base labels folder.
     Collect(CollectArgs),
+    /// Write an object set for domain randomisation: the shipped objects plus seeded procedural
+    /// boxes, cylinders, spheres and T/L shapes (Proc000, ...), for `collect --extras-per-scene`.
+    #[command(name = "make-objects")]
+    MakeObjects {
+        /// Output folder (a fresh one).
+        #[arg(long)]
+        out: PathBuf,
+        /// Procedural objects to write.
+        #[arg(long, default_value_t = 40)]
+        count: usize,
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        #[command(flatten)]
+        set: ObjectSetArg,
+    },
     /// Train a model on a labels folder (the homework protocol).
     Train(TrainArgs),
     /// Run a homework evaluation (pick_training, pick_testing, empty_bin) with a trained model.
@@ -97,6 +112,9 @@ struct TrainArgs {
     /// Start from this checkpoint (same model kind) instead of a fresh seeded network.
     #[arg(long, value_name = "CHECKPOINT")]
     init: Option<PathBuf>,
+    /// Train on the labels only, leaving the folder's failures.json (failed grasps) out.
+    #[arg(long)]
+    ignore_failures: bool,
 }
 
 #[derive(Args, Default)]
@@ -221,6 +239,10 @@ struct CollectArgs {
     /// Failure suppression for --policy: the last K attempts in the bin (alias --n_past_actions).
     #[arg(long, alias = "n_past_actions", default_value_t = 5)]
     n_past_actions: usize,
+    /// Domain randomisation: add K procedural objects (the set's Proc* objects, from
+    /// `make-objects`) to every bin, drawn with the bin's seed.
+    #[arg(long, default_value_t = 0)]
+    extras_per_scene: usize,
 }
 
 #[derive(Args)]
@@ -379,6 +401,25 @@ fn run(cli: Cli) -> Result<()> {
         Some(Command::Grasp(args)) => grasp(args),
         Some(Command::Train(args)) => train(args),
         Some(Command::Collect(args)) => collect(args),
+        Some(Command::MakeObjects {
+            out,
+            count,
+            seed,
+            set,
+        }) => {
+            let shipped = set.open()?;
+            let names = pickmap::scene::procedural::write_object_set(&shipped, &out, count, seed)
+                .with_context(|| format!("writing the object set {}", out.display()))?;
+            println!(
+                "wrote {} shipped and {} procedural objects ({} .. {}) to {}",
+                shipped.names.len(),
+                names.len(),
+                names.first().map_or("-", String::as_str),
+                names.last().map_or("-", String::as_str),
+                out.display()
+            );
+            Ok(())
+        }
         Some(Command::Eval(args)) => eval(args),
         Some(Command::Pipeline(args)) => pipeline(args),
         Some(Command::ImportTorch { file, out }) => import_torch(&file, &out),
@@ -652,12 +693,38 @@ fn grasp(args: GraspArgs) -> Result<()> {
 
 fn collect(args: CollectArgs) -> Result<()> {
     use pickmap::collect::{CollectConfig, CollectPolicy, collect_labels};
+    use pickmap::scene::procedural::PROCEDURAL_PREFIX;
     let set = args.set.open()?;
-    let objects = requested_or_training(&set, &args.objects)?;
-    let mut sim = load_sim(&set, &objects)?;
+    let is_procedural = |n: &String| n.starts_with(PROCEDURAL_PREFIX);
+    let mut objects = requested_or_training(&set, &args.objects)?;
+    if args.objects.is_empty() {
+        objects.retain(|n| !is_procedural(n));
+    }
+    let extra_objects: Vec<String> = match args.extras_per_scene {
+        0 => Vec::new(),
+        _ => set
+            .names
+            .iter()
+            .filter(|n| is_procedural(n))
+            .cloned()
+            .collect(),
+    };
+    if extra_objects.len() < args.extras_per_scene {
+        anyhow::bail!(
+            "--extras-per-scene {} needs at least that many {PROCEDURAL_PREFIX}* objects in {} \
+             (it has {}; write a set with `pickmap make-objects --out DIR` and pass --object-set DIR)",
+            args.extras_per_scene,
+            set.dir.display(),
+            extra_objects.len()
+        );
+    }
+    let all: Vec<String> = objects.iter().chain(&extra_objects).cloned().collect();
+    let mut sim = load_sim(&set, &all)?;
     let mut renderer = Renderer::new(Gpu::headless()?);
     let config = CollectConfig {
         objects,
+        extra_objects,
+        extras_per_scene: args.extras_per_scene,
         scenes: args.scenes,
         first_seed: args.first_seed,
         attempts_per_scene: args.attempts,
@@ -709,7 +776,7 @@ fn collect(args: CollectArgs) -> Result<()> {
     let left: usize = report.left_per_scene.iter().sum();
     println!(
         "objects left in tote 1 after the bins: {left} of {}",
-        report.scenes * config.objects.len()
+        report.objects_dropped
     );
     let path = args.out.join("collect_report.json");
     std::fs::write(&path, serde_json::to_string_pretty(&report)?)
@@ -1228,6 +1295,7 @@ fn train(args: TrainArgs) -> Result<()> {
         seed: args.seed,
         learning_rate: args.learning_rate,
         init_checkpoint: args.init.clone(),
+        ignore_failures: args.ignore_failures,
         ..homework
     };
     let (tx, rx) = std::sync::mpsc::channel();

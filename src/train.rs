@@ -46,6 +46,9 @@ pub struct TrainConfig {
     /// labels); None is the homework's fresh start.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub init_checkpoint: Option<PathBuf>,
+    /// Leave the labels folder's failures.json out (labels only, as the homework trains).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub ignore_failures: bool,
 }
 
 impl TrainConfig {
@@ -61,6 +64,7 @@ impl TrainConfig {
             augmentation: true,
             seed: 0,
             init_checkpoint: None,
+            ignore_failures: false,
         }
     }
 }
@@ -259,8 +263,8 @@ pub fn train_with_preview(
     let test: Vec<&Sample> = test_idx.iter().map(|&i| &samples[i]).collect();
     // Failed grasps teach the affordance map only (a regression target has no "not here").
     let failures = match config.model {
-        ModelKind::Affordance => load_failures(&config.labels_dir)?,
-        ModelKind::ActionRegression => Vec::new(),
+        ModelKind::Affordance if !config.ignore_failures => load_failures(&config.labels_dir)?,
+        _ => Vec::new(),
     };
     let failures_hash = match failures.is_empty() {
         true => None,

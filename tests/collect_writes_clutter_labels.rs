@@ -18,6 +18,8 @@ fn run(
     let mut sim = sim_with(&OBJECTS);
     let config = CollectConfig {
         objects: names(&OBJECTS),
+        extra_objects: Vec::new(),
+        extras_per_scene: 0,
         scenes: 2,
         first_seed: 30_000_000,
         attempts_per_scene: 4,
@@ -139,6 +141,8 @@ fn a_trained_model_collects_its_own_successes() {
     let out = tempfile::tempdir().unwrap();
     let config = CollectConfig {
         objects: names(&OBJECTS),
+        extra_objects: Vec::new(),
+        extras_per_scene: 0,
         scenes: 1,
         first_seed: 31_000_000,
         attempts_per_scene: 4,
@@ -175,4 +179,43 @@ fn a_trained_model_collects_its_own_successes() {
             .total(),
         failed
     );
+}
+
+#[test]
+fn procedural_extras_join_every_bin_and_become_labels() {
+    use pickmap::scene::procedural::write_object_set;
+    let dir = tempfile::tempdir().unwrap();
+    let set_dir = dir.path().join("objects");
+    let extras = write_object_set(&common::sim::object_set(), &set_dir, 6, 0).unwrap();
+    let set = pickmap::scene::ObjectSet::open(&set_dir).unwrap();
+    let mut models: Vec<_> = OBJECTS.iter().map(|n| set.load(n).unwrap()).collect();
+    models.extend(extras.iter().map(|n| set.load(n).unwrap()));
+    let mut sim = pickmap::sim::Sim::new(common::workcell(), models).unwrap();
+    let out = dir.path().join("labels");
+    let config = CollectConfig {
+        objects: names(&OBJECTS),
+        extra_objects: extras.clone(),
+        extras_per_scene: 3,
+        scenes: 2,
+        first_seed: 34_000_000,
+        attempts_per_scene: 8,
+        base_dir: None,
+        out_dir: out.clone(),
+    };
+    let mut renderer = common::renderer();
+    let report = collect_clutter_labels(&mut sim, &mut renderer, &config, |_| {}).unwrap();
+    assert_eq!(report.objects_dropped, 2 * (OBJECTS.len() + 3));
+    let labels = Labels::load(&out).unwrap();
+    assert_eq!(labels.total(), report.labels_added);
+    assert!(
+        labels.by_object.keys().any(|k| k.starts_with("Proc")),
+        "the oracle lifts procedural objects too: {:?}",
+        report.added_by_object
+    );
+    for name in labels.by_object.keys() {
+        assert!(
+            OBJECTS.contains(&name.as_str()) || extras.contains(name),
+            "{name}"
+        );
+    }
 }

@@ -115,6 +115,14 @@ fn empty_bin_with_a_model_records_grasps_and_counts() {
         report.objects_left.unwrap() + report.objects_moved.unwrap() + report.objects_lost.unwrap(),
         3
     );
+    let (left, lost) = (report.left_in_tote_1.unwrap(), report.lost_objects.unwrap());
+    assert_eq!(left.len(), report.objects_left.unwrap());
+    assert_eq!(lost.len(), report.objects_lost.unwrap());
+    assert!(
+        left.iter()
+            .chain(&lost)
+            .all(|n| objects.contains(&n.as_str()))
+    );
     for a in &report.attempts {
         assert!(a.affordance.is_some());
         assert!(a.world_grasp.is_some() || a.failure_reason.as_deref() == Some("invalid_pixel"));

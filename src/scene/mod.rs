@@ -6,6 +6,7 @@ pub mod mesh;
 pub mod mesh_file;
 pub mod object_set;
 pub mod placement;
+pub mod procedural;
 pub mod snapshot;
 pub mod texture;
 pub mod urdf;

@@ -318,6 +318,20 @@ impl Sim {
         c
     }
 
+    /// Names of the objects in tote 1 and of those outside both totes, in spawn order.
+    pub fn names_left_and_lost(&self) -> (Vec<String>, Vec<String>) {
+        let (mut left, mut lost) = (Vec::new(), Vec::new());
+        for o in &self.objects {
+            let p = self.object_position(o);
+            if Tote::One.contains(&p) {
+                left.push(o.name.clone());
+            } else if !Tote::Two.contains(&p) {
+                lost.push(o.name.clone());
+            }
+        }
+        (left, lost)
+    }
+
     /// Lowest point of an object's colliders (m), from their world bounding boxes.
     pub fn object_min_z(&self, o: &SimObject) -> f64 {
         o.colliders
