@@ -297,10 +297,13 @@ impl EvalPanel {
                         report.successes,
                         report.attempts.len(),
                         100.0 * report.success_rate,
-                        report
-                            .objects_left
-                            .map(|l| format!(", {l} objects left"))
-                            .unwrap_or_default(),
+                        match (&report.objects_left, &report.left_in_tote_1) {
+                            (Some(l), Some(names)) if !names.is_empty() => {
+                                format!(", {l} objects left ({})", names.join(", "))
+                            }
+                            (Some(l), _) => format!(", {l} objects left"),
+                            _ => String::new(),
+                        },
                         self.vis_dir.display()
                     );
                     self.report = Some(report);
