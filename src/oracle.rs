@@ -22,9 +22,6 @@ pub const RAIL_WIDTH_M: f64 = 0.03;
 pub const FINGER_INNER_M: f64 = 0.0425;
 pub const FINGER_OUTER_M: f64 = 0.0565;
 pub const FINGER_WIDTH_M: f64 = 0.022;
-/// The palm body above the rail: radius, and height of its lower face above the tool tip (m).
-pub const PALM_RADIUS_M: f64 = 0.04;
-pub const PALM_BODY_ABOVE_TIP_M: f64 = 0.08;
 
 /// A proposed grasp with the width it would close across.
 #[derive(Debug, Clone, Copy, PartialEq)]
