@@ -241,43 +241,39 @@ pub fn collect_labels(
             if lifted.is_some() && !labelled {
                 report.wrong_object += 1;
             }
-            let failure =
-                trial.outcome.as_ref().and_then(|o| match o.reason {
-                    Some(
-                        FailureReason::Missed | FailureReason::Slipped | FailureReason::Collision,
-                    ) if !o.success => o.reason,
-                    _ => None,
-                });
+            // Unreachable and stuck-in-gripper attempts say nothing about the pixel tried.
+            let failure = (trial.outcome.as_ref().and_then(|o| o.reason)).filter(|r| {
+                matches!(
+                    r,
+                    FailureReason::Missed | FailureReason::Slipped | FailureReason::Collision
+                )
+            });
+            let append =
+                |list: &mut Labels, file, name_of: fn(&str, usize) -> String, key: &str| {
+                    save_png_atomic(
+                        &config.out_dir.join(name_of(key, list.count(key))),
+                        &trial.observation.rgb_image(),
+                    )?;
+                    list.by_object
+                        .entry(key.to_string())
+                        .or_default()
+                        .push(trial.grasp);
+                    list.save_file(&config.out_dir, file)
+                };
             if let Some(reason) = failure {
-                let name = reason.name();
-                let index = failures.count(name);
-                save_png_atomic(
-                    &config.out_dir.join(failure_image_name(name, index)),
-                    &trial.observation.rgb_image(),
+                append(
+                    &mut failures,
+                    FAILURES_FILE,
+                    failure_image_name,
+                    reason.name(),
                 )?;
-                failures
-                    .by_object
-                    .entry(name.to_string())
-                    .or_default()
-                    .push(trial.grasp);
-                failures.save_file(&config.out_dir, FAILURES_FILE)?;
                 *report
                     .failures_by_reason
-                    .entry(name.to_string())
+                    .entry(reason.name().to_string())
                     .or_default() += 1;
             }
             if let (true, Some(name)) = (labelled, &lifted) {
-                let index = labels.count(name);
-                save_png_atomic(
-                    &config.out_dir.join(image_name(name, index)),
-                    &trial.observation.rgb_image(),
-                )?;
-                labels
-                    .by_object
-                    .entry(name.clone())
-                    .or_default()
-                    .push(trial.grasp);
-                labels.save(&config.out_dir)?;
+                append(&mut labels, LABELS_FILE, image_name, name)?;
                 report.labels_added += 1;
                 *report.added_by_object.entry(name.clone()).or_default() += 1;
             }

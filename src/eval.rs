@@ -272,6 +272,7 @@ pub fn run_eval(
             names = Some(sim.names_left_and_lost());
         }
     }
+    let (left_in_tote_1, lost_objects) = names.unzip();
     let mut per_object: BTreeMap<String, ObjectResult> = BTreeMap::new();
     for a in &attempts {
         let key = match (&a.target_object, &a.object) {
@@ -304,8 +305,8 @@ pub fn run_eval(
         objects_left: counts.map(|c| c.in_tote_1),
         objects_moved: counts.map(|c| c.in_tote_2),
         objects_lost: counts.map(|c| c.elsewhere),
-        left_in_tote_1: names.as_ref().map(|n| n.0.clone()),
-        lost_objects: names.map(|n| n.1),
+        left_in_tote_1,
+        lost_objects,
         wall_s: start.elapsed().as_secs_f64(),
     };
     let json = serde_json::to_string_pretty(&report).expect("report serialises");

@@ -306,13 +306,10 @@ impl Sim {
     pub fn counts(&self) -> ObjectCounts {
         let mut c = ObjectCounts::default();
         for o in &self.objects {
-            let p = self.object_position(o);
-            if Tote::One.contains(&p) {
-                c.in_tote_1 += 1;
-            } else if Tote::Two.contains(&p) {
-                c.in_tote_2 += 1;
-            } else {
-                c.elsewhere += 1;
+            match self.tote_of(o) {
+                Some(Tote::One) => c.in_tote_1 += 1,
+                Some(Tote::Two) => c.in_tote_2 += 1,
+                None => c.elsewhere += 1,
             }
         }
         c
@@ -320,16 +317,19 @@ impl Sim {
 
     /// Names of the objects in tote 1 and of those outside both totes, in spawn order.
     pub fn names_left_and_lost(&self) -> (Vec<String>, Vec<String>) {
-        let (mut left, mut lost) = (Vec::new(), Vec::new());
-        for o in &self.objects {
-            let p = self.object_position(o);
-            if Tote::One.contains(&p) {
-                left.push(o.name.clone());
-            } else if !Tote::Two.contains(&p) {
-                lost.push(o.name.clone());
-            }
-        }
-        (left, lost)
+        let named = |tote| {
+            (self.objects.iter())
+                .filter(|o| self.tote_of(o) == tote)
+                .map(|o| o.name.clone())
+                .collect()
+        };
+        (named(Some(Tote::One)), named(None))
+    }
+
+    /// The tote an object is in, if any.
+    fn tote_of(&self, o: &SimObject) -> Option<Tote> {
+        let p = self.object_position(o);
+        [Tote::One, Tote::Two].into_iter().find(|t| t.contains(&p))
     }
 
     /// Lowest point of an object's colliders (m), from their world bounding boxes.
@@ -424,7 +424,7 @@ impl Sim {
             })
     }
 
-    /// Which arm or palm collider touches which object, with the contact's height: for debugging
+    /// Which arm or palm collider touches which object, with the collider's height: for debugging
     /// descents that end in a collision.
     pub fn arm_contact_report(&self) -> String {
         let mut out = String::new();
