@@ -254,6 +254,11 @@ impl Sim {
         self.arm.joints_rad
     }
 
+    /// World poses of the two finger bodies (leader, follower).
+    pub fn finger_poses(&self) -> [Isometry3<f64>; 2] {
+        self.gripper.finger_poses(&self.world)
+    }
+
     pub fn gripper_opening_m(&self) -> f64 {
         self.gripper.opening_m(&self.world)
     }
