@@ -16,8 +16,9 @@ pub use crate::dataset::labels::file_hash;
 use crate::dataset::labels::{save_png_atomic, write_atomic};
 use crate::grasp::{ImageGrasp, ROTATION_BINS, WorldGrasp, bin_angle_deg};
 use crate::model::Net;
-use crate::model::predict::{action_visualisation, predict};
+use crate::model::predict::{AffordancePrediction, action_visualisation, predict};
 use crate::render::{RenderError, Renderer};
+use crate::sim::task::Task;
 use crate::sim::{Sim, SimError};
 
 /// Which evaluation.
@@ -64,6 +65,8 @@ pub const EMPTY_BIN_SEED: u64 = 10_000_000;
 pub const PICK_ATTEMPTS_PER_OBJECT: usize = 3;
 /// Attempts in empty_bin.
 pub const EMPTY_BIN_ATTEMPTS: usize = 25;
+/// At most this many unreachable picks are passed over in one attempt (then the last one is tried).
+pub const MAX_SKIPPED_PICKS: usize = 16;
 
 /// Who chooses the grasps.
 pub enum Policy {
@@ -118,6 +121,9 @@ pub struct AttemptRecord {
     pub failure_reason: Option<String>,
     /// empty_bin: whether the held object landed in tote 2.
     pub placed_in_tote_2: Option<bool>,
+    /// Better-scored picks the affordance policy passed over first because the arm could not reach
+    /// them (or their pixel had no depth).
+    pub skipped_picks: usize,
     pub visualisation: String,
     pub timings: AttemptTimings,
 }
@@ -331,11 +337,31 @@ fn attempt(
     let obs = renderer.observe(&sim.snapshot(false), camera)?;
     let rgb = obs.rgb_image();
     let t = Instant::now();
-    let (grasp, affordance, vis) =
+    let (mut grasp, mut affordance, mut vis, heatmaps) =
         choose(policy, &rgb, past).map_err(|source| EvalError::Model {
             attempt: index,
             source,
         })?;
+    // Like any bin picker, the affordance policy passes over picks the arm cannot reach (or that
+    // have no depth), taking the next best: otherwise a static scene repeats the same dead pick.
+    let mut skipped_picks = 0;
+    if let Some(mut p) = heatmaps {
+        let rejected = p.pick_executable(past, MAX_SKIPPED_PICKS, |g| {
+            obs.world_grasp(camera, g)
+                .is_ok_and(|w| Task::grasp(sim, &w).is_ok())
+        });
+        if !rejected.is_empty() {
+            tracing::debug!(
+                attempt = index,
+                ?rejected,
+                "passed over picks the arm cannot make"
+            );
+            skipped_picks = rejected.len();
+            grasp = p.grasp;
+            affordance = Some(p.affordance);
+            vis = p.visualisation();
+        }
+    }
     let predict_s = t.elapsed().as_secs_f64();
     save_png_atomic(vis_path, &vis).map_err(|e| EvalError::Write {
         path: vis_path.to_path_buf(),
@@ -352,6 +378,7 @@ fn attempt(
         object: None,
         failure_reason: None,
         placed_in_tote_2: None,
+        skipped_picks,
         visualisation: vis_path
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
@@ -387,15 +414,19 @@ fn attempt(
     Ok(record)
 }
 
-fn choose(
-    policy: &mut Policy,
-    rgb: &RgbImage,
-    past: &[ImageGrasp],
-) -> candle_core::Result<(ImageGrasp, Option<f32>, RgbImage)> {
+/// The policy's grasp, its affordance, the visualisation and (affordance model) the heat maps.
+type Choice = (
+    ImageGrasp,
+    Option<f32>,
+    RgbImage,
+    Option<AffordancePrediction>,
+);
+
+fn choose(policy: &mut Policy, rgb: &RgbImage, past: &[ImageGrasp]) -> candle_core::Result<Choice> {
     match policy {
         Policy::Model(net) => {
             let p = predict(net, rgb, past)?;
-            Ok((p.grasp, p.affordance, p.visualisation))
+            Ok((p.grasp, p.affordance, p.visualisation, p.heatmaps))
         }
         Policy::Random(rng) => {
             let grasp = ImageGrasp::new(
@@ -403,7 +434,7 @@ fn choose(
                 rng.random_range(28..=100) as f64,
                 bin_angle_deg(rng.random_range(0..ROTATION_BINS)),
             );
-            Ok((grasp, None, action_visualisation(rgb, &grasp, None)))
+            Ok((grasp, None, action_visualisation(rgb, &grasp, None), None))
         }
     }
 }
@@ -417,7 +448,7 @@ impl AttemptRecord {
     /// One line: index, object, image grasp, outcome and reason.
     pub fn summary_line(&self) -> String {
         format!(
-            "{:2} {:<18} ({:5.1}, {:5.1}, {:5.1} deg) {}{}",
+            "{:2} {:<18} ({:5.1}, {:5.1}, {:5.1} deg) {}{}{}",
             self.index,
             self.target_object
                 .as_deref()
@@ -430,7 +461,15 @@ impl AttemptRecord {
             self.failure_reason
                 .as_deref()
                 .map(|r| format!(" ({r})"))
-                .unwrap_or_default()
+                .unwrap_or_default(),
+            if self.skipped_picks > 0 {
+                format!(
+                    " [passed over {} unreachable pick(s) first]",
+                    self.skipped_picks
+                )
+            } else {
+                String::new()
+            }
         )
     }
 }

@@ -7,7 +7,7 @@ use std::process::Command;
 use nalgebra::Point3;
 use pickmap::camera::{Camera, CameraError};
 use pickmap::grasp::{ImageGrasp, WorldGrasp};
-use pickmap::sim::task::FailureReason;
+use pickmap::sim::task::{FailureReason, Task};
 
 #[test]
 fn unreachable_world_grasp_is_an_outcome() {
@@ -21,6 +21,25 @@ fn unreachable_world_grasp_is_an_outcome() {
     let outcome = sim.execute_grasp(&far);
     assert!(!outcome.success);
     assert_eq!(outcome.reason, Some(FailureReason::Unreachable));
+}
+
+#[test]
+fn a_descent_through_the_unreachable_zone_by_the_base_fails_before_the_arm_moves() {
+    // The start and end poses have joint solutions, but the straight descent to this point 0.15 m
+    // from the base axis does not (an empty_bin run met it mid-descent before the planning check).
+    let mut sim = common::sim::sim_with(&["YcbTennisBall"]);
+    sim.reset(1, &common::sim::names(&["YcbTennisBall"]))
+        .unwrap();
+    let by_the_base = WorldGrasp {
+        position_m: Point3::new(-0.026, 0.151, 0.022),
+        yaw_rad: 0.785,
+    };
+    assert!(Task::grasp(&sim, &by_the_base).is_err());
+    let before = sim.arm_joints();
+    let outcome = sim.execute_grasp(&by_the_base);
+    assert_eq!(outcome.reason, Some(FailureReason::Unreachable));
+    assert_eq!(outcome.sim_time_s, 0.0);
+    assert_eq!(sim.arm_joints(), before, "the arm must not have moved");
 }
 
 #[test]

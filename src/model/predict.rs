@@ -57,20 +57,50 @@ pub fn predict_affordance(
     let heatmaps: Vec<Vec<f32>> = (0..ROTATION_BINS)
         .map(|k| probabilities.get(k)?.flatten_all()?.to_vec1::<f32>())
         .collect::<candle_core::Result<_>>()?;
-    let (bin, pixel, affordance) = pick_from_heatmaps(&heatmaps, past_attempts, w, h);
-    Ok(AffordancePrediction {
-        grasp: rotated_pixel_to_grasp(pixel, bin, w, h),
-        bin,
-        pixel_in_rotated: pixel,
-        affordance,
+    let mut prediction = AffordancePrediction {
+        grasp: ImageGrasp::new(0.0, 0.0, 0.0),
+        bin: 0,
+        pixel_in_rotated: (0, 0),
+        affordance: 0.0,
         heatmaps,
         rotated,
         width: w,
         height: h,
-    })
+    };
+    prediction.pick(past_attempts);
+    Ok(prediction)
 }
 
 impl AffordancePrediction {
+    /// Sets the grasp to the argmax of the heat maps with `suppressed` grasps suppressed (see
+    /// [`pick_from_heatmaps`]).
+    pub fn pick(&mut self, suppressed: &[ImageGrasp]) {
+        let (bin, pixel, affordance) =
+            pick_from_heatmaps(&self.heatmaps, suppressed, self.width, self.height);
+        self.grasp = rotated_pixel_to_grasp(pixel, bin, self.width, self.height);
+        self.bin = bin;
+        self.pixel_in_rotated = pixel;
+        self.affordance = affordance;
+    }
+
+    /// Moves the grasp to the best one `executable` accepts: each rejected grasp is suppressed like a
+    /// past attempt (on top of `past`) and the argmax taken again, at most `max_rejected` times (the
+    /// last choice stands then). Returns the rejected grasps, in order.
+    pub fn pick_executable(
+        &mut self,
+        past: &[ImageGrasp],
+        max_rejected: usize,
+        mut executable: impl FnMut(&ImageGrasp) -> bool,
+    ) -> Vec<ImageGrasp> {
+        let mut rejected = Vec::new();
+        while rejected.len() < max_rejected && !executable(&self.grasp) {
+            rejected.push(self.grasp);
+            let suppressed: Vec<ImageGrasp> = past.iter().chain(&rejected).copied().collect();
+            self.pick(&suppressed);
+        }
+        rejected
+    }
+
     /// The homework's layout: the 8 (rotated image | heat map) pairs in a 4 x 2 grid, rows split by a
     /// grey line, the grasp drawn (horizontal) on the winning rotated image.
     pub fn visualisation(&self) -> RgbImage {
@@ -227,6 +257,50 @@ pub fn rotated_pixel_to_grasp(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn two_peak_prediction() -> AffordancePrediction {
+        // Bin 0 peaks at (20, 30) (0.9), bin 0 has a second peak at (100, 90) (0.5).
+        let (w, h) = (128u32, 128u32);
+        let mut map = vec![0.0f32; (w * h) as usize];
+        map[(30 * w + 20) as usize] = 0.9;
+        map[(90 * w + 100) as usize] = 0.5;
+        let mut heatmaps = vec![vec![0.0f32; (w * h) as usize]; ROTATION_BINS];
+        heatmaps[0] = map;
+        let mut p = AffordancePrediction {
+            grasp: ImageGrasp::new(0.0, 0.0, 0.0),
+            bin: 0,
+            pixel_in_rotated: (0, 0),
+            affordance: 0.0,
+            heatmaps,
+            rotated: vec![RgbImage::new(w, h); ROTATION_BINS],
+            width: w,
+            height: h,
+        };
+        p.pick(&[]);
+        p
+    }
+
+    #[test]
+    fn an_unexecutable_argmax_gives_way_to_the_next_peak() {
+        let mut p = two_peak_prediction();
+        assert_eq!((p.grasp.x, p.grasp.y), (20.0, 30.0));
+        // Everything left of x = 64 cannot be executed (say, out of the arm's reach).
+        let rejected = p.pick_executable(&[], 16, |g| g.x > 64.0);
+        assert_eq!(rejected.len(), 1, "{rejected:?}");
+        assert_eq!((rejected[0].x, rejected[0].y), (20.0, 30.0));
+        assert_eq!((p.grasp.x, p.grasp.y, p.affordance), (100.0, 90.0, 0.5));
+    }
+
+    #[test]
+    fn an_executable_argmax_is_kept_and_the_rejections_are_bounded() {
+        let mut p = two_peak_prediction();
+        assert!(p.pick_executable(&[], 16, |_| true).is_empty());
+        assert_eq!((p.grasp.x, p.grasp.y), (20.0, 30.0));
+        // Nothing is executable: it gives up after the bound, with the last choice standing.
+        let rejected = p.pick_executable(&[], 3, |_| false);
+        assert_eq!(rejected.len(), 3);
+        assert!(p.grasp.x.is_finite() && p.grasp.y.is_finite());
+    }
 
     #[test]
     fn a_pixel_in_rotation_2_maps_back_by_plus_45_degrees() {

@@ -198,7 +198,24 @@ impl Task {
             at_grasp.rotation,
         );
         let q_above = solve(&above, &sim.arm_joints())?;
-        solve(&at_grasp, &q_above)?;
+        // The descent is a straight tool line solved step by step; check it at 1 cm intervals now,
+        // so a grasp whose line crosses a place the arm cannot reach (near the base) fails before
+        // the arm moves.
+        let steps = (APPROACH_HEIGHT_M / 0.01).ceil() as usize;
+        let mut q = q_above;
+        for k in 1..=steps {
+            let s = k as f64 / steps as f64;
+            let on_line = Isometry3::from_parts(
+                Translation3::from(
+                    above
+                        .translation
+                        .vector
+                        .lerp(&at_grasp.translation.vector, s),
+                ),
+                at_grasp.rotation,
+            );
+            q = solve(&on_line, &q)?;
+        }
         let mut segments = VecDeque::new();
         segments.push_back((
             Phase::Open,
