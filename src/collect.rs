@@ -16,6 +16,7 @@ use crate::dataset::labels::{
     FAILURES_FILE, LABELS_FILE, Labels, LabelsError, failure_image_name, image_name,
     save_png_atomic,
 };
+use crate::eval::pass_over_unexecutable;
 use crate::grasp::ImageGrasp;
 use crate::model::Net;
 use crate::model::predict::predict;
@@ -203,13 +204,20 @@ pub fn collect_labels(
                 } => {
                     let observation = renderer.observe(&sim.snapshot(false), &camera)?;
                     let recent = &past[past.len().saturating_sub(*n_past_actions)..];
-                    let grasp = predict(net, &observation.rgb_image(), recent)
-                        .map_err(|source| CollectError::Model {
-                            scene,
-                            attempt,
-                            source,
-                        })?
-                        .grasp;
+                    let mut prediction =
+                        predict(net, &observation.rgb_image(), recent).map_err(|source| {
+                            CollectError::Model {
+                                scene,
+                                attempt,
+                                source,
+                            }
+                        })?;
+                    // As in eval: picks the arm cannot make give way to the next best.
+                    if let Some(p) = prediction.heatmaps.as_mut() {
+                        pass_over_unexecutable(p, &observation, &camera, sim, recent);
+                        prediction.grasp = p.grasp;
+                    }
+                    let grasp = prediction.grasp;
                     past.push(grasp);
                     let outcome = observation.world_grasp(&camera, &grasp).ok().map(|world| {
                         let outcome = sim.execute_grasp(&world);

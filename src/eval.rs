@@ -17,6 +17,7 @@ use crate::dataset::labels::{save_png_atomic, write_atomic};
 use crate::grasp::{ImageGrasp, ROTATION_BINS, WorldGrasp, bin_angle_deg};
 use crate::model::Net;
 use crate::model::predict::{AffordancePrediction, action_visualisation, predict};
+use crate::observation::Observation;
 use crate::render::{RenderError, Renderer};
 use crate::sim::task::Task;
 use crate::sim::{Sim, SimError};
@@ -346,17 +347,8 @@ fn attempt(
     // have no depth), taking the next best: otherwise a static scene repeats the same dead pick.
     let mut skipped_picks = 0;
     if let Some(mut p) = heatmaps {
-        let rejected = p.pick_executable(past, MAX_SKIPPED_PICKS, |g| {
-            obs.world_grasp(camera, g)
-                .is_ok_and(|w| Task::grasp(sim, &w).is_ok())
-        });
-        if !rejected.is_empty() {
-            tracing::debug!(
-                attempt = index,
-                ?rejected,
-                "passed over picks the arm cannot make"
-            );
-            skipped_picks = rejected.len();
+        skipped_picks = pass_over_unexecutable(&mut p, &obs, camera, sim, past);
+        if skipped_picks > 0 {
             grasp = p.grasp;
             affordance = Some(p.affordance);
             vis = p.visualisation();
@@ -412,6 +404,26 @@ fn attempt(
         record.timings.place_s = t.elapsed().as_secs_f64();
     }
     Ok(record)
+}
+
+/// Moves `prediction` past picks the arm cannot make from `sim`'s state (no joint solution on the
+/// way, or no depth at the pixel), taking the next best each time (at most [`MAX_SKIPPED_PICKS`]);
+/// returns how many it passed over.
+pub fn pass_over_unexecutable(
+    prediction: &mut AffordancePrediction,
+    obs: &Observation,
+    camera: &Camera,
+    sim: &Sim,
+    past: &[ImageGrasp],
+) -> usize {
+    let rejected = prediction.pick_executable(past, MAX_SKIPPED_PICKS, |g| {
+        obs.world_grasp(camera, g)
+            .is_ok_and(|w| Task::grasp(sim, &w).is_ok())
+    });
+    if !rejected.is_empty() {
+        tracing::debug!(?rejected, "passed over picks the arm cannot make");
+    }
+    rejected.len()
 }
 
 /// The policy's grasp, its affordance, the visualisation and (affordance model) the heat maps.
