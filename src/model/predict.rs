@@ -57,21 +57,37 @@ pub fn predict_affordance(
     let heatmaps: Vec<Vec<f32>> = (0..ROTATION_BINS)
         .map(|k| probabilities.get(k)?.flatten_all()?.to_vec1::<f32>())
         .collect::<candle_core::Result<_>>()?;
-    let mut prediction = AffordancePrediction {
-        grasp: ImageGrasp::new(0.0, 0.0, 0.0),
-        bin: 0,
-        pixel_in_rotated: (0, 0),
-        affordance: 0.0,
+    Ok(AffordancePrediction::from_heatmaps(
         heatmaps,
         rotated,
-        width: w,
-        height: h,
-    };
-    prediction.pick(past_attempts);
-    Ok(prediction)
+        (w, h),
+        past_attempts,
+    ))
 }
 
 impl AffordancePrediction {
+    /// A prediction from the 8 heat maps and rotated images of a `size` observation, its grasp the
+    /// argmax with `suppressed` grasps suppressed.
+    pub fn from_heatmaps(
+        heatmaps: Vec<Vec<f32>>,
+        rotated: Vec<RgbImage>,
+        size: (u32, u32),
+        suppressed: &[ImageGrasp],
+    ) -> Self {
+        let mut prediction = Self {
+            grasp: ImageGrasp::new(0.0, 0.0, 0.0),
+            bin: 0,
+            pixel_in_rotated: (0, 0),
+            affordance: 0.0,
+            heatmaps,
+            rotated,
+            width: size.0,
+            height: size.1,
+        };
+        prediction.pick(suppressed);
+        prediction
+    }
+
     /// Sets the grasp to the argmax of the heat maps with `suppressed` grasps suppressed (see
     /// [`pick_from_heatmaps`]).
     pub fn pick(&mut self, suppressed: &[ImageGrasp]) {
@@ -266,18 +282,12 @@ mod tests {
         map[(90 * w + 100) as usize] = 0.5;
         let mut heatmaps = vec![vec![0.0f32; (w * h) as usize]; ROTATION_BINS];
         heatmaps[0] = map;
-        let mut p = AffordancePrediction {
-            grasp: ImageGrasp::new(0.0, 0.0, 0.0),
-            bin: 0,
-            pixel_in_rotated: (0, 0),
-            affordance: 0.0,
+        AffordancePrediction::from_heatmaps(
             heatmaps,
-            rotated: vec![RgbImage::new(w, h); ROTATION_BINS],
-            width: w,
-            height: h,
-        };
-        p.pick(&[]);
-        p
+            vec![RgbImage::new(w, h); ROTATION_BINS],
+            (w, h),
+            &[],
+        )
     }
 
     #[test]
