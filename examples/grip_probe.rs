@@ -29,8 +29,9 @@ fn main() -> anyhow::Result<()> {
         }
         let radius_m = pose.translation.z - sim.object_min_z(&sim.objects()[0]);
         let top_z = pose.translation.z + radius_m;
-        // Close across the axis, at the homework's grasp height.
-        let yaw_rad = (axis.y.atan2(axis.x) + FRAC_PI_2 + FRAC_PI_2).rem_euclid(PI) - FRAC_PI_2;
+        // Close across the axis (its heading turned by 90 degrees, folded into [-pi/2, pi/2)), at
+        // the homework's grasp height.
+        let yaw_rad = axis.y.atan2(axis.x).rem_euclid(PI) - FRAC_PI_2;
         let grasp = WorldGrasp {
             position_m: Point3::new(
                 pose.translation.x,

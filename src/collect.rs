@@ -213,10 +213,7 @@ pub fn collect_labels(
                             }
                         })?;
                     // As in eval: picks the arm cannot make give way to the next best.
-                    if let Some(p) = prediction.heatmaps.as_mut() {
-                        pass_over_unexecutable(p, &observation, &camera, sim, recent);
-                        prediction.grasp = p.grasp;
-                    }
+                    pass_over_unexecutable(&mut prediction, &observation, &camera, sim, recent);
                     let grasp = prediction.grasp;
                     past.push(grasp);
                     let outcome = observation.world_grasp(&camera, &grasp).ok().map(|world| {

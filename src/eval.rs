@@ -16,7 +16,7 @@ pub use crate::dataset::labels::file_hash;
 use crate::dataset::labels::{save_png_atomic, write_atomic};
 use crate::grasp::{ImageGrasp, ROTATION_BINS, WorldGrasp, bin_angle_deg};
 use crate::model::Net;
-use crate::model::predict::{AffordancePrediction, action_visualisation, predict};
+use crate::model::predict::{Prediction, action_visualisation, predict};
 use crate::observation::Observation;
 use crate::render::{RenderError, Renderer};
 use crate::sim::task::Task;
@@ -338,22 +338,19 @@ fn attempt(
     let obs = renderer.observe(&sim.snapshot(false), camera)?;
     let rgb = obs.rgb_image();
     let t = Instant::now();
-    let (mut grasp, mut affordance, mut vis, heatmaps) =
-        choose(policy, &rgb, past).map_err(|source| EvalError::Model {
-            attempt: index,
-            source,
-        })?;
+    let mut choice = choose(policy, &rgb, past).map_err(|source| EvalError::Model {
+        attempt: index,
+        source,
+    })?;
     // Like any bin picker, the affordance policy passes over picks the arm cannot reach (or that
     // have no depth), taking the next best: otherwise a static scene repeats the same dead pick.
-    let mut skipped_picks = 0;
-    if let Some(mut p) = heatmaps {
-        skipped_picks = pass_over_unexecutable(&mut p, &obs, camera, sim, past);
-        if skipped_picks > 0 {
-            grasp = p.grasp;
-            affordance = Some(p.affordance);
-            vis = p.visualisation();
-        }
-    }
+    let skipped_picks = pass_over_unexecutable(&mut choice, &obs, camera, sim, past);
+    let Prediction {
+        grasp,
+        affordance,
+        visualisation: vis,
+        ..
+    } = choice;
     let predict_s = t.elapsed().as_secs_f64();
     save_png_atomic(vis_path, &vis).map_err(|e| EvalError::Write {
         path: vis_path.to_path_buf(),
@@ -406,47 +403,52 @@ fn attempt(
     Ok(record)
 }
 
-/// Moves `prediction` past picks the arm cannot make from `sim`'s state (no joint solution on the
-/// way, or no depth at the pixel), taking the next best each time (at most [`MAX_SKIPPED_PICKS`]);
-/// returns how many it passed over.
+/// Moves an affordance `prediction` past picks the arm cannot make from `sim`'s state (no joint
+/// solution on the way, or no depth at the pixel), taking the next best each time (at most
+/// [`MAX_SKIPPED_PICKS`]) and keeping its grasp, score and visualisation in step; returns how many
+/// it passed over (always 0 for predictions without heat maps).
 pub fn pass_over_unexecutable(
-    prediction: &mut AffordancePrediction,
+    prediction: &mut Prediction,
     obs: &Observation,
     camera: &Camera,
     sim: &Sim,
     past: &[ImageGrasp],
 ) -> usize {
-    let rejected = prediction.pick_executable(past, MAX_SKIPPED_PICKS, |g| {
+    let Some(maps) = prediction.heatmaps.as_mut() else {
+        return 0;
+    };
+    let rejected = maps.pick_executable(past, MAX_SKIPPED_PICKS, |g| {
         obs.world_grasp(camera, g)
             .is_ok_and(|w| Task::grasp(sim, &w).is_ok())
     });
     if !rejected.is_empty() {
         tracing::debug!(?rejected, "passed over picks the arm cannot make");
+        prediction.grasp = maps.grasp;
+        prediction.affordance = Some(maps.affordance);
+        prediction.visualisation = maps.visualisation();
     }
     rejected.len()
 }
 
-/// The policy's grasp, its affordance, the visualisation and (affordance model) the heat maps.
-type Choice = (
-    ImageGrasp,
-    Option<f32>,
-    RgbImage,
-    Option<AffordancePrediction>,
-);
-
-fn choose(policy: &mut Policy, rgb: &RgbImage, past: &[ImageGrasp]) -> candle_core::Result<Choice> {
+fn choose(
+    policy: &mut Policy,
+    rgb: &RgbImage,
+    past: &[ImageGrasp],
+) -> candle_core::Result<Prediction> {
     match policy {
-        Policy::Model(net) => {
-            let p = predict(net, rgb, past)?;
-            Ok((p.grasp, p.affordance, p.visualisation, p.heatmaps))
-        }
+        Policy::Model(net) => predict(net, rgb, past),
         Policy::Random(rng) => {
             let grasp = ImageGrasp::new(
                 rng.random_range(18..=110) as f64,
                 rng.random_range(28..=100) as f64,
                 bin_angle_deg(rng.random_range(0..ROTATION_BINS)),
             );
-            Ok((grasp, None, action_visualisation(rgb, &grasp, None), None))
+            Ok(Prediction {
+                grasp,
+                affordance: None,
+                visualisation: action_visualisation(rgb, &grasp, None),
+                heatmaps: None,
+            })
         }
     }
 }
