@@ -76,6 +76,9 @@ enum Command {
         checkpoint: PathBuf,
         #[arg(long, default_value = "data/labels")]
         labels: PathBuf,
+        /// Which images: the test split (the check), the train split, or all.
+        #[arg(long, default_value = "test", value_parser = ["test", "train", "all"])]
+        split: String,
     },
     /// Turn a homework PyTorch checkpoint ({"model_state_dict": ...}) into an affordance checkpoint.
     #[command(name = "import-torch")]
@@ -437,7 +440,11 @@ fn run(cli: Cli) -> Result<()> {
             label(args)
         }
         Some(Command::Gui(args)) => gui(args),
-        Some(Command::CheckPeaks { checkpoint, labels }) => check_peaks(&checkpoint, &labels),
+        Some(Command::CheckPeaks {
+            checkpoint,
+            labels,
+            split,
+        }) => check_peaks(&checkpoint, &labels, &split),
         Some(Command::Bench(BenchCommand::Sim {
             attempts,
             seed,
@@ -968,20 +975,28 @@ fn oracle_empty_bin(seeds: &[u64], attempts: usize, set: &ObjectSetArg) -> Resul
     Ok(())
 }
 
-fn check_peaks(checkpoint: &std::path::Path, labels: &std::path::Path) -> Result<()> {
+fn check_peaks(checkpoint: &std::path::Path, labels: &std::path::Path, split: &str) -> Result<()> {
     use pickmap::model::{ModelKind, Net};
     let (net, _) = Net::load(ModelKind::Affordance, checkpoint, &candle_core::Device::Cpu)?;
     let Net::Affordance(model) = net else {
         unreachable!("loaded as affordance")
     };
-    let checks = pickmap::train::test_split_peaks(&model, labels)?;
+    let part = match split {
+        "train" => pickmap::train::SplitPart::Train,
+        "all" => pickmap::train::SplitPart::All,
+        _ => pickmap::train::SplitPart::Test,
+    };
+    let checks = pickmap::train::split_peaks(&model, labels, part)?;
     let within = checks.iter().filter(|c| c.distance_px <= 3.0).count();
     for c in &checks {
         println!(
-            "{}_{}: peak {:.1} px from the label{}",
+            "{}_{}: peak {:.1} px from the label (dx {:+.1}, dy {:+.1}; p {:.3}){}",
             c.object,
             c.index,
             c.distance_px,
+            c.offset_px.0,
+            c.offset_px.1,
+            c.peak_probability,
             if c.distance_px <= 3.0 {
                 ""
             } else {
@@ -989,7 +1004,10 @@ fn check_peaks(checkpoint: &std::path::Path, labels: &std::path::Path) -> Result
             }
         );
     }
-    println!("{within} of {} test images peak within 3 px", checks.len());
+    println!(
+        "{within} of {} {split} images peak within 3 px",
+        checks.len()
+    );
     Ok(())
 }
 

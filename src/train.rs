@@ -528,6 +528,18 @@ pub struct PeakCheck {
     /// Distance (px) between the peak of the label's bin map and the label's centre, both in the
     /// rotated frame of that bin.
     pub distance_px: f64,
+    /// Where the peak lies from the label's centre (px, rotated frame of that bin).
+    pub offset_px: (f64, f64),
+    /// The peak's probability (sigmoid of the logit).
+    pub peak_probability: f64,
+}
+
+/// Which images of a labels folder a peak check looks at (the training split rule decides).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SplitPart {
+    Train,
+    Test,
+    All,
 }
 
 /// For every test-split image (the training split rule), the peak of the label's bin heat map
@@ -536,15 +548,31 @@ pub fn test_split_peaks(
     model: &crate::model::mini_unet::MiniUNet,
     labels_dir: &Path,
 ) -> Result<Vec<PeakCheck>, TrainError> {
+    split_peaks(model, labels_dir, SplitPart::Test)
+}
+
+/// [`test_split_peaks`] over the chosen part of the split (train images show whether the model
+/// fits its labels at all, without augmentation).
+pub fn split_peaks(
+    model: &crate::model::mini_unet::MiniUNet,
+    labels_dir: &Path,
+    part: SplitPart,
+) -> Result<Vec<PeakCheck>, TrainError> {
     let samples = load_samples(labels_dir)?;
-    let (_, test_idx) = train_test_split(samples.len(), SPLIT_SEED);
+    let (train_idx, test_idx) = train_test_split(samples.len(), SPLIT_SEED);
+    let chosen = match part {
+        SplitPart::Train => train_idx,
+        SplitPart::Test => test_idx,
+        SplitPart::All => (0..samples.len()).collect(),
+    };
     let mut out = Vec::new();
-    for i in test_idx {
+    for i in chosen {
         let s = &samples[i];
         let ex = affordance_example(&s.image, &s.grasp);
         let x = images_to_tensor(&[&ex.input], &Device::Cpu)?;
         let logits = model.forward_fast(&x)?.flatten_all()?;
         let best = logits.argmax(0)?.to_scalar::<u32>()? as usize;
+        let peak_logit = logits.get(best)?.to_scalar::<f32>()? as f64;
         let w = ex.input.width() as usize;
         let (px, py) = ((best % w) as f64, (best / w) as f64);
         let (cx, cy) = ex.rotated_centre;
@@ -552,6 +580,8 @@ pub fn test_split_peaks(
             object: s.object.clone(),
             index: s.index,
             distance_px: ((px - cx).powi(2) + (py - cy).powi(2)).sqrt(),
+            offset_px: (px - cx, py - cy),
+            peak_probability: 1.0 / (1.0 + (-peak_logit).exp()),
         });
     }
     Ok(out)
