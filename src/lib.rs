@@ -30,6 +30,7 @@ pub mod gui;
 pub mod kinematics;
 pub mod labeling;
 pub mod lr_schedule;
+pub mod malloc_tuning;
 pub mod model;
 pub mod observation;
 pub mod oracle;

@@ -379,6 +379,7 @@ fn parse_size(s: &str) -> Result<(u32, u32), String> {
 }
 
 fn main() {
+    let tuned = pickmap::malloc_tuning::keep_freed_memory();
     tracing_subscriber::fmt()
         .with_env_filter(
             tracing_subscriber::EnvFilter::try_from_default_env()
@@ -386,6 +387,7 @@ fn main() {
         )
         .with_writer(std::io::stderr)
         .init();
+    tracing::debug!(tuned, "malloc keeps freed buffers");
     if let Err(e) = run(Cli::parse()) {
         eprintln!("error: {e:#}");
         std::process::exit(1);
