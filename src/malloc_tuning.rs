@@ -25,3 +25,13 @@ pub fn keep_freed_memory() -> bool {
         false
     }
 }
+
+#[cfg(test)]
+mod tests {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    #[test]
+    fn glibc_takes_both_settings() {
+        // glibc refuses thresholds above its heap limit by returning 0; this one must be taken.
+        assert!(super::keep_freed_memory());
+    }
+}

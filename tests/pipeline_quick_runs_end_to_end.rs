@@ -15,6 +15,8 @@ const MARGIN: usize = 2;
 
 #[test]
 fn quick_pipeline_writes_labels_models_evaluations_and_report() {
+    // As `pickmap pipeline` does first thing (its training would page-fault on every big tensor).
+    pickmap::malloc_tuning::keep_freed_memory();
     let out = common::temp_dir("pipeline");
     let set = common::sim::object_set();
     let mut renderer = common::renderer();
