@@ -77,8 +77,8 @@ enum Command {
         #[arg(long, default_value = "data/labels")]
         labels: PathBuf,
         /// Which images: the test split (the check), the train split, or all.
-        #[arg(long, default_value = "test", value_parser = ["test", "train", "all"])]
-        split: String,
+        #[arg(long, default_value = "test")]
+        split: pickmap::train::SplitPart,
     },
     /// Turn a homework PyTorch checkpoint ({"model_state_dict": ...}) into an affordance checkpoint.
     #[command(name = "import-torch")]
@@ -446,7 +446,7 @@ fn run(cli: Cli) -> Result<()> {
             checkpoint,
             labels,
             split,
-        }) => check_peaks(&checkpoint, &labels, &split),
+        }) => check_peaks(&checkpoint, &labels, split),
         Some(Command::Bench(BenchCommand::Sim {
             attempts,
             seed,
@@ -977,18 +977,17 @@ fn oracle_empty_bin(seeds: &[u64], attempts: usize, set: &ObjectSetArg) -> Resul
     Ok(())
 }
 
-fn check_peaks(checkpoint: &std::path::Path, labels: &std::path::Path, split: &str) -> Result<()> {
+fn check_peaks(
+    checkpoint: &std::path::Path,
+    labels: &std::path::Path,
+    split: pickmap::train::SplitPart,
+) -> Result<()> {
     use pickmap::model::{ModelKind, Net};
     let (net, _) = Net::load(ModelKind::Affordance, checkpoint, &candle_core::Device::Cpu)?;
     let Net::Affordance(model) = net else {
         unreachable!("loaded as affordance")
     };
-    let part = match split {
-        "train" => pickmap::train::SplitPart::Train,
-        "all" => pickmap::train::SplitPart::All,
-        _ => pickmap::train::SplitPart::Test,
-    };
-    let checks = pickmap::train::split_peaks(&model, labels, part)?;
+    let checks = pickmap::train::split_peaks(&model, labels, split)?;
     let within = checks.iter().filter(|c| c.distance_px <= 3.0).count();
     for c in &checks {
         println!(
@@ -1007,8 +1006,9 @@ fn check_peaks(checkpoint: &std::path::Path, labels: &std::path::Path, split: &s
         );
     }
     println!(
-        "{within} of {} {split} images peak within 3 px",
-        checks.len()
+        "{within} of {} {} images peak within 3 px",
+        checks.len(),
+        split.name()
     );
     Ok(())
 }

@@ -13,7 +13,7 @@ const MMAP_THRESHOLD_BYTES: i32 = 1 << 30;
 pub fn keep_freed_memory() -> bool {
     #[cfg(all(target_os = "linux", target_env = "gnu"))]
     {
-        // SAFETY: mallopt only changes allocator parameters; it is called before any thread starts.
+        // SAFETY: mallopt only changes allocator parameters, under glibc's own arena lock.
         unsafe {
             let threshold = libc::mallopt(libc::M_MMAP_THRESHOLD, MMAP_THRESHOLD_BYTES);
             let trim = libc::mallopt(libc::M_TRIM_THRESHOLD, i32::MAX);

@@ -542,17 +542,30 @@ pub enum SplitPart {
     All,
 }
 
-/// For every test-split image (the training split rule), the peak of the label's bin heat map
-/// against the labelled centre: the "peaks within 3 px" check.
-pub fn test_split_peaks(
-    model: &crate::model::mini_unet::MiniUNet,
-    labels_dir: &Path,
-) -> Result<Vec<PeakCheck>, TrainError> {
-    split_peaks(model, labels_dir, SplitPart::Test)
+impl SplitPart {
+    pub fn name(self) -> &'static str {
+        match self {
+            SplitPart::Train => "train",
+            SplitPart::Test => "test",
+            SplitPart::All => "all",
+        }
+    }
 }
 
-/// [`test_split_peaks`] over the chosen part of the split (train images show whether the model
-/// fits its labels at all, without augmentation).
+impl std::str::FromStr for SplitPart {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        [SplitPart::Train, SplitPart::Test, SplitPart::All]
+            .into_iter()
+            .find(|p| p.name() == s)
+            .ok_or_else(|| format!("unknown split {s:?} (train, test or all)"))
+    }
+}
+
+/// For every image of the chosen part of the split (`Test`: the "peaks within 3 px"
+/// check; `Train`: whether the model fits its labels at all, without augmentation), the peak of
+/// the label's bin heat map against the labelled centre.
 pub fn split_peaks(
     model: &crate::model::mini_unet::MiniUNet,
     labels_dir: &Path,
