@@ -116,6 +116,9 @@ pub struct AttemptRecord {
     pub world_grasp: Option<WorldGrasp>,
     pub affordance: Option<f32>,
     pub success: bool,
+    /// The object under the grasp's pixel in the camera's mask (none: background or tote), so a
+    /// failed attempt says what it was aimed at.
+    pub aimed_at: Option<String>,
     /// The object held at home.
     pub object: Option<String>,
     /// missed, slipped, unreachable, collision, or invalid_pixel (no depth / outside the image).
@@ -155,6 +158,8 @@ pub struct EvalReport {
     pub n_past_actions: usize,
     pub command_line: String,
     pub attempts: Vec<AttemptRecord>,
+    /// Pick tasks: by the scene's object. empty_bin: a success counts for the object lifted, a
+    /// failure for the object it was aimed at (attempts at the background are left out).
     pub per_object: BTreeMap<String, ObjectResult>,
     pub successes: usize,
     pub success_rate: f64,
@@ -282,11 +287,12 @@ pub fn run_eval(
     let (left_in_tote_1, lost_objects) = names.unzip();
     let mut per_object: BTreeMap<String, ObjectResult> = BTreeMap::new();
     for a in &attempts {
-        let key = match (&a.target_object, &a.object) {
-            (Some(t), _) => Some(t.clone()),
-            (None, Some(o)) => Some(o.clone()),
-            (None, None) => None,
-        };
+        // empty_bin has no target: a success counts for the object lifted, a failure for the
+        // object it was aimed at.
+        let key = (a.target_object.as_ref())
+            .or(a.object.as_ref().filter(|_| a.success))
+            .or(a.aimed_at.as_ref())
+            .cloned();
         if let Some(key) = key {
             let r = per_object.entry(key).or_default();
             r.attempts += 1;
@@ -364,6 +370,7 @@ fn attempt(
         world_grasp: None,
         affordance,
         success: false,
+        aimed_at: aimed_object(&obs, sim, &grasp),
         object: None,
         failure_reason: None,
         placed_in_tote_2: None,
@@ -401,6 +408,16 @@ fn attempt(
         record.timings.place_s = t.elapsed().as_secs_f64();
     }
     Ok(record)
+}
+
+/// The name of the object whose mask in `obs` covers the grasp's (rounded) pixel, if any.
+pub fn aimed_object(obs: &Observation, sim: &Sim, grasp: &ImageGrasp) -> Option<String> {
+    let id = obs
+        .mask_at(grasp.x.round() as i64, grasp.y.round() as i64)
+        .ok()?;
+    (sim.objects().iter())
+        .find(|o| id != 0 && o.mask_id == id)
+        .map(|o| o.name.clone())
 }
 
 /// Moves an affordance `prediction` past picks the arm cannot make from `sim`'s state (no joint
@@ -464,9 +481,9 @@ impl AttemptRecord {
         format!(
             "{:2} {:<18} ({:5.1}, {:5.1}, {:5.1} deg) {}{}{}",
             self.index,
-            self.target_object
-                .as_deref()
+            (self.target_object.as_deref())
                 .or(self.object.as_deref())
+                .or(self.aimed_at.as_deref())
                 .unwrap_or("-"),
             self.image_grasp.x,
             self.image_grasp.y,
