@@ -187,11 +187,7 @@ pub fn collect_labels(
                     ) => Some(Trial {
                         observation,
                         grasp: image_grasp,
-                        aimed_at: sim
-                            .objects()
-                            .iter()
-                            .find(|o| o.mask_id == mask_id)
-                            .map(|o| o.name.clone()),
+                        aimed_at: sim.object_name_for_mask(mask_id).map(str::to_string),
                         outcome: Some(grasp),
                     }),
                 },

@@ -415,9 +415,7 @@ pub fn aimed_object(obs: &Observation, sim: &Sim, grasp: &ImageGrasp) -> Option<
     let id = obs
         .mask_at(grasp.x.round() as i64, grasp.y.round() as i64)
         .ok()?;
-    (sim.objects().iter())
-        .find(|o| id != 0 && o.mask_id == id)
-        .map(|o| o.name.clone())
+    sim.object_name_for_mask(id).map(str::to_string)
 }
 
 /// Moves an affordance `prediction` past picks the arm cannot make from `sim`'s state (no joint

@@ -280,6 +280,13 @@ impl Sim {
         &self.objects
     }
 
+    /// The name of the object drawn into the camera mask as `mask_id` (0, the background, is none).
+    pub fn object_name_for_mask(&self, mask_id: u32) -> Option<&str> {
+        (self.objects.iter())
+            .find(|o| mask_id != 0 && o.mask_id == mask_id)
+            .map(|o| o.name.as_str())
+    }
+
     pub fn workcell(&self) -> &Workcell {
         &self.workcell
     }
