@@ -287,14 +287,8 @@ pub fn run_eval(
     let (left_in_tote_1, lost_objects) = names.unzip();
     let mut per_object: BTreeMap<String, ObjectResult> = BTreeMap::new();
     for a in &attempts {
-        // empty_bin has no target: a success counts for the object lifted, a failure for the
-        // object it was aimed at.
-        let key = (a.target_object.as_ref())
-            .or(a.object.as_ref().filter(|_| a.success))
-            .or(a.aimed_at.as_ref())
-            .cloned();
-        if let Some(key) = key {
-            let r = per_object.entry(key).or_default();
+        if let Some(key) = a.counted_object() {
+            let r = per_object.entry(key.to_string()).or_default();
             r.attempts += 1;
             r.successes += a.success as usize;
         }
@@ -474,15 +468,20 @@ pub fn random_policy(seed: u64) -> Policy {
 }
 
 impl AttemptRecord {
+    /// The object this attempt counts for: the scene's object (pick tasks); in empty_bin, which has
+    /// no target, the object lifted on a success and the object aimed at on a failure.
+    pub fn counted_object(&self) -> Option<&str> {
+        (self.target_object.as_deref())
+            .or(self.object.as_deref().filter(|_| self.success))
+            .or(self.aimed_at.as_deref())
+    }
+
     /// One line: index, object, image grasp, outcome and reason.
     pub fn summary_line(&self) -> String {
         format!(
             "{:2} {:<18} ({:5.1}, {:5.1}, {:5.1} deg) {}{}{}",
             self.index,
-            (self.target_object.as_deref())
-                .or(self.object.as_deref())
-                .or(self.aimed_at.as_deref())
-                .unwrap_or("-"),
+            self.counted_object().unwrap_or("-"),
             self.image_grasp.x,
             self.image_grasp.y,
             self.image_grasp.angle_deg,

@@ -1,5 +1,5 @@
-//! An attempt names the object under its grasp pixel: each object's centre, projected through the
-//! camera model, is aimed at that object, and a pixel of bare tote floor at none.
+//! An attempt names the object under its grasp pixel: an object's centre, projected through the
+//! camera model, is aimed at that object (unless another lies over it), and bare tote floor at none.
 
 mod common;
 
