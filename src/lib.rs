@@ -25,6 +25,7 @@ pub mod camera;
 pub mod collect;
 pub mod dataset;
 pub mod eval;
+pub mod eval_seeds;
 pub mod grasp;
 pub mod gui;
 pub mod kinematics;

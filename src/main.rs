@@ -173,6 +173,11 @@ struct EvalArgs {
     /// random baseline.
     #[arg(long, default_value_t = pickmap::eval::EMPTY_BIN_SEED)]
     seed: u64,
+    /// empty_bin over several bins: `homework` (10000000,1,2,3,4, the seeds the target is stated
+    /// on), seeds separated by commas, or ranges `A..=B`. Each bin goes to
+    /// <out>/empty_bin_seed<S>/, the mean and worst to <out>/empty_bin_seeds.json.
+    #[arg(long, conflicts_with = "seed", value_parser = parse_seeds)]
+    seeds: Option<Seeds>,
     /// Failure suppression: suppress the last K attempts in the affordance maps (0: off).
     #[arg(long = "n-past-actions", alias = "n_past_actions", default_value_t = 0)]
     n_past_actions: usize,
@@ -190,6 +195,16 @@ struct EvalArgs {
     attempts: usize,
     #[command(flatten)]
     set: ObjectSetArg,
+}
+
+/// A parsed `--seeds` list (a newtype so clap does not take `Vec` as "many values").
+#[derive(Clone, Debug)]
+struct Seeds(Vec<u64>);
+
+fn parse_seeds(s: &str) -> Result<Seeds, String> {
+    pickmap::eval_seeds::parse_seed_list(s)
+        .map(Seeds)
+        .map_err(|e| e.to_string())
 }
 
 #[derive(Args)]
@@ -1081,6 +1096,12 @@ fn eval(args: EvalArgs) -> Result<()> {
     use pickmap::model::Net;
     use pickmap::scene::object_set::Split;
     let set = args.set.open()?;
+    if args.seeds.is_some() && args.task != EvalTask::EmptyBin {
+        bail!(
+            "--seeds is an empty_bin option; {} uses the homework's fixed seeds",
+            args.task.name()
+        );
+    }
     let (policy, checkpoint, default_out) = match args.model.as_str() {
         "random" => (random_policy(args.seed), None, PathBuf::from("out/random")),
         name => {
@@ -1118,6 +1139,13 @@ fn eval(args: EvalArgs) -> Result<()> {
     };
     let mut sim = load_sim(&set, &objects)?;
     let mut renderer = Renderer::new(Gpu::headless()?);
+    if let Some(Seeds(seeds)) = &args.seeds {
+        let kind = match &policy {
+            Policy::Model(net) => Some(net.kind()),
+            Policy::Random(_) => None,
+        };
+        return eval_seeds(kind, &config, seeds, &mut sim, &mut renderer);
+    }
     let mut policy = policy;
     let report = run_eval(
         &mut sim,
@@ -1135,6 +1163,46 @@ fn eval(args: EvalArgs) -> Result<()> {
             .out_dir
             .join(args.task.vis_dir_name())
             .join("results.json")
+            .display()
+    );
+    Ok(())
+}
+
+/// `eval --seeds`: one empty_bin per seed, each with a fresh policy (a model loaded anew from its
+/// checkpoint, the random baseline seeded with the bin's seed), as a single `--seed` run would.
+fn eval_seeds(
+    model: Option<pickmap::model::ModelKind>,
+    config: &pickmap::eval::EvalConfig,
+    seeds: &[u64],
+    sim: &mut pickmap::sim::Sim,
+    renderer: &mut Renderer,
+) -> Result<()> {
+    use pickmap::eval::{Policy, random_policy};
+    let mut make_policy = |seed: u64| match (model, &config.checkpoint) {
+        (Some(kind), Some(path)) => {
+            pickmap::model::Net::load(kind, path, &candle_core::Device::Cpu)
+                .map(|(net, _)| Policy::Model(net))
+                .map_err(|e| format!("loading {}: {e}", path.display()))
+        }
+        _ => Ok(random_policy(seed)),
+    };
+    let summary = pickmap::eval_seeds::run_empty_bin_seeds(
+        sim,
+        renderer,
+        &mut make_policy,
+        config,
+        seeds,
+        &mut |seed| println!("== empty_bin seed {seed}"),
+        &mut |a: &pickmap::eval::AttemptRecord, _: &pickmap::sim::Sim| {
+            println!("attempt {}", a.summary_line())
+        },
+    )?;
+    println!("{}", summary.table());
+    println!(
+        "wrote {}",
+        config
+            .out_dir
+            .join(pickmap::eval_seeds::SUMMARY_FILE)
             .display()
     );
     Ok(())

@@ -10,6 +10,7 @@ use crate::eval::{
     AttemptRecord, EMPTY_BIN_SEED, EvalConfig, EvalError, EvalReport, EvalTask, Policy,
     random_policy, run_eval,
 };
+use crate::eval_seeds::{EmptyBinSeedsSummary, EvalSeedsError, bin_dir};
 use crate::labeling::{LabelingConfig, LabelingError, label_with_oracle};
 use crate::model::{ModelError, ModelKind, Net};
 use crate::render::Renderer;
@@ -84,6 +85,8 @@ pub enum PipelineError {
     Model(#[from] ModelError),
     #[error(transparent)]
     Eval(#[from] EvalError),
+    #[error(transparent)]
+    EvalSeeds(#[from] EvalSeedsError),
     #[error("cannot write {path}: {message}")]
     Write { path: PathBuf, message: String },
 }
@@ -193,6 +196,7 @@ pub fn run_pipeline(
         })
         .collect();
     policies.push(("random".into(), None));
+    let mut bin_summaries: Vec<(String, EmptyBinSeedsSummary)> = Vec::new();
     for (name, checkpoint) in &policies {
         let mut runs: Vec<(EvalTask, Vec<String>, u64, PathBuf)> = vec![
             (
@@ -213,7 +217,7 @@ pub fn run_pipeline(
                 EvalTask::EmptyBin,
                 set.names.clone(),
                 seed,
-                out.join(name).join(format!("empty_bin_seed{seed}")),
+                bin_dir(&out.join(name), seed),
             ));
         }
         for (task, objects, seed, out_dir) in runs {
@@ -258,10 +262,27 @@ pub fn run_pipeline(
             ));
             evals.push((name.clone(), report));
         }
+        let bins: Vec<EvalReport> = evals
+            .iter()
+            .filter(|(n, r)| n == name && r.task == EvalTask::EmptyBin)
+            .map(|(_, r)| r.clone())
+            .collect();
+        let summary = EmptyBinSeedsSummary::from_reports(&bins, &out.join(name))?;
+        summary.write(&out.join(name))?;
+        log(&format!("{name} empty_bin {}", summary.verdict_line()));
+        bin_summaries.push((name.clone(), summary));
     }
 
     let report_path = out.join("report.md");
-    let markdown = markdown_report(config, labels, labeling_s, &trained, &evals, out);
+    let markdown = markdown_report(
+        config,
+        labels,
+        labeling_s,
+        &trained,
+        &evals,
+        &bin_summaries,
+        out,
+    );
     crate::dataset::labels::write_atomic(&report_path, markdown.as_bytes()).map_err(|e| {
         PipelineError::Write {
             path: report_path.clone(),
@@ -290,6 +311,7 @@ fn markdown_report(
     labeling_s: f64,
     trained: &[TrainedModel],
     evals: &[(String, EvalReport)],
+    bin_summaries: &[(String, EmptyBinSeedsSummary)],
     out: &Path,
 ) -> String {
     let mut s = format!(
@@ -330,6 +352,10 @@ fn markdown_report(
                 .unwrap_or_else(|| "-".into()),
             r.wall_s
         );
+    }
+    s += "\n";
+    for (name, summary) in bin_summaries {
+        s += &format!("- {name}, empty_bin {}\n", summary.verdict_line());
     }
     if let Some((_, r)) = evals
         .iter()

@@ -58,6 +58,16 @@ fn quick_pipeline_writes_labels_models_evaluations_and_report() {
             15,
             "{policy}: every object is counted"
         );
+        // The per-policy summary over the bins (one in quick) agrees with the bin's own report.
+        let summary_path = config.out_dir.join(policy).join("empty_bin_seeds.json");
+        let summary: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&summary_path).unwrap()).unwrap();
+        assert_eq!(
+            summary["mean_objects_left"].as_f64(),
+            Some(bin.objects_left.unwrap() as f64),
+            "{policy}: {summary}"
+        );
+        assert_eq!(summary["bins"][0]["seed"].as_u64(), Some(bin.seed));
     }
     let learned = report.eval("affordance", EvalTask::PickTraining).unwrap();
     let random = report.eval("random", EvalTask::PickTraining).unwrap();
@@ -70,4 +80,12 @@ fn quick_pipeline_writes_labels_models_evaluations_and_report() {
     let md = std::fs::read_to_string(&report.report_path).unwrap();
     assert!(md.contains("| affordance | pick_training |"), "{md}");
     assert!(md.contains("loss_curve.png"));
+    let random_bin = report.eval("random", EvalTask::EmptyBin).unwrap();
+    let left = random_bin.objects_left.unwrap();
+    assert!(
+        md.contains(&format!(
+            "- random, empty_bin objects left over 1 bins: {left} -> mean {left}.00, worst {left} "
+        )),
+        "{md}"
+    );
 }
