@@ -1,5 +1,6 @@
 //! empty_bin over several scene seeds (the homework's five by default): one report per bin, and the mean and worst objects left against the evaluation target.
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -101,6 +102,9 @@ pub struct BinResult {
     pub attempts: usize,
     pub successes: usize,
     pub wall_s: f64,
+    /// Failed attempts by failure reason (`stuck_in_gripper` after a wedged place ends a bin early
+    /// in effect; a long run of `missed` at one pixel is an argmax repeating itself).
+    pub failures: BTreeMap<String, usize>,
     /// That bin's full report.
     pub results: PathBuf,
 }
@@ -156,6 +160,7 @@ impl EmptyBinSeedsSummary {
                     attempts: r.attempts.len(),
                     successes: r.successes,
                     wall_s: r.wall_s,
+                    failures: failure_counts(r),
                     results: bin_dir(out_dir, r.seed)
                         .join(EvalTask::EmptyBin.vis_dir_name())
                         .join("results.json"),
@@ -212,7 +217,7 @@ impl EmptyBinSeedsSummary {
     /// The table printed after a multi-seed run.
     pub fn table(&self) -> String {
         let mut s = format!(
-            "empty_bin with {} over {} seeds\n{:>10} {:>5} {:>6} {:>5} {:>9} {:>8}\n",
+            "empty_bin with {} over {} seeds\n{:>10} {:>5} {:>6} {:>5} {:>9} {:>8}  failures\n",
             self.model,
             self.bins.len(),
             "seed",
@@ -223,19 +228,31 @@ impl EmptyBinSeedsSummary {
             "wall"
         );
         for b in &self.bins {
+            let failures: Vec<String> =
+                b.failures.iter().map(|(r, n)| format!("{r} {n}")).collect();
             s += &format!(
-                "{:>10} {:>5} {:>6} {:>5} {:>6}/{:<2} {:>7.1}s\n",
+                "{:>10} {:>5} {:>6} {:>5} {:>6}/{:<2} {:>7.1}s  {}\n",
                 b.seed,
                 b.objects_left,
                 b.objects_moved,
                 b.objects_lost,
                 b.successes,
                 b.attempts,
-                b.wall_s
+                b.wall_s,
+                failures.join(", ")
             );
         }
         s + &self.verdict_line()
     }
+}
+
+fn failure_counts(report: &EvalReport) -> BTreeMap<String, usize> {
+    let mut counts = BTreeMap::new();
+    for a in report.attempts.iter().filter(|a| !a.success) {
+        let reason = a.failure_reason.as_deref().unwrap_or("unknown");
+        *counts.entry(reason.to_string()).or_insert(0) += 1;
+    }
+    counts
 }
 
 fn mean_and_worst(left: impl Iterator<Item = usize>) -> (f64, usize) {

@@ -91,6 +91,22 @@ fn bins_match_single_runs_and_the_summary_their_reports() {
         summary.worst_objects_left as u64,
         *lefts.iter().max().unwrap()
     );
+    // Failures by reason add up to the bin's failed attempts.
+    for b in &summary.bins {
+        let failed = read_json(&b.results)["attempts"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|a| a["success"] == false)
+            .count();
+        assert_eq!(
+            b.failures.values().sum::<usize>(),
+            failed,
+            "seed {}",
+            b.seed
+        );
+        assert_eq!(b.attempts - b.successes, failed);
+    }
     assert_eq!(
         summary.meets_target,
         summary.mean_objects_left <= 2.0 && summary.worst_objects_left <= 3
