@@ -307,8 +307,9 @@ enum BenchCommand {
     /// Median time of one 128x128 observation render + readback (RGB, depth, mask).
     /// The oracle empties the bin: all objects, 25 attempts, place on success, for each seed.
     OracleEmptyBin {
-        #[arg(long, num_args = 1.., default_values_t = [10000000u64, 1, 2, 3, 4])]
-        seeds: Vec<u64>,
+        /// Seeds separated by spaces, or lists as in `eval --seeds` (`homework`, `A..=B`, commas).
+        #[arg(long, num_args = 1.., value_parser = parse_seeds, default_value = "homework")]
+        seeds: Vec<Seeds>,
         #[arg(long, default_value_t = 25)]
         attempts: usize,
         #[command(flatten)]
@@ -476,7 +477,10 @@ fn run(cli: Cli) -> Result<()> {
             seeds,
             attempts,
             set,
-        })) => oracle_empty_bin(&seeds, attempts, &set),
+        })) => {
+            let seeds: Vec<u64> = seeds.into_iter().flat_map(|Seeds(s)| s).collect();
+            oracle_empty_bin(&seeds, attempts, &set)
+        }
         None => {
             if cli.headless {
                 bail!("nothing to do: name a subcommand (see `pickmap --help`)");
