@@ -2,7 +2,6 @@
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
 use serde::Serialize;
 
@@ -125,6 +124,7 @@ pub struct EmptyBinSeedsSummary {
     /// Mean at most the target mean and no bin above the target worst. Stated for the homework's
     /// five seeds; on other seeds it is the same rule applied to them.
     pub meets_target: bool,
+    /// The bins' wall times added up.
     pub wall_s: f64,
 }
 
@@ -146,8 +146,12 @@ pub enum EvalSeedsError {
 
 impl EmptyBinSeedsSummary {
     /// Summarises finished empty_bin reports, each written under `bin_dir(out_dir, seed)`.
-    pub fn from_reports(reports: &[EvalReport], out_dir: &Path) -> Result<Self, EvalSeedsError> {
-        let first = reports.first().ok_or(EvalSeedsError::NoSeeds)?;
+    pub fn from_reports<'a>(
+        reports: impl IntoIterator<Item = &'a EvalReport>,
+        out_dir: &Path,
+    ) -> Result<Self, EvalSeedsError> {
+        let reports: Vec<&EvalReport> = reports.into_iter().collect();
+        let first = *reports.first().ok_or(EvalSeedsError::NoSeeds)?;
         let bins = reports
             .iter()
             .map(|r| {
@@ -300,7 +304,6 @@ pub fn run_empty_bin_seeds(
         Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(write_err(&e)),
         _ => {}
     }
-    let start = Instant::now();
     let mut reports = Vec::with_capacity(seeds.len());
     for &seed in seeds {
         on_bin_start(seed);
@@ -313,8 +316,7 @@ pub fn run_empty_bin_seeds(
             make_policy(seed).map_err(|message| EvalSeedsError::Policy { seed, message })?;
         reports.push(run_eval(sim, renderer, &mut policy, &config, observer)?);
     }
-    let mut summary = EmptyBinSeedsSummary::from_reports(&reports, &template.out_dir)?;
-    summary.wall_s = start.elapsed().as_secs_f64();
+    let summary = EmptyBinSeedsSummary::from_reports(&reports, &template.out_dir)?;
     summary.write(&template.out_dir)?;
     Ok(summary)
 }

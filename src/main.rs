@@ -1100,12 +1100,6 @@ fn eval(args: EvalArgs) -> Result<()> {
     use pickmap::model::Net;
     use pickmap::scene::object_set::Split;
     let set = args.set.open()?;
-    if args.seeds.is_some() && args.task != EvalTask::EmptyBin {
-        bail!(
-            "--seeds is an empty_bin option; {} uses the homework's fixed seeds",
-            args.task.name()
-        );
-    }
     let (policy, checkpoint, default_out) = match args.model.as_str() {
         "random" => (random_policy(args.seed), None, PathBuf::from("out/random")),
         name => {

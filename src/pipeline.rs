@@ -262,12 +262,10 @@ pub fn run_pipeline(
             ));
             evals.push((name.clone(), report));
         }
-        let bins: Vec<EvalReport> = evals
-            .iter()
+        let bins = (evals.iter())
             .filter(|(n, r)| n == name && r.task == EvalTask::EmptyBin)
-            .map(|(_, r)| r.clone())
-            .collect();
-        let summary = EmptyBinSeedsSummary::from_reports(&bins, &out.join(name))?;
+            .map(|(_, r)| r);
+        let summary = EmptyBinSeedsSummary::from_reports(bins, &out.join(name))?;
         summary.write(&out.join(name))?;
         log(&format!("{name} empty_bin {}", summary.verdict_line()));
         bin_summaries.push((name.clone(), summary));
