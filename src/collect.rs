@@ -11,20 +11,16 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
+use crate::attempt::{Attempt, AttemptError, BinObserver, BinSpec, run_bin};
 use crate::camera::Camera;
 use crate::dataset::labels::{
     FAILURES_FILE, LABELS_FILE, Labels, LabelsError, failure_image_name, image_name,
     save_png_atomic,
 };
-use crate::eval::pass_over_unexecutable;
-use crate::grasp::ImageGrasp;
-use crate::model::Net;
-use crate::model::predict::predict;
-use crate::observation::Observation;
-use crate::oracle_picker::{OraclePicker, PickAttempt, PickError};
+use crate::policy::{OraclePolicy, Policy};
 use crate::render::Renderer;
-use crate::sim::task::{FailureReason, GraspOutcome};
-use crate::sim::{Sim, SimError};
+use crate::sim::Sim;
+use crate::sim::task::FailureReason;
 
 #[derive(Debug, Clone)]
 pub struct CollectConfig {
@@ -60,39 +56,7 @@ pub enum CollectError {
     #[error(transparent)]
     Labels(#[from] LabelsError),
     #[error(transparent)]
-    Sim(#[from] SimError),
-    #[error(transparent)]
-    Pick(#[from] PickError),
-    #[error(transparent)]
-    Render(#[from] crate::render::RenderError),
-    #[error("the model failed on attempt {attempt} of bin {scene}: {source}")]
-    Model {
-        scene: usize,
-        attempt: usize,
-        source: candle_core::Error,
-    },
-}
-
-/// Who chooses the grasps.
-pub enum CollectPolicy {
-    /// The oracle (ground truth); a label needs the lifted object to be the one it aimed at.
-    Oracle,
-    /// A trained network, with failure suppression over its last `n_past_actions` attempts in the
-    /// bin; any lift is a label (the robot's own successful trial).
-    Model {
-        net: Box<Net>,
-        n_past_actions: usize,
-    },
-}
-
-/// One attempt of either policy.
-struct Trial {
-    observation: Observation,
-    grasp: ImageGrasp,
-    /// The object the policy aimed at, when it knows (the oracle).
-    aimed_at: Option<String>,
-    /// None when the grasp pixel had no usable depth (nothing was executed).
-    outcome: Option<GraspOutcome>,
+    Attempt(#[from] AttemptError),
 }
 
 /// Counts of a collection run.
@@ -137,15 +101,17 @@ pub fn collect_clutter_labels(
     config: &CollectConfig,
     progress: impl FnMut(&CollectProgress),
 ) -> Result<CollectReport, CollectError> {
-    collect_labels(sim, renderer, config, &mut CollectPolicy::Oracle, progress)
+    collect_labels(sim, renderer, config, &mut OraclePolicy, progress)
 }
 
-/// [`collect_clutter_labels`] with any [`CollectPolicy`].
+/// [`collect_clutter_labels`] with any policy. A policy that names the object it aimed at (the
+/// oracle) makes a label only when it lifted that object; for the others (a trained network trying
+/// grasps itself) every lift is a label.
 pub fn collect_labels(
     sim: &mut Sim,
     renderer: &mut Renderer,
     config: &CollectConfig,
-    policy: &mut CollectPolicy,
+    policy: &mut dyn Policy,
     mut progress: impl FnMut(&CollectProgress),
 ) -> Result<CollectReport, CollectError> {
     let out_json = config.out_dir.join(LABELS_FILE);
@@ -168,128 +134,96 @@ pub fn collect_labels(
     for scene in 0..config.scenes {
         let seed = config.first_seed + scene as u64;
         let objects = scene_objects(config, seed);
-        sim.reset(seed, &objects)?;
         report.objects_dropped += objects.len();
-        let mut picker = OraclePicker::new(objects.len());
-        let mut past: Vec<ImageGrasp> = Vec::new();
-        for attempt in 0..config.attempts_per_scene {
-            let trial = match policy {
-                CollectPolicy::Oracle => match picker.attempt_observed(sim, renderer, &camera)? {
-                    (_, PickAttempt::NoPick) => None,
-                    (
-                        observation,
-                        PickAttempt::Tried {
-                            mask_id,
-                            image_grasp,
-                            grasp,
-                            ..
-                        },
-                    ) => Some(Trial {
-                        observation,
-                        grasp: image_grasp,
-                        aimed_at: sim.object_name_for_mask(mask_id).map(str::to_string),
-                        outcome: Some(grasp),
-                    }),
-                },
-                // Like empty_bin, the model stops when tote 1 is empty (the oracle stops when it
-                // sees nothing it can grasp).
-                CollectPolicy::Model { .. } if sim.counts().in_tote_1 == 0 => None,
-                CollectPolicy::Model {
-                    net,
-                    n_past_actions,
-                } => {
-                    let observation = renderer.observe(&sim.snapshot(false), &camera)?;
-                    let recent = &past[past.len().saturating_sub(*n_past_actions)..];
-                    let mut prediction =
-                        predict(net, &observation.rgb_image(), recent).map_err(|source| {
-                            CollectError::Model {
-                                scene,
-                                attempt,
-                                source,
-                            }
-                        })?;
-                    // As in eval: picks the arm cannot make give way to the next best.
-                    pass_over_unexecutable(&mut prediction, &observation, &camera, sim, recent);
-                    let grasp = prediction.grasp;
-                    past.push(grasp);
-                    let outcome = observation.world_grasp(&camera, &grasp).ok().map(|world| {
-                        let outcome = sim.execute_grasp(&world);
-                        if outcome.success {
-                            sim.execute_place();
-                        }
-                        outcome
-                    });
-                    Some(Trial {
-                        observation,
-                        grasp,
-                        aimed_at: None,
-                        outcome,
-                    })
-                }
-            };
-            let Some(trial) = trial else { break };
-            report.attempts += 1;
-            let lifted = trial
-                .outcome
-                .as_ref()
-                .filter(|o| o.success)
-                .and_then(|o| o.object.clone());
-            let labelled = match (&lifted, &trial.aimed_at) {
-                (Some(held), Some(aimed)) => held == aimed,
-                (Some(_), None) => true,
-                (None, _) => false,
-            };
-            if lifted.is_some() && !labelled {
-                report.wrong_object += 1;
-            }
-            // Unreachable and stuck-in-gripper attempts say nothing about the pixel tried.
-            let failure = (trial.outcome.as_ref().and_then(|o| o.reason)).filter(|r| {
-                matches!(
-                    r,
-                    FailureReason::Missed | FailureReason::Slipped | FailureReason::Collision
-                )
-            });
-            let append =
-                |list: &mut Labels, file, name_of: fn(&str, usize) -> String, key: &str| {
-                    save_png_atomic(
-                        &config.out_dir.join(name_of(key, list.count(key))),
-                        &trial.observation.rgb_image(),
-                    )?;
-                    list.by_object
-                        .entry(key.to_string())
-                        .or_default()
-                        .push(trial.grasp);
-                    list.save_file(&config.out_dir, file)
-                };
-            if let Some(reason) = failure {
-                append(
-                    &mut failures,
-                    FAILURES_FILE,
-                    failure_image_name,
-                    reason.name(),
-                )?;
-                *report
-                    .failures_by_reason
-                    .entry(reason.name().to_string())
-                    .or_default() += 1;
-            }
-            if let (true, Some(name)) = (labelled, &lifted) {
-                append(&mut labels, LABELS_FILE, image_name, name)?;
-                report.labels_added += 1;
-                *report.added_by_object.entry(name.clone()).or_default() += 1;
-            }
-            progress(&CollectProgress {
-                scene,
-                seed,
-                attempt,
-                target: trial.aimed_at.or(lifted),
-                labelled,
-            });
-        }
+        let bin = BinSpec {
+            seed,
+            objects: &objects,
+            attempts: config.attempts_per_scene,
+            visualisation_dir: None,
+        };
+        let mut saver = LabelSaver {
+            config,
+            labels: &mut labels,
+            failures: &mut failures,
+            report: &mut report,
+            scene,
+            seed,
+            progress: &mut progress,
+        };
+        run_bin(sim, renderer, &camera, policy, &bin, &mut saver)?;
         report.left_per_scene.push(sim.counts().in_tote_1);
         report.scenes += 1;
     }
     Ok(report)
+}
+
+/// Saves each attempt of a bin as it finishes: a lift as a label, a telling failure in failures.json.
+struct LabelSaver<'a, P> {
+    config: &'a CollectConfig,
+    labels: &'a mut Labels,
+    failures: &'a mut Labels,
+    report: &'a mut CollectReport,
+    scene: usize,
+    seed: u64,
+    progress: &'a mut P,
+}
+
+impl<P: FnMut(&CollectProgress)> BinObserver<CollectError> for LabelSaver<'_, P> {
+    fn attempt(&mut self, attempt: &Attempt, _sim: &Sim) -> Result<(), CollectError> {
+        let record = &attempt.record;
+        self.report.attempts += 1;
+        let lifted = record.object.clone().filter(|_| record.success);
+        let labelled = match (&lifted, attempt.choice.target_mask) {
+            (Some(held), Some(_)) => record.aimed_at.as_ref() == Some(held),
+            (Some(_), None) => true,
+            (None, _) => false,
+        };
+        if lifted.is_some() && !labelled {
+            self.report.wrong_object += 1;
+        }
+        // Unreachable and stuck-in-gripper attempts say nothing about the pixel tried.
+        let failure = [
+            FailureReason::Missed,
+            FailureReason::Slipped,
+            FailureReason::Collision,
+        ]
+        .into_iter()
+        .find(|r| record.failure_reason.as_deref() == Some(r.name()));
+        let out_dir = &self.config.out_dir;
+        let rgb = attempt.observation.rgb_image();
+        let append = |list: &mut Labels, file, name_of: fn(&str, usize) -> String, key: &str| {
+            save_png_atomic(&out_dir.join(name_of(key, list.count(key))), &rgb)?;
+            list.by_object
+                .entry(key.to_string())
+                .or_default()
+                .push(record.image_grasp);
+            list.save_file(out_dir, file)
+        };
+        if let Some(reason) = failure {
+            append(
+                self.failures,
+                FAILURES_FILE,
+                failure_image_name,
+                reason.name(),
+            )?;
+            *(self.report.failures_by_reason)
+                .entry(reason.name().to_string())
+                .or_default() += 1;
+        }
+        if let (true, Some(name)) = (labelled, &lifted) {
+            append(self.labels, LABELS_FILE, image_name, name)?;
+            self.report.labels_added += 1;
+            *self.report.added_by_object.entry(name.clone()).or_default() += 1;
+        }
+        (self.progress)(&CollectProgress {
+            scene: self.scene,
+            seed: self.seed,
+            attempt: record.index,
+            target: record.aimed_at.clone().or(lifted),
+            labelled,
+        });
+        Ok(())
+    }
 }
 
 /// The objects of the scene with `seed`: the config's, then its seeded draw of extras.

@@ -7,8 +7,9 @@ use serde::Serialize;
 
 use crate::dataset::labels::write_atomic;
 use crate::eval::{
-    EMPTY_BIN_SEED, EvalConfig, EvalError, EvalObserver, EvalReport, EvalTask, Policy, run_eval,
+    EMPTY_BIN_SEED, EvalConfig, EvalError, EvalObserver, EvalReport, EvalTask, run_eval,
 };
+use crate::policy::Policy;
 use crate::render::Renderer;
 use crate::sim::Sim;
 
@@ -281,7 +282,7 @@ fn meets_target(mean: f64, worst: usize) -> bool {
 pub fn run_empty_bin_seeds(
     sim: &mut Sim,
     renderer: &mut Renderer,
-    make_policy: &mut dyn FnMut(u64) -> Result<Policy, String>,
+    make_policy: &mut dyn FnMut(u64) -> Result<Box<dyn Policy>, String>,
     template: &EvalConfig,
     seeds: &[u64],
     on_bin_start: &mut dyn FnMut(u64),
@@ -314,7 +315,7 @@ pub fn run_empty_bin_seeds(
         };
         let mut policy =
             make_policy(seed).map_err(|message| EvalSeedsError::Policy { seed, message })?;
-        reports.push(run_eval(sim, renderer, &mut policy, &config, observer)?);
+        reports.push(run_eval(sim, renderer, policy.as_mut(), &config, observer)?);
     }
     let summary = EmptyBinSeedsSummary::from_reports(&reports, &template.out_dir)?;
     summary.write(&template.out_dir)?;

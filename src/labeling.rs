@@ -9,9 +9,10 @@ use std::path::PathBuf;
 
 use serde::Serialize;
 
+use crate::attempt::{AttemptError, AttemptRecord, AttemptSpec, run_attempt};
 use crate::camera::Camera;
 use crate::dataset::labels::{Labels, LabelsError, image_name, save_png_atomic};
-use crate::oracle;
+use crate::policy::{Explanation, OraclePolicy};
 use crate::render::{RenderError, Renderer};
 use crate::sim::task::FailureReason;
 use crate::sim::{Sim, SimError};
@@ -60,7 +61,7 @@ pub enum LabelingError {
     #[error(transparent)]
     Render(#[from] RenderError),
     #[error(transparent)]
-    GraspPixel(#[from] crate::observation::GraspPixelError),
+    Attempt(#[from] AttemptError),
 }
 
 /// One labeled or failed scene, for progress reports.
@@ -134,6 +135,9 @@ pub fn label_with_oracle(
     Ok(all_stats)
 }
 
+/// Tries the oracle's candidates on the scene with `seed`, one per reset of the same scene (the
+/// oracle takes its next candidate after each failure), until one lifts `name` or `max_tries` or the
+/// candidates run out. Returns whether a label was saved and the tries made.
 #[allow(clippy::too_many_arguments)]
 fn label_scene(
     sim: &mut Sim,
@@ -146,39 +150,68 @@ fn label_scene(
     save_image: impl Fn(&image::RgbImage) -> Result<(), LabelsError>,
     labels: &mut Labels,
 ) -> Result<(bool, usize), LabelingError> {
-    sim.reset(seed, &[name.to_string()])?;
-    let observation = renderer.observe(&sim.snapshot(false), camera)?;
-    let candidates = oracle::candidates(&observation, camera, 1);
-    for (k, candidate) in candidates.iter().take(config.max_tries).enumerate() {
-        if k > 0 {
-            sim.reset(seed, &[name.to_string()])?; // the same scene again
-        }
+    let mut tries: Vec<AttemptRecord> = Vec::new();
+    while tries.len() < config.max_tries {
+        sim.reset(seed, &[name.to_string()])?; // the same scene again
+        let spec = AttemptSpec {
+            index: tries.len(),
+            target_object: Some(name.to_string()),
+            scene_seed: seed,
+            place: false,
+            visualisation: None,
+        };
+        let Some(attempt) = run_attempt(
+            sim,
+            renderer,
+            camera,
+            &mut OraclePolicy,
+            &tries,
+            &spec,
+            &mut |_| {},
+        )?
+        else {
+            break; // no candidate at all
+        };
         stats.attempts += 1;
-        let g = candidate.grasp;
-        let world = observation.world_grasp(camera, &g)?;
-        let outcome = sim.execute_grasp(&world);
-        if outcome.success && outcome.object.as_deref() == Some(name) {
-            if k == 0 {
+        let record = attempt.record;
+        if record.success && record.object.as_deref() == Some(name) {
+            if tries.is_empty() {
                 stats.first_try_successes += 1;
             }
-            save_image(&observation.rgb_image())?;
+            save_image(&attempt.observation.rgb_image())?;
             labels
                 .by_object
                 .entry(name.to_string())
                 .or_default()
-                .push(g);
+                .push(record.image_grasp);
             labels.save(&config.out_dir)?;
             stats.new_labels += 1;
-            return Ok((true, k + 1));
+            return Ok((true, tries.len() + 1));
         }
-        match outcome.reason {
-            Some(FailureReason::Missed) => stats.missed += 1,
+        let reason = [
+            FailureReason::Missed,
+            FailureReason::Slipped,
+            FailureReason::Unreachable,
+            FailureReason::Collision,
+        ]
+        .into_iter()
+        .find(|r| record.failure_reason.as_deref() == Some(r.name()));
+        match reason {
             Some(FailureReason::Slipped) => stats.slipped += 1,
             Some(FailureReason::Unreachable) => stats.unreachable += 1,
             Some(FailureReason::Collision) => stats.collision += 1,
-            // Held nothing new (something else, or an object wedged from before).
-            Some(FailureReason::StuckInGripper) | None => stats.missed += 1,
+            // Missed, held nothing new (something else, or an object wedged from before), or no
+            // usable pixel.
+            _ => stats.missed += 1,
+        }
+        let candidates = match &attempt.choice.explanation {
+            Explanation::Candidates { list, .. } => list.len(),
+            _ => usize::MAX,
+        };
+        tries.push(record);
+        if tries.len() >= candidates {
+            break; // every candidate tried once
         }
     }
-    Ok((false, candidates.len().min(config.max_tries)))
+    Ok((false, tries.len()))
 }

@@ -20,8 +20,10 @@
 //! [`kinematics`] (URDF-chain and UR5 DH forward kinematics), [`render`] (the only module that
 //! names wgpu), [`observation`] and [`vision`].
 
+pub mod attempt;
 pub mod background;
 pub mod camera;
+pub mod clutter;
 pub mod collect;
 pub mod dataset;
 pub mod eval;
@@ -35,12 +37,13 @@ pub mod malloc_tuning;
 pub mod model;
 pub mod observation;
 pub mod oracle;
-pub mod oracle_picker;
 pub mod pipeline;
+pub mod policy;
 pub mod render;
 pub mod scene;
 pub mod scene_setup;
 pub mod session;
 pub mod sim;
+pub mod stats;
 pub mod train;
 pub mod vision;

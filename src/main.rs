@@ -9,7 +9,6 @@ use clap::{Args, Parser, Subcommand};
 use pickmap::camera::{Camera, OrbitCamera};
 use pickmap::grasp::ImageGrasp;
 use pickmap::kinematics::ur5;
-use pickmap::oracle_picker::PickAttempt;
 use pickmap::render::{Gpu, Renderer};
 use pickmap::scene::ObjectSet;
 use pickmap::scene::object_set::assets_dir;
@@ -163,7 +162,8 @@ struct PipelineArgs {
 
 #[derive(Args)]
 struct EvalArgs {
-    /// affordance, action_regression, affordance_improved, or random (the baseline).
+    /// oracle, random (the baseline), affordance, action_regression, affordance_improved, or the path
+    /// of a checkpoint whose .json sidecar names its kind.
     #[arg(long, default_value = "affordance")]
     model: String,
     /// pick_training, pick_testing or empty_bin.
@@ -304,17 +304,11 @@ fn parse_grasp(s: &str) -> Result<ImageGrasp, String> {
 
 #[derive(Subcommand)]
 enum BenchCommand {
-    /// Median time of one 128x128 observation render + readback (RGB, depth, mask).
-    /// The oracle empties the bin: all objects, 25 attempts, place on success, for each seed.
-    OracleEmptyBin {
-        /// Seeds separated by spaces, or lists as in `eval --seeds` (`homework`, `A..=B`, commas).
-        #[arg(long, num_args = 1.., value_parser = parse_seeds, default_value = "homework")]
-        seeds: Vec<Seeds>,
-        #[arg(long, default_value_t = 25)]
-        attempts: usize,
-        #[command(flatten)]
-        set: ObjectSetArg,
-    },
+    /// Clutter benchmark: every policy empties the same seeded bins (all objects, place on
+    /// success), on worker threads; objects left (mean, standard error, 95 % interval, worst), grasp
+    /// success, declutter rate, lost, transport, and paired differences, in DIR/clutter.md and
+    /// DIR/clutter.json.
+    Clutter(ClutterArgs),
     /// Median time of a batch-8 MiniUNet training step (forward, BCE, backward, Adam) and of an
     /// 8-rotation inference batch at 128 x 128, with the fast CPU ops (and candle's stock ops with --stock).
     Train {
@@ -337,6 +331,7 @@ enum BenchCommand {
         #[command(flatten)]
         set: ObjectSetArg,
     },
+    /// Median time of one 128x128 observation render + readback (RGB, depth, mask).
     Render {
         #[arg(long, default_value_t = 200)]
         iterations: usize,
@@ -345,6 +340,45 @@ enum BenchCommand {
         #[command(flatten)]
         set: ObjectSetArg,
     },
+}
+
+#[derive(Args)]
+struct ClutterArgs {
+    /// oracle, random, affordance, affordance_improved, action_regression, or the path of a
+    /// checkpoint (its kind read from the .json sidecar beside it). Repeat for several policies:
+    /// every policy sees the same bins.
+    #[arg(long = "policy", required = true, value_name = "P")]
+    policies: Vec<String>,
+    /// Bins, with seeds first-seed, first-seed + 1, ...
+    #[arg(long, default_value_t = pickmap::clutter::DEFAULT_BINS)]
+    bins: usize,
+    /// Seed of the first bin (evaluation bins start at 50000000, validation bins at 40000000).
+    #[arg(long, default_value_t = pickmap::clutter::EVALUATION_FIRST_SEED)]
+    first_seed: u64,
+    /// Instead of --bins and --first-seed: a seed list as in `eval --seeds` (`homework`, `A..=B`,
+    /// commas).
+    #[arg(long, conflicts_with_all = ["bins", "first_seed"], value_parser = parse_seeds)]
+    seeds: Option<Seeds>,
+    /// Attempt budget per bin.
+    #[arg(long, default_value_t = pickmap::eval::EMPTY_BIN_ATTEMPTS)]
+    attempts: usize,
+    /// Failure suppression of the learned policies: the last K attempts of the bin (0: off).
+    #[arg(long = "n-past-actions", alias = "n_past_actions", default_value_t = 0)]
+    n_past_actions: usize,
+    /// Worker threads, each with its own simulator and renderer (default: the number of cores).
+    #[arg(long)]
+    jobs: Option<usize>,
+    #[command(flatten)]
+    set: ObjectSetArg,
+    /// Objects dropped into every bin (default: every object of the set).
+    #[arg(long, num_args = 1.., value_name = "NAME")]
+    objects: Vec<String>,
+    /// Folder of the shipped models (<data>/<model>/best.safetensors).
+    #[arg(long, default_value = "data")]
+    data: PathBuf,
+    /// Where clutter.md and clutter.json go.
+    #[arg(long, default_value = "out/clutter")]
+    out: PathBuf,
 }
 
 #[derive(Args, Clone, Default)]
@@ -473,14 +507,7 @@ fn run(cli: Cli) -> Result<()> {
             stock,
             python,
         })) => bench_train(steps, stock, &python),
-        Some(Command::Bench(BenchCommand::OracleEmptyBin {
-            seeds,
-            attempts,
-            set,
-        })) => {
-            let seeds: Vec<u64> = seeds.into_iter().flat_map(|Seeds(s)| s).collect();
-            oracle_empty_bin(&seeds, attempts, &set)
-        }
+        Some(Command::Bench(BenchCommand::Clutter(args))) => bench_clutter(args),
         None => {
             if cli.headless {
                 bail!("nothing to do: name a subcommand (see `pickmap --help`)");
@@ -720,7 +747,7 @@ fn grasp(args: GraspArgs) -> Result<()> {
 }
 
 fn collect(args: CollectArgs) -> Result<()> {
-    use pickmap::collect::{CollectConfig, CollectPolicy, collect_labels};
+    use pickmap::collect::{CollectConfig, collect_labels};
     use pickmap::scene::procedural::PROCEDURAL_PREFIX;
     let set = args.set.open()?;
     let is_procedural = |n: &String| n.starts_with(PROCEDURAL_PREFIX);
@@ -759,8 +786,8 @@ fn collect(args: CollectArgs) -> Result<()> {
         base_dir: (!args.no_base).then(|| args.base.clone()),
         out_dir: args.out.clone(),
     };
-    let mut policy = match &args.policy {
-        None => CollectPolicy::Oracle,
+    let mut policy: Box<dyn pickmap::policy::Policy> = match &args.policy {
+        None => Box::new(pickmap::policy::OraclePolicy),
         Some(path) => {
             let (net, _) = pickmap::model::Net::load(
                 pickmap::model::ModelKind::Affordance,
@@ -768,14 +795,16 @@ fn collect(args: CollectArgs) -> Result<()> {
                 &candle_core::Device::Cpu,
             )
             .with_context(|| format!("loading the --policy checkpoint {}", path.display()))?;
-            CollectPolicy::Model {
-                net: Box::new(net),
-                n_past_actions: args.n_past_actions,
-            }
+            Box::new(pickmap::policy::LearnedPolicy::new(
+                net,
+                "self-supervised",
+                args.n_past_actions,
+                Some(path.clone()),
+            ))
         }
     };
     let start = Instant::now();
-    let report = collect_labels(&mut sim, &mut renderer, &config, &mut policy, |p| {
+    let report = collect_labels(&mut sim, &mut renderer, &config, policy.as_mut(), |p| {
         if p.attempt == 0 {
             println!("bin {} (seed {})", p.scene + 1, p.seed);
         }
@@ -920,17 +949,32 @@ fn bench_sim(attempts: usize, seed: u64, set: &ObjectSetArg) -> Result<()> {
     let mut renderer = Renderer::new(Gpu::headless()?);
     let mut attempt_times = Vec::new();
     let mut cycle_times = Vec::new();
-    let mut picker = pickmap::oracle_picker::OraclePicker::new(names.len());
-    for _ in 0..attempts {
+    let mut history = Vec::new();
+    for index in 0..attempts {
         let start = Instant::now();
-        match picker.attempt(&mut sim, &mut renderer, &camera)? {
-            PickAttempt::NoPick => break,
-            PickAttempt::Tried { place: Some(_), .. } => {
-                cycle_times.push(start.elapsed().as_secs_f64())
-            }
-            PickAttempt::Tried { .. } => {}
+        let spec = pickmap::attempt::AttemptSpec {
+            index,
+            target_object: None,
+            scene_seed: seed,
+            place: true,
+            visualisation: None,
+        };
+        let policy = &mut pickmap::policy::OraclePolicy;
+        let attempt = pickmap::attempt::run_attempt(
+            &mut sim,
+            &mut renderer,
+            &camera,
+            policy,
+            &history,
+            &spec,
+            &mut |_| {},
+        )?;
+        let Some(attempt) = attempt else { break };
+        if attempt.record.placed_in_tote_2.is_some() {
+            cycle_times.push(start.elapsed().as_secs_f64());
         }
         attempt_times.push(start.elapsed().as_secs_f64());
+        history.push(attempt.record);
     }
     let median = |v: &mut Vec<f64>| {
         v.sort_by(f64::total_cmp);
@@ -946,52 +990,95 @@ fn bench_sim(attempts: usize, seed: u64, set: &ObjectSetArg) -> Result<()> {
     Ok(())
 }
 
-/// Empties tote 1 with the oracle in the homework's empty-bin protocol and prints what is left.
-fn oracle_empty_bin(seeds: &[u64], attempts: usize, set: &ObjectSetArg) -> Result<()> {
-    let set = set.open()?;
-    let names = set.names.clone();
-    let mut sim = load_sim(&set, &names)?;
-    let camera = Camera::homework_top_down();
-    let mut renderer = Renderer::new(Gpu::headless()?);
-    let (mut total_left, mut lifts, mut arrived) = (0usize, 0usize, 0usize);
-    for &seed in seeds {
-        let start = Instant::now();
-        sim.reset(seed, &names)?;
-        let mut picker = pickmap::oracle_picker::OraclePicker::new(names.len());
-        let mut used = 0;
-        for _ in 0..attempts {
-            match picker.attempt(&mut sim, &mut renderer, &camera)? {
-                PickAttempt::NoPick => break,
-                PickAttempt::Tried { place, .. } => {
-                    used += 1;
-                    if let Some(p) = place {
-                        lifts += 1;
-                        arrived += p.in_tote_2 as usize;
-                    }
-                }
-            }
-        }
-        let counts = sim.counts();
-        total_left += counts.in_tote_1;
-        let left: Vec<&str> = sim
-            .objects()
-            .iter()
-            .filter(|o| pickmap::scene::workcell::Tote::One.contains(&sim.object_position(o)))
-            .map(|o| o.name.as_str())
-            .collect();
-        println!(
-            "seed {seed}: {} left in tote 1, {} in tote 2, {} elsewhere after {used} attempts ({:.1} s wall); left: {}",
-            counts.in_tote_1,
-            counts.in_tote_2,
-            counts.elsewhere,
-            start.elapsed().as_secs_f64(),
-            left.join(", ")
-        );
-    }
+fn bench_clutter(args: ClutterArgs) -> Result<()> {
+    use pickmap::clutter::{ClutterConfig, run_clutter};
+    use pickmap::policy::PolicySpec;
+    let set = args.set.open()?;
+    let objects = object_names(&set, &args.objects)?;
+    let policies = (args.policies.iter())
+        .map(|p| PolicySpec::parse(p, &args.data))
+        .collect::<Result<Vec<_>, _>>()?;
+    let seeds = match args.seeds {
+        Some(Seeds(seeds)) => seeds,
+        None => (0..args.bins as u64)
+            .map(|i| args.first_seed.saturating_add(i))
+            .collect(),
+    };
+    let jobs = args
+        .jobs
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let config = ClutterConfig {
+        policies,
+        seeds,
+        attempts: args.attempts,
+        n_past_actions: args.n_past_actions,
+        jobs,
+        objects: objects.clone(),
+        object_set: set.dir.clone(),
+        out_dir: args.out.clone(),
+        command_line: std::env::args().collect::<Vec<_>>().join(" "),
+    };
+    // Everything that can be wrong is said before the first bin (and before the GPU starts).
+    config.validate()?;
+    let workcell = pickmap::scene::Workcell::load(&assets_dir()).context("loading the workcell")?;
+    let models = (objects.iter())
+        .map(|n| set.load(n))
+        .collect::<Result<Vec<_>, _>>()?;
+    let gpu = Gpu::headless()?;
+    let total = config.policies.len() * config.seeds.len();
+    let interactive = std::io::IsTerminal::is_terminal(&std::io::stderr());
+    let bar = if interactive {
+        indicatif::ProgressBar::new(total as u64).with_style(
+            indicatif::ProgressStyle::with_template(
+                "{bar:30} {pos}/{len} bins {msg} [{elapsed_precise} elapsed, ETA {eta_precise}]",
+            )
+            .expect("valid template"),
+        )
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
     println!(
-        "mean objects left {:.2} over {} seeds; transport: {arrived}/{lifts} successful lifts arrived in tote 2",
-        total_left as f64 / seeds.len().max(1) as f64,
-        seeds.len()
+        "{} policies x {} bins ({} objects, at most {} attempts) on {} worker(s), {}",
+        config.policies.len(),
+        config.seeds.len(),
+        objects.len(),
+        config.attempts,
+        config.jobs.min(total),
+        gpu.describe()
+    );
+    let make_sim = || pickmap::sim::Sim::new(workcell.clone(), models.clone());
+    let report = run_clutter(&config, &gpu, &make_sim, &|done| {
+        let r = done.record;
+        let line = format!(
+            "[{}/{}] {} seed {}: {} left, {} moved, {} lost, {}/{} successes ({:.1} s)",
+            done.done,
+            done.total,
+            done.policy,
+            r.seed,
+            r.left,
+            r.moved,
+            r.lost,
+            r.successes,
+            r.attempts,
+            r.wall_s
+        );
+        if interactive {
+            bar.set_position(done.done as u64);
+            bar.println(line);
+        } else {
+            println!("{line}");
+        }
+    })
+    .with_context(|| format!("running the clutter benchmark into {}", args.out.display()))?;
+    bar.finish_and_clear();
+    println!("{}", report.terminal_summary());
+    println!(
+        "wall time {:.1} s; wrote {} and {}",
+        report.wall_s,
+        args.out
+            .join(pickmap::clutter::report::MARKDOWN_FILE)
+            .display(),
+        args.out.join(pickmap::clutter::report::JSON_FILE).display()
     );
     Ok(())
 }
@@ -1096,29 +1183,39 @@ fn pipeline(args: PipelineArgs) -> Result<()> {
 }
 
 fn eval(args: EvalArgs) -> Result<()> {
-    use pickmap::eval::{EvalConfig, EvalTask, Policy, random_policy, run_eval};
-    use pickmap::model::Net;
+    use pickmap::eval::{EvalConfig, EvalTask, run_eval};
+    use pickmap::policy::PolicySpec;
     use pickmap::scene::object_set::Split;
     let set = args.set.open()?;
-    let (policy, checkpoint, default_out) = match args.model.as_str() {
-        "random" => (random_policy(args.seed), None, PathBuf::from("out/random")),
-        name => {
-            let (kind, dir) = pickmap::model::named_model(name).map_err(anyhow::Error::msg)?;
-            let path = args
-                .checkpoint
-                .clone()
-                .unwrap_or_else(|| PathBuf::from("data").join(dir).join("best.safetensors"));
-            let (net, _) =
-                Net::load(kind, &path, &candle_core::Device::Cpu).with_context(|| {
-                    format!(
-                        "loading the {name} checkpoint (train one with `pickmap train --model {}`)",
-                        kind.name()
-                    )
-                })?;
-            let out = path.parent().map(PathBuf::from).unwrap_or_default();
-            (Policy::Model(net), Some(path), out)
-        }
+    let spec = match (
+        PolicySpec::parse(&args.model, std::path::Path::new("data"))?,
+        &args.checkpoint,
+    ) {
+        (PolicySpec::Model { label, kind, .. }, Some(path)) => PolicySpec::Model {
+            label,
+            kind,
+            checkpoint: path.clone(),
+        },
+        (other, Some(_)) => bail!("--checkpoint is for trained models, not {}", other.label()),
+        (spec, None) => spec,
     };
+    let default_out = match spec.checkpoint() {
+        Some(path) => path.parent().map(PathBuf::from).unwrap_or_default(),
+        None => PathBuf::from("out").join(spec.label()),
+    };
+    let build = |seed: u64| {
+        spec.build(args.n_past_actions, seed)
+            .map_err(|e| match &spec {
+                PolicySpec::Model { kind, .. } => anyhow::Error::new(e).context(format!(
+                    "loading the {} policy (train one with `pickmap train --model {}`)",
+                    spec.label(),
+                    kind.name()
+                )),
+                _ => anyhow::Error::new(e),
+            })
+    };
+    // Fails here, before the simulator and the GPU start, on a missing or bad checkpoint.
+    let mut policy = build(args.seed)?;
     let objects = match args.task {
         EvalTask::PickTraining => set.names_in(Split::Train),
         EvalTask::PickTesting => set.names_in(Split::Test),
@@ -1132,27 +1229,40 @@ fn eval(args: EvalArgs) -> Result<()> {
         empty_bin_attempts: args.attempts,
         n_past_actions: args.n_past_actions,
         out_dir: args.out.clone().unwrap_or(default_out),
-        checkpoint,
+        checkpoint: spec.checkpoint().map(PathBuf::from),
         command_line: std::env::args().collect::<Vec<_>>().join(" "),
     };
     let mut sim = load_sim(&set, &objects)?;
     let mut renderer = Renderer::new(Gpu::headless()?);
+    let print_attempt = &mut |a: &pickmap::eval::AttemptRecord, _: &pickmap::sim::Sim| {
+        println!("attempt {}", a.summary_line())
+    };
     if let Some(Seeds(seeds)) = &args.seeds {
-        let kind = match &policy {
-            Policy::Model(net) => Some(net.kind()),
-            Policy::Random(_) => None,
-        };
-        return eval_seeds(kind, &config, seeds, &mut sim, &mut renderer);
+        let summary = pickmap::eval_seeds::run_empty_bin_seeds(
+            &mut sim,
+            &mut renderer,
+            &mut |seed| build(seed).map_err(|e| format!("{e:#}")),
+            &config,
+            seeds,
+            &mut |seed| println!("== empty_bin seed {seed}"),
+            print_attempt,
+        )?;
+        println!("{}", summary.table());
+        println!(
+            "wrote {}",
+            config
+                .out_dir
+                .join(pickmap::eval_seeds::SUMMARY_FILE)
+                .display()
+        );
+        return Ok(());
     }
-    let mut policy = policy;
     let report = run_eval(
         &mut sim,
         &mut renderer,
-        &mut policy,
+        policy.as_mut(),
         &config,
-        &mut |a: &pickmap::eval::AttemptRecord, _: &pickmap::sim::Sim| {
-            println!("attempt {}", a.summary_line())
-        },
+        print_attempt,
     )?;
     println!("{}", report.summary());
     println!(
@@ -1161,46 +1271,6 @@ fn eval(args: EvalArgs) -> Result<()> {
             .out_dir
             .join(args.task.vis_dir_name())
             .join("results.json")
-            .display()
-    );
-    Ok(())
-}
-
-/// `eval --seeds`: one empty_bin per seed, each with a fresh policy (a model loaded anew from its
-/// checkpoint, the random baseline seeded with the bin's seed), as a single `--seed` run would.
-fn eval_seeds(
-    model: Option<pickmap::model::ModelKind>,
-    config: &pickmap::eval::EvalConfig,
-    seeds: &[u64],
-    sim: &mut pickmap::sim::Sim,
-    renderer: &mut Renderer,
-) -> Result<()> {
-    use pickmap::eval::{Policy, random_policy};
-    let mut make_policy = |seed: u64| match (model, &config.checkpoint) {
-        (Some(kind), Some(path)) => {
-            pickmap::model::Net::load(kind, path, &candle_core::Device::Cpu)
-                .map(|(net, _)| Policy::Model(net))
-                .map_err(|e| format!("loading {}: {e}", path.display()))
-        }
-        _ => Ok(random_policy(seed)),
-    };
-    let summary = pickmap::eval_seeds::run_empty_bin_seeds(
-        sim,
-        renderer,
-        &mut make_policy,
-        config,
-        seeds,
-        &mut |seed| println!("== empty_bin seed {seed}"),
-        &mut |a: &pickmap::eval::AttemptRecord, _: &pickmap::sim::Sim| {
-            println!("attempt {}", a.summary_line())
-        },
-    )?;
-    println!("{}", summary.table());
-    println!(
-        "wrote {}",
-        config
-            .out_dir
-            .join(pickmap::eval_seeds::SUMMARY_FILE)
             .display()
     );
     Ok(())

@@ -220,15 +220,25 @@ fn propose(
     }
 }
 
+/// The oracle's pick: the object, its candidates (best first) and which of them it takes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OraclePick {
+    pub mask_id: u32,
+    pub candidates: Vec<Candidate>,
+    pub taken: usize,
+}
+
+impl OraclePick {
+    pub fn candidate(&self) -> Candidate {
+        self.candidates[self.taken]
+    }
+}
+
 /// The oracle's next pick in a cluttered tote: among objects with a feasible candidate, those it failed
 /// on least come first, then the one whose top is highest (least likely to be buried); on an object that
-/// failed `k` times it takes its `k`-th candidate. `failures[id]` counts failures on mask id `id`.
-/// When no grasp clears the gripper, it tries again without the clearance check.
-pub fn next_pick(
-    obs: &Observation,
-    camera: &Camera,
-    failures: &[usize],
-) -> Option<(u32, Candidate)> {
+/// failed `k` times it takes its `k`-th candidate (wrapping round). `failures[id]` counts failures on
+/// mask id `id`. When no grasp clears the gripper, it tries again without the clearance check.
+pub fn next_pick(obs: &Observation, camera: &Camera, failures: &[usize]) -> Option<OraclePick> {
     next_pick_with(obs, camera, failures, true)
         .or_else(|| next_pick_with(obs, camera, failures, false))
 }
@@ -238,10 +248,10 @@ fn next_pick_with(
     camera: &Camera,
     failures: &[usize],
     check_clearance: bool,
-) -> Option<(u32, Candidate)> {
+) -> Option<OraclePick> {
     let ids: std::collections::BTreeSet<u32> =
         obs.mask.iter().copied().filter(|&m| m != 0).collect();
-    let mut best: Option<(usize, f32, u32, Candidate)> = None;
+    let mut best: Option<(usize, f32, OraclePick)> = None;
     for id in ids {
         let list = candidates_with(obs, camera, id, check_clearance);
         if list.is_empty() {
@@ -252,16 +262,24 @@ fn next_pick_with(
             .filter(|&i| obs.mask[i] == id)
             .map(|i| obs.depth_m[i])
             .fold(f32::INFINITY, f32::min);
-        let pick = list[failed % list.len()];
         let better = match &best {
             None => true,
-            Some((f, t, _, _)) => failed < *f || (failed == *f && top < *t),
+            Some((f, t, _)) => failed < *f || (failed == *f && top < *t),
         };
         if better {
-            best = Some((failed, top, id, pick));
+            let taken = failed % list.len();
+            best = Some((
+                failed,
+                top,
+                OraclePick {
+                    mask_id: id,
+                    candidates: list,
+                    taken,
+                },
+            ));
         }
     }
-    best.map(|(_, _, id, c)| (id, c))
+    best.map(|(_, _, pick)| pick)
 }
 
 /// Whether the descending gripper clears everything the depth image shows: nothing under the palm rail

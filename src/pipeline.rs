@@ -7,12 +7,12 @@ use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
 use crate::eval::{
-    AttemptRecord, EMPTY_BIN_SEED, EvalConfig, EvalError, EvalReport, EvalTask, Policy,
-    random_policy, run_eval,
+    AttemptRecord, EMPTY_BIN_SEED, EvalConfig, EvalError, EvalReport, EvalTask, run_eval,
 };
 use crate::eval_seeds::{EmptyBinSeedsSummary, EvalSeedsError, bin_dir};
 use crate::labeling::{LabelingConfig, LabelingError, label_with_oracle};
 use crate::model::{ModelError, ModelKind, Net};
+use crate::policy::{LearnedPolicy, Policy, RandomPolicy};
 use crate::render::Renderer;
 use crate::scene::object_set::Split;
 use crate::scene::{ObjectSet, SceneError, Workcell};
@@ -221,16 +221,17 @@ pub fn run_pipeline(
             ));
         }
         for (task, objects, seed, out_dir) in runs {
-            let mut policy = match checkpoint {
+            let mut policy: Box<dyn Policy> = match checkpoint {
                 Some(path) => {
                     let kind = trained
                         .iter()
                         .find(|m| m.kind.name() == name)
                         .map(|m| m.kind)
                         .unwrap_or(ModelKind::Affordance);
-                    Policy::Model(Net::load(kind, path, &candle_core::Device::Cpu)?.0)
+                    let net = Net::load(kind, path, &candle_core::Device::Cpu)?.0;
+                    Box::new(LearnedPolicy::new(net, name.clone(), 0, Some(path.clone())))
                 }
-                None => random_policy(config.seed),
+                None => Box::new(RandomPolicy::new(config.seed)),
             };
             let eval_config = EvalConfig {
                 task,
@@ -246,7 +247,7 @@ pub fn run_pipeline(
             let report = run_eval(
                 &mut sim,
                 renderer,
-                &mut policy,
+                policy.as_mut(),
                 &eval_config,
                 &mut |_: &AttemptRecord, _: &Sim| {},
             )?;

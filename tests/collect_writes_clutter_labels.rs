@@ -134,10 +134,7 @@ fn a_trained_model_collects_its_own_successes() {
     )
     .unwrap()
     .0;
-    let mut policy = pickmap::collect::CollectPolicy::Model {
-        net: Box::new(net),
-        n_past_actions: 5,
-    };
+    let mut policy = pickmap::policy::LearnedPolicy::new(net, "self-supervised", 5, None);
     let out = tempfile::tempdir().unwrap();
     let config = CollectConfig {
         objects: names(&OBJECTS),

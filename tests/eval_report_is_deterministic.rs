@@ -3,9 +3,8 @@
 
 mod common;
 
-use pickmap::eval::{
-    AttemptRecord, EvalConfig, EvalObserver, EvalTask, Policy, random_policy, run_eval,
-};
+use pickmap::eval::{AttemptRecord, EvalConfig, EvalObserver, EvalTask, run_eval};
+use pickmap::policy::{LearnedPolicy, RandomPolicy};
 use pickmap::sim::Sim;
 
 /// Counts attempts and physics steps, and steps that were not seen one by one within an attempt.
@@ -68,7 +67,7 @@ fn pick_training_twice_gives_the_same_report() {
         let report = run_eval(
             &mut sim,
             &mut renderer,
-            &mut random_policy(7),
+            &mut RandomPolicy::new(7),
             &cfg,
             &mut seen,
         )
@@ -105,7 +104,7 @@ fn empty_bin_with_a_model_records_grasps_and_counts() {
     let report = run_eval(
         &mut sim,
         &mut renderer,
-        &mut Policy::Model(net),
+        &mut LearnedPolicy::new(net, "affordance", 0, None),
         &cfg,
         &mut |_: &AttemptRecord, _: &Sim| {},
     )

@@ -6,20 +6,21 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use pickmap::eval::{AttemptRecord, EvalConfig, EvalTask, Policy, run_eval};
+use pickmap::eval::{AttemptRecord, EvalConfig, EvalTask, run_eval};
 use pickmap::eval_seeds::{EvalSeedsError, SUMMARY_FILE, bin_dir, run_empty_bin_seeds};
 use pickmap::model::{ModelKind, Net};
+use pickmap::policy::{LearnedPolicy, Policy};
 use pickmap::sim::Sim;
 
 const MODEL: &str = "data/affordance_improved/best.safetensors";
 
-fn load_model() -> Result<Policy, String> {
+fn load_model() -> Result<Box<dyn Policy>, String> {
     Net::load(
         ModelKind::Affordance,
         Path::new(MODEL),
         &candle_core::Device::Cpu,
     )
-    .map(|(net, _)| Policy::Model(net))
+    .map(|(net, _)| -> Box<dyn Policy> { Box::new(LearnedPolicy::new(net, "affordance", 0, None)) })
     .map_err(|e| e.to_string())
 }
 
@@ -125,7 +126,7 @@ fn bins_match_single_runs_and_the_summary_their_reports() {
     let single = run_eval(
         &mut sim,
         &mut renderer,
-        &mut policy,
+        policy.as_mut(),
         &EvalConfig {
             seed: 1,
             out_dir: alone.path().to_path_buf(),

@@ -17,10 +17,10 @@ use super::scene_view::SceneView;
 use super::texture::TextureSlot;
 use crate::background::spawn_low_priority;
 use crate::eval::{
-    AttemptRecord, EMPTY_BIN_SEED, EvalConfig, EvalObserver, EvalReport, EvalTask, Policy,
-    random_policy, run_eval,
+    AttemptRecord, EMPTY_BIN_SEED, EvalConfig, EvalObserver, EvalReport, EvalTask, run_eval,
 };
 use crate::model::{IMPROVED_MODEL, Net, named_model};
+use crate::policy::{LearnedPolicy, Policy, RandomPolicy};
 use crate::render::{Gpu, Renderer};
 use crate::scene::object_set::Split;
 use crate::scene::{ObjectSet, SceneSnapshot, Workcell};
@@ -198,14 +198,15 @@ impl EvalPanel {
                     EvalTask::PickTesting => set.names_in(Split::Test),
                     EvalTask::EmptyBin => set.names.clone(),
                 };
-                let (mut policy, checkpoint) = if model == "random" {
-                    (random_policy(seed), None)
+                let (mut policy, checkpoint): (Box<dyn Policy>, _) = if model == "random" {
+                    (Box::new(RandomPolicy::new(seed)), None)
                 } else {
                     let (kind, folder) = named_model(&model)?;
                     let path = chosen_checkpoint(&checkpoint_choice, folder, &data_dir);
                     let (net, _) = Net::load(kind, &path, &candle_core::Device::Cpu)
                         .map_err(|e| e.to_string())?;
-                    (Policy::Model(net), Some(path))
+                    let policy = LearnedPolicy::new(net, model.clone(), n_past, Some(path.clone()));
+                    (Box::new(policy), Some(path))
                 };
                 let models = objects
                     .iter()
@@ -233,8 +234,14 @@ impl EvalPanel {
                     last_frame: None,
                     pace_origin: None,
                 };
-                run_eval(&mut sim, &mut renderer, &mut policy, &config, &mut stream)
-                    .map_err(|e| e.to_string())
+                run_eval(
+                    &mut sim,
+                    &mut renderer,
+                    policy.as_mut(),
+                    &config,
+                    &mut stream,
+                )
+                .map_err(|e| e.to_string())
             };
             let result = run();
             let _ = tx.send(Message::Done(result));

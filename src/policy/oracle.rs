@@ -1,0 +1,56 @@
+//! The oracle as a policy: ground-truth masks and depth, [`oracle::next_pick`], and failures counted
+//! per object from the bin's history, so the next attempt tries another candidate or another object.
+
+use super::{Choice, Explanation, Policy, PolicyError, PolicyView};
+use crate::oracle;
+
+/// The oracle. It keeps no state of its own: what failed comes from the history it is shown.
+#[derive(Debug, Clone, Default)]
+pub struct OraclePolicy;
+
+impl OraclePolicy {
+    /// Failures per mask id in `view`'s history: a grasp that lifted nothing (or the wrong thing), or
+    /// a place whose object did not land in tote 2 (an object jammed between the open fingers).
+    fn failures(view: &PolicyView) -> Vec<usize> {
+        let mut failures = Vec::new();
+        for r in view.history {
+            let failed = !r.success || r.placed_in_tote_2 == Some(false);
+            if let (true, Some(id)) = (failed, r.aimed_mask) {
+                let id = id as usize;
+                if failures.len() <= id {
+                    failures.resize(id + 1, 0);
+                }
+                failures[id] += 1;
+            }
+        }
+        failures
+    }
+}
+
+impl Policy for OraclePolicy {
+    fn name(&self) -> &str {
+        "oracle"
+    }
+
+    fn choose(&mut self, view: &PolicyView) -> Result<Option<Choice>, PolicyError> {
+        let failures = Self::failures(view);
+        let Some(pick) = oracle::next_pick(view.observation, view.camera, &failures) else {
+            tracing::debug!(
+                attempts = view.history.len(),
+                "the oracle sees no object with a candidate left"
+            );
+            return Ok(None);
+        };
+        let candidate = pick.candidate();
+        Ok(Some(Choice {
+            grasp: candidate.grasp,
+            score: None,
+            target_mask: Some(pick.mask_id),
+            skipped_picks: 0,
+            explanation: Explanation::Candidates {
+                taken: pick.taken,
+                list: pick.candidates,
+            },
+        }))
+    }
+}

@@ -1,0 +1,45 @@
+//! The random baseline: uniformly random pixels over the tote floor and a random rotation bin.
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use super::{Choice, Explanation, Policy, PolicyError, PolicyView};
+use crate::grasp::{ImageGrasp, ROTATION_BINS, bin_angle_deg};
+
+/// Uniform pixels over the tote floor (rows 28-100, columns 18-110) and a uniform bin: the baseline
+/// a learned model has to beat.
+#[derive(Debug, Clone)]
+pub struct RandomPolicy {
+    rng: ChaCha8Rng,
+}
+
+impl RandomPolicy {
+    pub fn new(seed: u64) -> Self {
+        Self {
+            rng: ChaCha8Rng::seed_from_u64(seed),
+        }
+    }
+}
+
+impl Policy for RandomPolicy {
+    fn name(&self) -> &str {
+        "random"
+    }
+
+    fn begin_bin(&mut self, seed: u64) {
+        self.rng = ChaCha8Rng::seed_from_u64(seed);
+    }
+
+    fn choose(&mut self, _view: &PolicyView) -> Result<Option<Choice>, PolicyError> {
+        let x = self.rng.random_range(18..=110) as f64;
+        let y = self.rng.random_range(28..=100) as f64;
+        let angle = bin_angle_deg(self.rng.random_range(0..ROTATION_BINS));
+        Ok(Some(Choice {
+            grasp: ImageGrasp::new(x, y, angle),
+            score: None,
+            target_mask: None,
+            skipped_picks: 0,
+            explanation: Explanation::Grasp,
+        }))
+    }
+}
