@@ -145,7 +145,7 @@ pub fn run_attempt(
         sim,
         history,
     };
-    let Some(choice) = (policy.choose(&view)).map_err(|source| AttemptError::Policy {
+    let Some(mut choice) = (policy.choose(&view)).map_err(|source| AttemptError::Policy {
         attempt: spec.index,
         source: Box::new(source),
     })?
@@ -209,7 +209,10 @@ pub fn run_attempt(
     };
     record.world_grasp = Some(world);
     let t = Instant::now();
-    let outcome = sim.execute_grasp_observed(&world, step);
+    let outcome = match choice.planned.take() {
+        Some(task) => sim.execute_planned_grasp_observed(task, step),
+        None => sim.execute_grasp_observed(&world, step),
+    };
     record.timings.grasp_s = t.elapsed().as_secs_f64();
     record.success = outcome.success;
     record.object = outcome.object.clone();

@@ -62,9 +62,13 @@ impl Policy for LearnedPolicy {
                 let mut maps = predict_affordance(model, &rgb, &past).map_err(failed)?;
                 // Like any bin picker, pass over picks the arm cannot reach (or whose pixel has no
                 // depth), taking the next best: otherwise a static scene repeats the same dead pick.
+                let mut planned = None;
                 let rejected = maps.pick_executable(&past, MAX_SKIPPED_PICKS, |g| {
-                    (view.observation.world_grasp(view.camera, g))
-                        .is_ok_and(|w| Task::grasp(view.sim, &w).is_ok())
+                    let task = (view.observation.world_grasp(view.camera, g).ok())
+                        .and_then(|w| Task::grasp(view.sim, &w).ok());
+                    let executable = task.is_some();
+                    planned = task;
+                    executable
                 });
                 if !rejected.is_empty() {
                     tracing::debug!(?rejected, "passed over picks the arm cannot make");
@@ -75,6 +79,7 @@ impl Policy for LearnedPolicy {
                     target_mask: None,
                     skipped_picks: rejected.len(),
                     explanation: Explanation::Heatmaps(Box::new(maps)),
+                    planned,
                 }
             }
             Net::ActionRegression(model) => Choice {
@@ -83,6 +88,7 @@ impl Policy for LearnedPolicy {
                 target_mask: None,
                 skipped_picks: 0,
                 explanation: Explanation::Grasp,
+                planned: None,
             },
         };
         Ok(Some(choice))

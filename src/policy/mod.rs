@@ -20,6 +20,7 @@ use crate::model::predict::{AffordancePrediction, action_visualisation};
 use crate::observation::Observation;
 use crate::oracle::Candidate;
 use crate::sim::Sim;
+use crate::sim::task::Task;
 
 /// What a policy sees before an attempt.
 pub struct PolicyView<'a> {
@@ -55,7 +56,6 @@ pub enum Explanation {
 }
 
 /// A policy's choice for one attempt.
-#[derive(Debug, Clone)]
 pub struct Choice {
     pub grasp: ImageGrasp,
     /// The policy's own score of the grasp (the affordance), when it has one.
@@ -65,6 +65,9 @@ pub struct Choice {
     /// Better-scored picks passed over first because the arm could not make them.
     pub skipped_picks: usize,
     pub explanation: Explanation,
+    /// The grasp sequence, when the policy already planned it on the sim as it stands (to check the
+    /// arm can make it); the attempt runs it instead of planning again.
+    pub planned: Option<Task>,
 }
 
 impl Choice {

@@ -47,6 +47,7 @@ impl Policy for OraclePolicy {
             score: None,
             target_mask: Some(pick.mask_id),
             skipped_picks: 0,
+            planned: None,
             explanation: Explanation::Candidates {
                 taken: pick.taken,
                 list: pick.candidates,

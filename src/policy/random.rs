@@ -39,6 +39,7 @@ impl Policy for RandomPolicy {
             score: None,
             target_mask: None,
             skipped_picks: 0,
+            planned: None,
             explanation: Explanation::Grasp,
         }))
     }

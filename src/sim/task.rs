@@ -489,10 +489,7 @@ impl Sim {
         observer: &mut dyn FnMut(&Sim),
     ) -> GraspOutcome {
         match Task::grasp(self, grasp) {
-            Ok(task) => match task.run_observed(self, observer) {
-                TaskResult::Grasp(g) => g,
-                TaskResult::Place(_) => unreachable!("a grasp task ends with a grasp outcome"),
-            },
+            Ok(task) => self.execute_planned_grasp_observed(task, observer),
             Err(e) => {
                 tracing::debug!("{e}");
                 GraspOutcome {
@@ -503,6 +500,19 @@ impl Sim {
                     sim_time_s: 0.0,
                 }
             }
+        }
+    }
+
+    /// Runs a grasp `task` planned with [`Task::grasp`] on this sim as it stands (a policy that
+    /// checked the grasp is reachable hands its plan on, so the grasp is planned once).
+    pub fn execute_planned_grasp_observed(
+        &mut self,
+        task: Task,
+        observer: &mut dyn FnMut(&Sim),
+    ) -> GraspOutcome {
+        match task.run_observed(self, observer) {
+            TaskResult::Grasp(g) => g,
+            TaskResult::Place(_) => unreachable!("a grasp task ends with a grasp outcome"),
         }
     }
 
