@@ -101,7 +101,13 @@ pub fn collect_clutter_labels(
     config: &CollectConfig,
     progress: impl FnMut(&CollectProgress),
 ) -> Result<CollectReport, CollectError> {
-    collect_labels(sim, renderer, config, &mut OraclePolicy, progress)
+    collect_labels(
+        sim,
+        renderer,
+        config,
+        &mut OraclePolicy::bin_picker(),
+        progress,
+    )
 }
 
 /// [`collect_clutter_labels`] with any policy. A policy that names the object it aimed at (the

@@ -150,6 +150,7 @@ fn label_scene(
     save_image: impl Fn(&image::RgbImage) -> Result<(), LabelsError>,
     labels: &mut Labels,
 ) -> Result<(bool, usize), LabelingError> {
+    let mut oracle = OraclePolicy::clear_candidates_only();
     let mut tries: Vec<AttemptRecord> = Vec::new();
     while tries.len() < config.max_tries {
         sim.reset(seed, &[name.to_string()])?; // the same scene again
@@ -164,7 +165,7 @@ fn label_scene(
             sim,
             renderer,
             camera,
-            &mut OraclePolicy,
+            &mut oracle,
             &tries,
             &spec,
             &mut |_| {},

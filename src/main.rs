@@ -787,7 +787,7 @@ fn collect(args: CollectArgs) -> Result<()> {
         out_dir: args.out.clone(),
     };
     let mut policy: Box<dyn pickmap::policy::Policy> = match &args.policy {
-        None => Box::new(pickmap::policy::OraclePolicy),
+        None => Box::new(pickmap::policy::OraclePolicy::bin_picker()),
         Some(path) => {
             let (net, _) = pickmap::model::Net::load(
                 pickmap::model::ModelKind::Affordance,
@@ -959,7 +959,7 @@ fn bench_sim(attempts: usize, seed: u64, set: &ObjectSetArg) -> Result<()> {
             place: true,
             visualisation: None,
         };
-        let policy = &mut pickmap::policy::OraclePolicy;
+        let policy = &mut pickmap::policy::OraclePolicy::bin_picker();
         let attempt = pickmap::attempt::run_attempt(
             &mut sim,
             &mut renderer,
@@ -998,11 +998,19 @@ fn bench_clutter(args: ClutterArgs) -> Result<()> {
     let policies = (args.policies.iter())
         .map(|p| PolicySpec::parse(p, &args.data))
         .collect::<Result<Vec<_>, _>>()?;
+    if args.bins > pickmap::clutter::MAX_BINS {
+        bail!(
+            "--bins {} is more than {} (a typo?)",
+            args.bins,
+            pickmap::clutter::MAX_BINS
+        );
+    }
     let seeds = match args.seeds {
         Some(Seeds(seeds)) => seeds,
         None => (0..args.bins as u64)
-            .map(|i| args.first_seed.saturating_add(i))
-            .collect(),
+            .map(|i| args.first_seed.checked_add(i))
+            .collect::<Option<Vec<u64>>>()
+            .context("--first-seed + --bins runs past the largest seed")?,
     };
     let jobs = args
         .jobs

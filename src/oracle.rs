@@ -243,7 +243,9 @@ pub fn next_pick(obs: &Observation, camera: &Camera, failures: &[usize]) -> Opti
         .or_else(|| next_pick_with(obs, camera, failures, false))
 }
 
-fn next_pick_with(
+/// [`next_pick`] with or without the gripper-clearance check, and no fallback (the homework
+/// labeling takes clear candidates only).
+pub fn next_pick_with(
     obs: &Observation,
     camera: &Camera,
     failures: &[usize],

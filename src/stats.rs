@@ -27,9 +27,24 @@ impl Serialize for Interval {
 }
 
 impl Interval {
+    /// No interval (from fewer than two values): serialised as `[null, null]`.
+    pub const UNKNOWN: Self = Self {
+        lo: f64::NAN,
+        hi: f64::NAN,
+    };
+
     /// `[lo, hi]` as percentages, e.g. `[36%, 80%]`.
     pub fn percent(&self) -> String {
         format!("[{:.0}%, {:.0}%]", 100.0 * self.lo, 100.0 * self.hi)
+    }
+
+    /// `[lo, hi]` with two decimals, or `n/a`.
+    pub fn two_decimals(&self) -> String {
+        if self.lo.is_nan() || self.hi.is_nan() {
+            "n/a".into()
+        } else {
+            format!("[{:.2}, {:.2}]", self.lo, self.hi)
+        }
     }
 }
 
@@ -56,12 +71,11 @@ pub struct SampleSummary {
     pub sd: f64,
     /// `sd / sqrt(n)`.
     pub se: f64,
-    /// `mean ± t(0.975, n - 1) * se`; a single value gives `[mean, mean]` (one bin says nothing
-    /// about the spread, so `n` must be read beside it).
+    /// `mean ± t(0.975, n - 1) * se`; unknown (NaN, `null` in JSON) for fewer than two values.
     pub ci95: Interval,
 }
 
-/// Summarises `values` (empty: NaN mean and an empty interval at NaN).
+/// Summarises `values` (empty: NaN mean).
 pub fn summarise(values: &[f64]) -> SampleSummary {
     let n = values.len();
     if n == 0 {
@@ -70,10 +84,7 @@ pub fn summarise(values: &[f64]) -> SampleSummary {
             mean: f64::NAN,
             sd: f64::NAN,
             se: f64::NAN,
-            ci95: Interval {
-                lo: f64::NAN,
-                hi: f64::NAN,
-            },
+            ci95: Interval::UNKNOWN,
         };
     }
     let mean = values.iter().sum::<f64>() / n as f64;
@@ -83,16 +94,21 @@ pub fn summarise(values: &[f64]) -> SampleSummary {
         0.0
     };
     let se = sd / (n as f64).sqrt();
-    let half = if n > 1 { t_975(n - 1) * se } else { 0.0 };
+    let ci95 = if n > 1 {
+        let half = t_975(n - 1) * se;
+        Interval {
+            lo: mean - half,
+            hi: mean + half,
+        }
+    } else {
+        Interval::UNKNOWN
+    };
     SampleSummary {
         n,
         mean,
         sd,
         se,
-        ci95: Interval {
-            lo: mean - half,
-            hi: mean + half,
-        },
+        ci95,
     }
 }
 
@@ -140,9 +156,13 @@ mod tests {
         assert!(close(s.ci95.lo, 2.144_77, 1e-4), "{s:?}");
         assert!(close(s.ci95.hi, 6.655_23, 1e-4), "{s:?}");
         let one = summarise(&[3.0]);
+        assert_eq!((one.mean, one.se), (3.0, 0.0));
+        assert!(one.ci95.lo.is_nan() && one.ci95.hi.is_nan(), "{one:?}");
+        assert_eq!(one.ci95.two_decimals(), "n/a");
         assert_eq!(
-            (one.mean, one.se, one.ci95),
-            (3.0, 0.0, Interval { lo: 3.0, hi: 3.0 })
+            serde_json::to_string(&one.ci95).unwrap(),
+            "[null,null]",
+            "an unknown interval is null in the report"
         );
         assert!(summarise(&[]).mean.is_nan());
     }

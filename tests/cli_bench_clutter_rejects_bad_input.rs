@@ -47,6 +47,11 @@ fn bad_input_is_refused_before_any_bin() {
         "attempt budget is 0",
     );
     assert_refused(&["--policy", "oracle", "--jobs", "0"], &out, "--jobs");
+    assert_refused(
+        &["--policy", "oracle", "--bins", "100000"],
+        &out,
+        "more than 10000",
+    );
     // An action-regression checkpoint whose sidecar claims it is an affordance model.
     let fake = dir.path().join("fake.safetensors");
     std::fs::copy("data/action_regression/best.safetensors", &fake).unwrap();
@@ -56,7 +61,13 @@ fn bad_input_is_refused_before_any_bin() {
         &out,
         "missing tensor",
     );
-    // A checkpoint without a sidecar cannot say its kind.
+    // A checkpoint that is not there, and one without a sidecar, cannot say their kind.
+    let typo = dir.path().join("typo.safetensors");
+    assert_refused(
+        &["--policy", typo.to_str().unwrap()],
+        &out,
+        "does not exist",
+    );
     let bare = dir.path().join("bare.safetensors");
     std::fs::copy("data/affordance/best.safetensors", &bare).unwrap();
     assert_refused(&["--policy", bare.to_str().unwrap()], &out, "sidecar");

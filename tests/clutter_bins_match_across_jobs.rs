@@ -15,9 +15,14 @@ fn run(jobs: usize, out: &std::path::Path) -> ClutterReport {
     let models: Vec<_> = objects.iter().map(|n| set.load(n).unwrap()).collect();
     let workcell = Workcell::load(&common::assets()).unwrap();
     let config = ClutterConfig {
-        policies: vec![PolicySpec::Oracle, PolicySpec::Random],
+        // A learned policy too: its network runs on candle's thread pool, shared by the workers.
+        policies: vec![
+            PolicySpec::Oracle,
+            PolicySpec::Random,
+            PolicySpec::parse("affordance_improved", std::path::Path::new("data")).unwrap(),
+        ],
         seeds: vec![50_000_000, 50_000_001],
-        attempts: 6,
+        attempts: 4,
         n_past_actions: 0,
         jobs,
         objects,
@@ -38,7 +43,7 @@ fn bins_are_paired_and_independent_of_the_worker_count() {
     );
     let serial = run(1, one.path());
     let parallel = run(2, two.path());
-    assert_eq!(serial.policies.len(), 2);
+    assert_eq!(serial.policies.len(), 3);
     for (a, b) in serial.policies.iter().zip(&parallel.policies) {
         assert_eq!(a.policy, b.policy);
         let seeds: Vec<u64> = a.per_bin.iter().map(|r| r.seed).collect();
@@ -51,10 +56,11 @@ fn bins_are_paired_and_independent_of_the_worker_count() {
         // Each bin accounts for every object, and the summary is the bins' own numbers.
         for b in &p.per_bin {
             assert_eq!(b.left + b.moved + b.lost, 15, "{b:?}");
-            assert!(b.attempts <= 6 && b.successes <= b.attempts && b.arrived <= b.successes);
+            assert!(b.attempts <= 4 && b.successes <= b.attempts && b.arrived <= b.successes);
             let failed: usize = b.failures.values().sum();
             assert_eq!(failed, b.attempts - b.successes, "{b:?}");
         }
+        assert_eq!(p.per_bin.len(), 2);
         let left: Vec<usize> = p.per_bin.iter().map(|b| b.left).collect();
         let mean = left.iter().sum::<usize>() as f64 / 2.0;
         assert!((p.summary.left_mean - mean).abs() < 1e-12);

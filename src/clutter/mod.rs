@@ -66,6 +66,8 @@ pub enum ClutterError {
     NoJobs,
     #[error("no objects to drop into the bins")]
     NoObjects,
+    #[error("cannot use the output folder {path}: {message}")]
+    Output { path: PathBuf, message: String },
     #[error("the output {path} is a file, not a folder")]
     OutputIsFile { path: PathBuf },
     #[error("cannot write {path}: {message}")]
@@ -130,6 +132,19 @@ impl ClutterConfig {
     }
 }
 
+/// Creates the output folder and checks a file can be written there, so a folder that cannot take
+/// the report fails before the first bin and not after the last.
+fn prepare_output(dir: &std::path::Path) -> Result<(), ClutterError> {
+    let err = |e: std::io::Error| ClutterError::Output {
+        path: dir.to_path_buf(),
+        message: e.to_string(),
+    };
+    std::fs::create_dir_all(dir).map_err(err)?;
+    let probe = dir.join(format!(".pickmap-write-probe-{}", std::process::id()));
+    std::fs::write(&probe, b"").map_err(err)?;
+    std::fs::remove_file(&probe).map_err(err)
+}
+
 /// One finished bin, for progress reports.
 #[derive(Debug, Clone)]
 pub struct BinDone<'a> {
@@ -150,6 +165,7 @@ pub fn run_clutter(
     on_bin: &(dyn Fn(&BinDone) + Sync),
 ) -> Result<ClutterReport, ClutterError> {
     config.validate()?;
+    prepare_output(&config.out_dir)?;
     // A report from an earlier run must not pass for this one's if this one fails.
     for name in [report::JSON_FILE, report::MARKDOWN_FILE] {
         let path = config.out_dir.join(name);
@@ -232,7 +248,10 @@ pub fn run_clutter(
         let handles: Vec<_> = (0..workers)
             .map(|_| {
                 scope.spawn(|| {
-                    if let (Err(e), Ok(mut f)) = (worker(), failure.lock()) {
+                    // A panicking worker stops the others too (they check `failure` between bins).
+                    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(&worker))
+                        .unwrap_or(Err(ClutterError::WorkerPanicked));
+                    if let (Err(e), Ok(mut f)) = (result, failure.lock()) {
                         f.get_or_insert(e);
                     }
                 })

@@ -300,7 +300,12 @@ impl ClutterReport {
         let seeds = match self.seeds.as_slice() {
             [] => String::new(),
             [one] => format!("seed {one}"),
-            [first, .., last] if (last - first) as usize + 1 == self.seeds.len() => {
+            [first, .., last]
+                if self
+                    .seeds
+                    .windows(2)
+                    .all(|w| w[0].checked_add(1) == Some(w[1])) =>
+            {
                 format!("seeds {first}..={last}")
             }
             _ => format!(
@@ -327,12 +332,11 @@ impl ClutterReport {
         for p in &self.policies {
             let m = &p.summary;
             s += &format!(
-                "| {} | {:.2} ± {:.2} | [{:.2}, {:.2}] | {} | {:.1} % {} | {:.1} % | {:.2} | {:.1} % | {:.1} |\n",
+                "| {} | {:.2} ± {:.2} | {} | {} | {:.1} % {} | {:.1} % | {:.2} | {:.1} % | {:.1} |\n",
                 p.policy,
                 m.left_mean,
                 m.left_se,
-                m.left_ci95.lo,
-                m.left_ci95.hi,
+                m.left_ci95.two_decimals(),
                 m.worst,
                 100.0 * m.gsr,
                 m.gsr_ci95.percent(),
@@ -348,13 +352,12 @@ impl ClutterReport {
             s += "| --- | --- | --- | --- | --- |\n";
             for d in &self.paired {
                 s += &format!(
-                    "| {} | {} | {:+.2} ± {:.2} | [{:+.2}, {:+.2}] | {} / {} / {} |\n",
+                    "| {} | {} | {:+.2} ± {:.2} | {} | {} / {} / {} |\n",
                     d.a,
                     d.b,
                     d.left_diff_mean,
                     d.left_diff_se,
-                    d.left_diff_ci95.lo,
-                    d.left_diff_ci95.hi,
+                    d.left_diff_ci95.two_decimals(),
                     d.a_better,
                     d.ties,
                     d.b_better
@@ -382,13 +385,7 @@ impl ClutterReport {
             .iter()
             .flat_map(|p| p.per_object.keys())
             .collect();
-        s += &format!(
-            "| object | {} |\n| --- |{}\n",
-            (self.policies.iter().map(|p| p.policy.as_str()))
-                .collect::<Vec<_>>()
-                .join(" | "),
-            " --- |".repeat(self.policies.len())
-        );
+        s += &self.policy_columns_header("object");
         for name in names {
             let cells: Vec<String> = (self.policies.iter())
                 .map(|p| match p.per_object.get(name) {
@@ -399,13 +396,7 @@ impl ClutterReport {
             s += &format!("| {name} | {} |\n", cells.join(" | "));
         }
         s += "\n## Objects left per bin\n\n";
-        s += &format!(
-            "| seed | {} |\n| --- |{}\n",
-            (self.policies.iter().map(|p| p.policy.as_str()))
-                .collect::<Vec<_>>()
-                .join(" | "),
-            " --- |".repeat(self.policies.len())
-        );
+        s += &self.policy_columns_header("seed");
         for (i, seed) in self.seeds.iter().enumerate() {
             let cells: Vec<String> = (self.policies.iter())
                 .map(|p| {
@@ -416,6 +407,16 @@ impl ClutterReport {
             s += &format!("| {seed} | {} |\n", cells.join(" | "));
         }
         s
+    }
+
+    /// The header of a Markdown table with a `first` column and one column per policy.
+    fn policy_columns_header(&self, first: &str) -> String {
+        let names: Vec<&str> = self.policies.iter().map(|p| p.policy.as_str()).collect();
+        format!(
+            "| {first} | {} |\n| --- |{}\n",
+            names.join(" | "),
+            " --- |".repeat(names.len())
+        )
     }
 
     /// A few lines for the terminal.
@@ -431,7 +432,7 @@ impl ClutterReport {
                 p.policy,
                 m.left_mean,
                 m.left_se,
-                format!("[{:.2}, {:.2}]", m.left_ci95.lo, m.left_ci95.hi),
+                m.left_ci95.two_decimals(),
                 m.worst,
                 100.0 * m.gsr,
                 100.0 * m.dr,
@@ -441,12 +442,11 @@ impl ClutterReport {
         }
         for d in &self.paired {
             s += &format!(
-                "{} - {}: {:+.2} objects left (95 % [{:+.2}, {:+.2}]; {} bins better, {} ties, {} worse)\n",
+                "{} - {}: {:+.2} objects left (95 % {}; {} bins better, {} ties, {} worse)\n",
                 d.a,
                 d.b,
                 d.left_diff_mean,
-                d.left_diff_ci95.lo,
-                d.left_diff_ci95.hi,
+                d.left_diff_ci95.two_decimals(),
                 d.a_better,
                 d.ties,
                 d.b_better

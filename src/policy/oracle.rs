@@ -5,10 +5,34 @@ use super::{Choice, Explanation, Policy, PolicyError, PolicyView};
 use crate::oracle;
 
 /// The oracle. It keeps no state of its own: what failed comes from the history it is shown.
-#[derive(Debug, Clone, Default)]
-pub struct OraclePolicy;
+#[derive(Debug, Clone)]
+pub struct OraclePolicy {
+    /// When no candidate clears the gripper, try candidates that do not (a last resort in clutter,
+    /// where the fingers may shove neighbours aside).
+    without_clearance_last: bool,
+}
+
+impl Default for OraclePolicy {
+    fn default() -> Self {
+        Self::bin_picker()
+    }
+}
 
 impl OraclePolicy {
+    /// The oracle that empties bins: clear candidates first, then the others.
+    pub fn bin_picker() -> Self {
+        Self {
+            without_clearance_last: true,
+        }
+    }
+
+    /// Only candidates that clear the gripper (the homework labeling's oracle).
+    pub fn clear_candidates_only() -> Self {
+        Self {
+            without_clearance_last: false,
+        }
+    }
+
     /// Failures per mask id in `view`'s history: a grasp that lifted nothing (or the wrong thing), or
     /// a place whose object did not land in tote 2 (an object jammed between the open fingers).
     fn failures(view: &PolicyView) -> Vec<usize> {
@@ -34,7 +58,12 @@ impl Policy for OraclePolicy {
 
     fn choose(&mut self, view: &PolicyView) -> Result<Option<Choice>, PolicyError> {
         let failures = Self::failures(view);
-        let Some(pick) = oracle::next_pick(view.observation, view.camera, &failures) else {
+        let (obs, camera) = (view.observation, view.camera);
+        let pick = match self.without_clearance_last {
+            true => oracle::next_pick(obs, camera, &failures),
+            false => oracle::next_pick_with(obs, camera, &failures, true),
+        };
+        let Some(pick) = pick else {
             tracing::debug!(
                 attempts = view.history.len(),
                 "the oracle sees no object with a candidate left"

@@ -13,12 +13,20 @@ pub struct RandomPolicy {
     rng: ChaCha8Rng,
 }
 
+/// The ChaCha stream the baseline draws from: the simulator spawns a bin's objects from stream 0
+/// of the bin's seed, so grasps drawn from that stream would repeat the spawn draws.
+const GRASP_STREAM: u64 = 1;
+
 impl RandomPolicy {
     pub fn new(seed: u64) -> Self {
-        Self {
-            rng: ChaCha8Rng::seed_from_u64(seed),
-        }
+        Self { rng: rng(seed) }
     }
+}
+
+fn rng(seed: u64) -> ChaCha8Rng {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(GRASP_STREAM);
+    rng
 }
 
 impl Policy for RandomPolicy {
@@ -27,7 +35,7 @@ impl Policy for RandomPolicy {
     }
 
     fn begin_bin(&mut self, seed: u64) {
-        self.rng = ChaCha8Rng::seed_from_u64(seed);
+        self.rng = rng(seed);
     }
 
     fn choose(&mut self, _view: &PolicyView) -> Result<Option<Choice>, PolicyError> {

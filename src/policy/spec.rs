@@ -13,9 +13,12 @@ pub enum PolicySpecError {
          action_regression, or the path of a checkpoint (.safetensors with its .json sidecar)"
     )]
     Unknown { text: String },
+    #[error("checkpoint {path} does not exist")]
+    Missing { path: PathBuf },
     #[error(
         "checkpoint {path} has no readable sidecar {sidecar} to say its model kind ({message}); \
-         name the model instead (e.g. affordance) or keep the best.json written by training next to it"
+         training writes one beside each checkpoint (best.safetensors + best.json), or write \
+         {{\"model\": \"affordance\"}} (or \"action_regression\") there"
     )]
     Sidecar {
         path: PathBuf,
@@ -68,6 +71,9 @@ impl PolicySpec {
                 text: text.to_string(),
             });
         }
+        if !path.is_file() {
+            return Err(PolicySpecError::Missing { path });
+        }
         let sidecar = path.with_extension("json");
         let sidecar_err = |message: String| PolicySpecError::Sidecar {
             path: path.clone(),
@@ -112,7 +118,7 @@ impl PolicySpec {
         seed: u64,
     ) -> Result<Box<dyn Policy>, PolicySpecError> {
         Ok(match self {
-            Self::Oracle => Box::new(OraclePolicy),
+            Self::Oracle => Box::new(OraclePolicy::bin_picker()),
             Self::Random => Box::new(RandomPolicy::new(seed)),
             Self::Model {
                 label,
@@ -163,11 +169,16 @@ mod tests {
             PolicySpec::parse("oracel", data),
             Err(PolicySpecError::Unknown { .. })
         ));
-        // A path without a sidecar cannot say its kind.
+        // A path that does not exist, and one without a sidecar, cannot say their kind.
         let dir = std::env::temp_dir().join(format!("pickmap-spec-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let ckpt = dir.join("model.safetensors");
         let text = ckpt.to_string_lossy().into_owned();
+        assert!(matches!(
+            PolicySpec::parse(&text, data),
+            Err(PolicySpecError::Missing { .. })
+        ));
+        std::fs::write(&ckpt, b"weights").unwrap();
         assert!(matches!(
             PolicySpec::parse(&text, data),
             Err(PolicySpecError::Sidecar { .. })
