@@ -167,12 +167,9 @@ pub fn run_attempt(
         }
         None => String::new(),
     };
-    let aimed_mask = choice.target_mask.or_else(|| {
-        observation
-            .mask_at(grasp.x.round() as i64, grasp.y.round() as i64)
-            .ok()
-            .filter(|&id| id != 0)
-    });
+    let aimed_mask = choice
+        .target_mask
+        .or_else(|| mask_under(&observation, &grasp));
     let mut record = AttemptRecord {
         index: spec.index,
         target_object: spec.target_object.clone(),
@@ -231,6 +228,14 @@ pub fn run_attempt(
         observation,
         choice,
     }))
+}
+
+/// The object mask id under the grasp's (rounded) pixel, if an object is there.
+pub fn mask_under(observation: &Observation, grasp: &ImageGrasp) -> Option<u32> {
+    observation
+        .mask_at(grasp.x.round() as i64, grasp.y.round() as i64)
+        .ok()
+        .filter(|&id| id != 0)
 }
 
 /// One bin to empty.

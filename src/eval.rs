@@ -316,9 +316,7 @@ pub fn aimed_object(
     sim: &Sim,
     grasp: &crate::grasp::ImageGrasp,
 ) -> Option<String> {
-    let id = obs
-        .mask_at(grasp.x.round() as i64, grasp.y.round() as i64)
-        .ok()?;
+    let id = crate::attempt::mask_under(obs, grasp)?;
     sim.object_name_for_mask(id).map(str::to_string)
 }
 

@@ -36,10 +36,7 @@ impl LearnedPolicy {
         }
     }
 
-    pub fn net(&self) -> &Net {
-        &self.net
-    }
-
+    /// Where the network's weights came from, if from a file.
     pub fn checkpoint(&self) -> Option<&Path> {
         self.checkpoint.as_deref()
     }
