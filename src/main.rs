@@ -321,6 +321,10 @@ enum BenchCommand {
         /// with a note when it cannot start.
         #[arg(long, default_value = "python3")]
         python: String,
+        /// After timing, one more training step and inference with a table of the time per custom
+        /// op (forward and backward, by input shape); the rest is candle's stock ops.
+        #[arg(long)]
+        profile: bool,
     },
     /// Physics steps per second with 15 resting objects, and the median wall time of a pick-and-place.
     Sim {
@@ -506,7 +510,8 @@ fn run(cli: Cli) -> Result<()> {
             steps,
             stock,
             python,
-        })) => bench_train(steps, stock, &python),
+            profile,
+        })) => bench_train(steps, stock, &python, profile),
         Some(Command::Bench(BenchCommand::Clutter(args))) => bench_clutter(args),
         None => {
             if cli.headless {
@@ -1341,7 +1346,7 @@ impl Drop for TorchTwin {
     }
 }
 
-fn bench_train(steps: usize, stock: bool, python: &str) -> Result<()> {
+fn bench_train(steps: usize, stock: bool, python: &str, profile: bool) -> Result<()> {
     use candle_core::{Device, Tensor};
     use candle_nn::Optimizer;
     use pickmap::model::loss::bce_with_logits;
@@ -1383,9 +1388,9 @@ fn bench_train(steps: usize, stock: bool, python: &str) -> Result<()> {
             None
         }
     };
-    type Times = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);
+    type Times = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);
     let mut run = |fast: bool, steps: usize, twin: &mut Option<TorchTwin>| -> Result<Times> {
-        let (mut train, mut infer) = (Vec::new(), Vec::new());
+        let (mut train, mut infer, mut im2col_infer) = (Vec::new(), Vec::new(), Vec::new());
         let (mut torch_train, mut torch_infer) = (Vec::new(), Vec::new());
         for _ in 0..steps.max(1) {
             let start = Instant::now();
@@ -1402,7 +1407,7 @@ fn bench_train(steps: usize, stock: bool, python: &str) -> Result<()> {
             }
             let start = Instant::now();
             let logits = if fast {
-                model.forward_fast(&x)?
+                model.forward_inference(&x)?
             } else {
                 model.forward(&x)?
             };
@@ -1415,15 +1420,30 @@ fn bench_train(steps: usize, stock: bool, python: &str) -> Result<()> {
             if let Some(t) = twin.as_mut() {
                 torch_infer.push(t.time("infer")?);
             }
+            if fast {
+                // The training convolutions for inference, interleaved, to show what Winograd saves.
+                let start = Instant::now();
+                let logits = model.forward_fast(&x)?;
+                std::hint::black_box(
+                    candle_nn::ops::sigmoid(&logits)?
+                        .sum_all()?
+                        .to_scalar::<f32>()?,
+                );
+                im2col_infer.push(start.elapsed().as_secs_f64());
+            }
         }
-        Ok((train, infer, torch_train, torch_infer))
+        Ok((train, infer, torch_train, torch_infer, im2col_infer))
     };
     // One warm-up step each (first-touch allocations, thread pools), not counted.
     run(true, 1, &mut twin)?;
-    let (train, infer, torch_train, torch_infer) = run(true, steps, &mut twin)?;
+    let (train, infer, torch_train, torch_infer, im2col_infer) = run(true, steps, &mut twin)?;
     let (train, infer) = (median(train), median(infer));
     println!(
         "fast ops:  batch-8 training step median {train:.3} s, 8-rotation inference median {infer:.3} s over {steps} steps"
+    );
+    println!(
+        "           inference with the training (im2col) convolutions instead of Winograd: median {:.3} s",
+        median(im2col_infer)
     );
     if let Some(t) = &twin {
         let (tt, ti) = (median(torch_train), median(torch_infer));
@@ -1435,13 +1455,65 @@ fn bench_train(steps: usize, stock: bool, python: &str) -> Result<()> {
         );
     }
     if stock {
-        let (train_s, infer_s, _, _) = run(false, 1, &mut None)?;
+        let (train_s, infer_s, _, _, _) = run(false, 1, &mut None)?;
         let (train_s, infer_s) = (median(train_s), median(infer_s));
         println!(
             "stock ops: batch-8 training step {train_s:.3} s, 8-rotation inference {infer_s:.3} s (1 step): {:.1}x / {:.1}x slower",
             train_s / train,
             infer_s / infer
         );
+    }
+    if profile {
+        use pickmap::model::op_profile;
+        let print_table = |title: &str, total_s: f64| {
+            let totals = op_profile::take();
+            let mut rows: Vec<_> = totals.into_iter().collect();
+            rows.sort_by(|a, b| b.1.seconds.total_cmp(&a.1.seconds));
+            println!("\n{title}: {total_s:.3} s");
+            println!(
+                "{:<52} {:>5} {:>9} {:>6}",
+                "op (input shape)", "calls", "ms", "share"
+            );
+            let mut custom = 0.0;
+            for (label, t) in &rows {
+                custom += t.seconds;
+                println!(
+                    "{label:<52} {:>5} {:>9.1} {:>5.1}%",
+                    t.calls,
+                    t.seconds * 1e3,
+                    100.0 * t.seconds / total_s
+                );
+            }
+            let rest = (total_s - custom).max(0.0);
+            println!(
+                "{:<52} {:>5} {:>9.1} {:>5.1}%",
+                "other (candle's stock ops, autograd, Adam)",
+                "",
+                rest * 1e3,
+                100.0 * rest / total_s
+            );
+        };
+        op_profile::set_enabled(true);
+        let start = Instant::now();
+        let out = model.forward_fast(&x)?;
+        let forward_s = start.elapsed().as_secs_f64();
+        print_table("training forward", forward_s);
+        let start = Instant::now();
+        let loss = bce_with_logits(&out, &y)?;
+        opt.backward_step(&loss)?;
+        print_table(
+            "training loss, backward and Adam step",
+            start.elapsed().as_secs_f64(),
+        );
+        let start = Instant::now();
+        let logits = model.forward_inference(&x)?;
+        std::hint::black_box(
+            candle_nn::ops::sigmoid(&logits)?
+                .sum_all()?
+                .to_scalar::<f32>()?,
+        );
+        print_table("8-rotation inference", start.elapsed().as_secs_f64());
+        op_profile::set_enabled(false);
     }
     Ok(())
 }

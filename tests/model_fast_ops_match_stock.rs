@@ -1,10 +1,12 @@
-//! The fast CPU convolutions give the stock candle outputs and parameter gradients (within 1e-5 relative).
+//! The fast CPU convolutions give the stock candle outputs and parameter gradients (within 1e-5
+//! relative), and the Winograd inference path the stock outputs.
 
 use candle_core::{Device, Tensor};
 use pickmap::model::fast_conv::{conv_transpose2x2, conv3x3, conv3x3_relu};
 use pickmap::model::fast_pool::{max_pool2x2, max_pool2x2_stock_ops};
 use pickmap::model::loss::bce_with_logits;
 use pickmap::model::mini_unet::MiniUNet;
+use pickmap::model::winograd::{winograd_conv3x3, winograd_conv3x3_relu};
 
 /// Deterministic pseudo-random values in [-1, 1] (no RNG state involved).
 fn pattern(n: usize, phase: f32) -> Vec<f32> {
@@ -62,6 +64,46 @@ fn single_ops_match_candle() {
     let fast = conv_transpose2x2(&x, &wt, &bt).unwrap();
     assert_eq!(fast.dims(), &[2, 4, 16, 12]);
     assert!(relative(&fast, &stock) < 1e-5);
+}
+
+#[test]
+fn winograd_convolution_matches_candle_on_even_and_odd_images() {
+    // Odd sizes leave half-filled 2x2 tiles at the right and bottom edges; 1 x 40 spans several
+    // blocks of tiles in one row.
+    for (n, c, o, h, w) in [
+        (2, 5, 7, 8, 6),
+        (1, 4, 3, 7, 9),
+        (3, 16, 9, 1, 40),
+        (1, 64, 32, 34, 18),
+    ] {
+        let phase = (n + c + h) as f32;
+        let x = tensor(&[n, c, h, w], phase);
+        let weight = tensor(&[o, c, 3, 3], phase + 0.1);
+        let bias = tensor(&[o], phase + 0.2);
+        let stock = x
+            .conv2d(&weight, 1, 1, 1, 1)
+            .unwrap()
+            .broadcast_add(&bias.reshape((1, o, 1, 1)).unwrap())
+            .unwrap();
+        let r = relative(&winograd_conv3x3(&x, &weight, &bias).unwrap(), &stock);
+        assert!(r < 1e-5, "{n}x{c}x{h}x{w} -> {o}: differs by {r}");
+        let r = relative(
+            &winograd_conv3x3_relu(&x, &weight, &bias).unwrap(),
+            &stock.relu().unwrap(),
+        );
+        assert!(r < 1e-5, "{n}x{c}x{h}x{w} -> {o} with ReLU: differs by {r}");
+    }
+}
+
+#[test]
+fn mini_unet_inference_path_matches_stock_forward() {
+    let (model, _) = MiniUNet::new_seeded(4, &Device::Cpu).unwrap();
+    let x = tensor(&[3, 3, 16, 24], 1.4).affine(0.5, 0.5).unwrap();
+    let r = relative(
+        &model.forward_inference(&x).unwrap(),
+        &model.forward(&x).unwrap(),
+    );
+    assert!(r < 1e-5, "outputs differ by {r}");
 }
 
 #[test]

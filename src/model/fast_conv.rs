@@ -34,11 +34,11 @@ pub(super) fn contiguous_f32<'a>(
 
 /// Image geometry of one convolution: `c` input and `o` output channels on an `h x w` grid.
 #[derive(Clone, Copy)]
-struct Geometry {
-    c: usize,
-    o: usize,
-    h: usize,
-    w: usize,
+pub(super) struct Geometry {
+    pub(super) c: usize,
+    pub(super) o: usize,
+    pub(super) h: usize,
+    pub(super) w: usize,
 }
 
 impl Geometry {
@@ -73,7 +73,7 @@ impl Geometry {
     }
 
     /// GEMM threading: across images when there are enough of them, inside each GEMM otherwise.
-    fn parallelism(n: usize) -> Parallelism {
+    pub(super) fn parallelism(n: usize) -> Parallelism {
         if n >= rayon::current_num_threads() {
             Parallelism::None
         } else {
@@ -159,7 +159,7 @@ fn with_scratch<R>(len: usize, f: impl FnOnce(&mut [f32]) -> R) -> R {
 /// `dst (m x n, row stride dst_rs) = [dst +] lhs (m x k) * rhs (k x n)`, each operand given by its
 /// row and column strides.
 #[allow(clippy::too_many_arguments)]
-fn gemm_f32(
+pub(super) fn gemm_f32(
     (m, n, k): (usize, usize, usize),
     dst: &mut [f32],
     dst_rs: usize,
@@ -226,7 +226,11 @@ struct ReluMask;
 /// `N x O x H x W -> O`: the bias gradient (candle's `sum((0, 2, 3))` runs on one thread).
 struct ChannelSum;
 
-fn dims_checked(x: &Layout, weight: &Layout, op: &'static str) -> Result<(usize, Geometry)> {
+pub(super) fn dims_checked_3x3(
+    x: &Layout,
+    weight: &Layout,
+    op: &'static str,
+) -> Result<(usize, Geometry)> {
     let (n, c, h, w) = x.shape().dims4()?;
     let (o, wc, kh, kw) = weight.shape().dims4()?;
     if (wc, kh, kw) != (c, 3, 3) {
@@ -252,7 +256,9 @@ impl CustomOp3 for Conv3x3 {
         bs: &CpuStorage,
         bl: &Layout,
     ) -> Result<(CpuStorage, Shape)> {
-        let (n, g) = dims_checked(xl, wl, self.name())?;
+        let _timer =
+            super::op_profile::OpTimer::start(|| super::op_profile::label(self.name(), xl.dims()));
+        let (n, g) = dims_checked_3x3(xl, wl, self.name())?;
         let (x, weight, bias) = (
             contiguous_f32(xs, xl, self.name())?,
             contiguous_f32(ws, wl, self.name())?,
@@ -336,6 +342,8 @@ impl CustomOp2 for ReluMask {
         os: &CpuStorage,
         ol: &Layout,
     ) -> Result<(CpuStorage, Shape)> {
+        let _timer =
+            super::op_profile::OpTimer::start(|| super::op_profile::label(self.name(), gl.dims()));
         let (grad, out) = (
             contiguous_f32(gs, gl, self.name())?,
             contiguous_f32(os, ol, self.name())?,
@@ -366,6 +374,9 @@ impl CustomOp1 for ChannelSum {
     }
 
     fn cpu_fwd(&self, storage: &CpuStorage, layout: &Layout) -> Result<(CpuStorage, Shape)> {
+        let _timer = super::op_profile::OpTimer::start(|| {
+            super::op_profile::label(self.name(), layout.dims())
+        });
         let grad = contiguous_f32(storage, layout, self.name())?;
         let (n, o, h, w) = layout.shape().dims4()?;
         let hw = h * w;
@@ -396,6 +407,8 @@ impl CustomOp2 for Conv3x3GradInput {
         ws: &CpuStorage,
         wl: &Layout,
     ) -> Result<(CpuStorage, Shape)> {
+        let _timer =
+            super::op_profile::OpTimer::start(|| super::op_profile::label(self.name(), gl.dims()));
         let (grad, weight) = (
             contiguous_f32(gs, gl, self.name())?,
             contiguous_f32(ws, wl, self.name())?,
@@ -445,6 +458,8 @@ impl CustomOp2 for Conv3x3GradWeight {
         gs: &CpuStorage,
         gl: &Layout,
     ) -> Result<(CpuStorage, Shape)> {
+        let _timer =
+            super::op_profile::OpTimer::start(|| super::op_profile::label(self.name(), xl.dims()));
         let (x, grad) = (
             contiguous_f32(xs, xl, self.name())?,
             contiguous_f32(gs, gl, self.name())?,
@@ -515,6 +530,10 @@ pub fn conv3x3_relu(x: &Tensor, weight: &Tensor, bias: &Tensor) -> Result<Tensor
 /// ConvTranspose2d with kernel 2 and stride 2 (PyTorch semantics): `x` is `N x C x H x W`,
 /// `weight` `C x O x 2 x 2`, `bias` `O`; the output is `N x O x 2H x 2W`.
 pub fn conv_transpose2x2(x: &Tensor, weight: &Tensor, bias: &Tensor) -> Result<Tensor> {
+    // Forward only: its gradient runs through candle's autograd, outside any custom op.
+    let _timer = super::op_profile::OpTimer::start(|| {
+        super::op_profile::label("conv_transpose2x2 (candle ops)", x.dims())
+    });
     let (n, c, h, w) = x.dims4()?;
     let o = weight.dim(1)?;
     let xm = x.reshape((n, c, h * w))?.transpose(1, 2)?; // N x HW x C

@@ -36,6 +36,9 @@ impl CustomOp1 for MaxPool2x2 {
     }
 
     fn cpu_fwd(&self, storage: &CpuStorage, layout: &Layout) -> Result<(CpuStorage, Shape)> {
+        let _timer = super::op_profile::OpTimer::start(|| {
+            super::op_profile::label(self.name(), layout.dims())
+        });
         let x = contiguous_f32(storage, layout, self.name())?;
         let (n, c, h, w) = pooled_dims(layout, self.name())?;
         let (ph, pw) = (h / 2, w / 2);
@@ -72,6 +75,8 @@ impl CustomOp2 for MaxPool2x2Grad {
         gs: &CpuStorage,
         gl: &Layout,
     ) -> Result<(CpuStorage, Shape)> {
+        let _timer =
+            super::op_profile::OpTimer::start(|| super::op_profile::label(self.name(), xl.dims()));
         let (x, grad) = (
             contiguous_f32(xs, xl, self.name())?,
             contiguous_f32(gs, gl, self.name())?,

@@ -145,6 +145,37 @@ impl MiniUNet {
         // The 1x1 output layer is already a plain matmul in candle.
         self.outc.forward(&x_conv2)
     }
+
+    /// The same function as [`MiniUNet::forward`] for inference (no gradients): the 3x3 layers with
+    /// 64 or more input channels by Winograd F(2x2, 3x3) ([`super::winograd`]), the rest as in
+    /// [`MiniUNet::forward_fast`].
+    pub fn forward_inference(&self, x: &Tensor) -> Result<Tensor> {
+        use super::fast_conv::{conv_transpose2x2, conv3x3_relu};
+        use super::fast_pool::max_pool2x2;
+        use super::winograd::winograd_conv3x3_relu;
+        let params = |layer: &Conv2d| (layer.weight().clone(), layer.bias().cloned());
+        let winograd = |layer: &Conv2d, x: &Tensor| {
+            let (weight, bias) = params(layer);
+            winograd_conv3x3_relu(x, &weight, &bias.expect("conv layers have biases"))
+        };
+        let up = |layer: &ConvTranspose2d, x: &Tensor| {
+            conv_transpose2x2(
+                x,
+                layer.weight(),
+                layer.bias().expect("conv layers have biases"),
+            )
+        };
+        // Three input channels: the transforms would cost more than the 27-long im2col GEMM.
+        let (inc_weight, inc_bias) = params(&self.inc);
+        let x_inc = conv3x3_relu(x, &inc_weight, &inc_bias.expect("conv layers have biases"))?;
+        let x_down1 = winograd(&self.down1, &max_pool2x2(&x_inc)?)?;
+        let x_down2 = winograd(&self.down2, &max_pool2x2(&x_down1)?)?;
+        let x_up1 = up(&self.upconv1, &x_down2)?;
+        let x_conv1 = winograd(&self.conv1, &Tensor::cat(&[&x_up1, &x_down1], D::Minus(3))?)?;
+        let x_up2 = up(&self.upconv2, &x_conv1)?;
+        let x_conv2 = winograd(&self.conv2, &Tensor::cat(&[&x_up2, &x_inc], D::Minus(3))?)?;
+        self.outc.forward(&x_conv2)
+    }
 }
 
 /// RGB images (u8) as a float batch `N x 3 x H x W` in [0, 1].

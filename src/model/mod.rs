@@ -8,7 +8,9 @@ pub mod fast_pool;
 pub mod init;
 pub mod loss;
 pub mod mini_unet;
+pub mod op_profile;
 pub mod predict;
+pub mod winograd;
 
 use std::collections::BTreeMap;
 use std::path::Path;
