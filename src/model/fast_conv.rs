@@ -1,8 +1,7 @@
 //! Fast CPU convolutions for training. candle 0.11's stock conv2d backward runs a direct-loop
 //! transposed convolution; here a 3x3 "same" convolution (bias and optional ReLU fused) is one custom
 //! op whose forward and both gradients are GEMMs over im2col tiles of a few thousand pixels, held in a
-//! per-thread scratch buffer (no batch-sized im2col matrix, no fresh allocation per tile), and
-//! ConvTranspose2d(k = 2, s = 2) is one batched matmul plus reshapes.
+//! per-thread scratch buffer (no batch-sized im2col matrix, no fresh allocation per tile).
 
 use std::cell::RefCell;
 
@@ -224,7 +223,7 @@ struct Conv3x3GradWeight;
 struct ReluMask;
 
 /// `N x O x H x W -> O`: the bias gradient (candle's `sum((0, 2, 3))` runs on one thread).
-struct ChannelSum;
+pub(super) struct ChannelSum;
 
 pub(super) fn dims_checked_3x3(
     x: &Layout,
@@ -525,23 +524,4 @@ pub fn conv3x3_relu(x: &Tensor, weight: &Tensor, bias: &Tensor) -> Result<Tensor
         &bias.contiguous()?,
         Conv3x3 { relu: true },
     )
-}
-
-/// ConvTranspose2d with kernel 2 and stride 2 (PyTorch semantics): `x` is `N x C x H x W`,
-/// `weight` `C x O x 2 x 2`, `bias` `O`; the output is `N x O x 2H x 2W`.
-pub fn conv_transpose2x2(x: &Tensor, weight: &Tensor, bias: &Tensor) -> Result<Tensor> {
-    // Forward only: its gradient runs through candle's autograd, outside any custom op.
-    let _timer = super::op_profile::OpTimer::start(|| {
-        super::op_profile::label("conv_transpose2x2 (candle ops)", x.dims())
-    });
-    let (n, c, h, w) = x.dims4()?;
-    let o = weight.dim(1)?;
-    let xm = x.reshape((n, c, h * w))?.transpose(1, 2)?; // N x HW x C
-    let y = xm.broadcast_matmul(&weight.reshape((c, o * 4))?)?; // N x HW x (O*2*2)
-    let y = y
-        .reshape(vec![n, h, w, o, 2, 2])?
-        .permute(vec![0, 3, 1, 4, 2, 5])?; // N x O x H x 2 x W x 2
-    y.contiguous()?
-        .reshape((n, o, 2 * h, 2 * w))?
-        .broadcast_add(&bias.reshape((1, o, 1, 1))?)
 }

@@ -119,7 +119,8 @@ impl MiniUNet {
 
     /// The same function as [`MiniUNet::forward`] through the fast CPU ops of [`super::fast_conv`].
     pub fn forward_fast(&self, x: &Tensor) -> Result<Tensor> {
-        use super::fast_conv::{conv_transpose2x2, conv3x3_relu};
+        use super::fast_conv::conv3x3_relu;
+        use super::fast_upconv::conv_transpose2x2;
         use super::fast_pool::max_pool2x2;
         let conv_relu = |layer: &Conv2d, x: &Tensor| {
             conv3x3_relu(
@@ -147,10 +148,11 @@ impl MiniUNet {
     }
 
     /// The same function as [`MiniUNet::forward`] for inference (no gradients): the 3x3 layers with
-    /// 64 or more input channels by Winograd F(2x2, 3x3) ([`super::winograd`]), the rest as in
+    /// 64 or more input channels by Winograd F(4x4, 3x3) ([`super::winograd`]), the rest as in
     /// [`MiniUNet::forward_fast`].
     pub fn forward_inference(&self, x: &Tensor) -> Result<Tensor> {
-        use super::fast_conv::{conv_transpose2x2, conv3x3_relu};
+        use super::fast_conv::conv3x3_relu;
+        use super::fast_upconv::conv_transpose2x2;
         use super::fast_pool::max_pool2x2;
         use super::winograd::winograd_conv3x3_relu;
         let params = |layer: &Conv2d| (layer.weight().clone(), layer.bias().cloned());

@@ -5,6 +5,7 @@ pub mod action_regression;
 pub mod checkpoint;
 pub mod fast_conv;
 pub mod fast_pool;
+pub mod fast_upconv;
 pub mod init;
 pub mod loss;
 pub mod mini_unet;

@@ -1,11 +1,12 @@
-//! Winograd F(2x2, 3x3) convolution for inference: a 3x3 "same" convolution (bias and optional ReLU
-//! fused) as 16 GEMMs over transformed 4x4 input tiles, 4 multiplies per output instead of 9.
+//! Winograd F(4x4, 3x3) convolution for inference: a 3x3 "same" convolution (bias and optional ReLU
+//! fused) as 36 GEMMs over transformed 6x6 input tiles, 2.25 multiplies per output instead of 9.
 //!
 //! Lavin & Gray, "Fast Algorithms for Convolutional Neural Networks" (2016): `Y = Aᵀ[(G g Gᵀ) ⊙
-//! (Bᵀ d B)]A` for each 2x2 output tile `Y`, its 4x4 input patch `d` and the 3x3 filter `g`. The
-//! transforms only add and halve, so the result differs from the direct sum by rounding alone
-//! (about 1e-6 relative in f32). Forward only: training keeps [`super::fast_conv`], whose gradients
-//! are checked against PyTorch's.
+//! (Bᵀ d B)]A` for each 4x4 output tile `Y`, its 6x6 input patch `d` and the 3x3 filter `g`, with
+//! the interpolation points 0, ±1, ±2. The result differs from the direct sum by rounding (about
+//! 1e-6 relative on the MiniUNet's layers). The transforms run on whole rows of tiles at a time
+//! (plain loops the compiler vectorises). Forward only: training keeps [`super::fast_conv`], whose
+//! gradients are checked against PyTorch's.
 
 use std::cell::RefCell;
 
@@ -15,39 +16,48 @@ use rayon::prelude::*;
 
 use super::fast_conv::{Geometry, contiguous_f32, dims_checked_3x3, gemm_f32};
 
-/// Positions in a transformed tile (4 x 4).
-const XI: usize = 16;
+/// Outputs per tile side.
+const M: usize = 4;
+/// Inputs per tile side (`M + 2`).
+const ALPHA: usize = 6;
+/// Positions in a transformed tile (6 x 6).
+const XI: usize = ALPHA * ALPHA;
 
-/// 2x2 output tiles per block: the transformed inputs and products of one block (`16 x C x tiles`
-/// and `16 x O x tiles` floats) stay in the caches, and each GEMM is still wide enough to be efficient.
-const BLOCK_TILES: usize = 256;
+/// Output tiles per block: the transformed inputs and products of one block (`36 x C x tiles` and
+/// `36 x O x tiles` floats) stay in the caches, and each GEMM is still wide enough to be efficient.
+const BLOCK_TILES: usize = 128;
 
 thread_local! {
     /// Transformed-input and product scratch, reused across blocks, layers and calls on each thread.
     static SCRATCH: RefCell<Vec<f32>> = const { RefCell::new(Vec::new()) };
 }
 
-/// `U = G g Gᵀ` for every filter: `16 x O x C`, position-major (`u[(xi * O + o) * C + c]`).
+/// `G (g0, g1, g2)`: the filter at the 6 points.
+fn filter_points(g0: f32, g1: f32, g2: f32) -> [f32; ALPHA] {
+    [
+        g0 / 4.0,
+        -(g0 + g1 + g2) / 6.0,
+        -(g0 - g1 + g2) / 6.0,
+        g0 / 24.0 + g1 / 12.0 + g2 / 6.0,
+        g0 / 24.0 - g1 / 12.0 + g2 / 6.0,
+        g2,
+    ]
+}
+
+/// `U = G g Gᵀ` for every filter: `36 x O x C`, position-major (`u[(xi * O + o) * C + c]`).
 fn transform_filters(weight: &[f32], o: usize, c: usize) -> Vec<f32> {
     let mut u = vec![0f32; XI * o * c];
     for oi in 0..o {
         for ci in 0..c {
             let g = &weight[(oi * c + ci) * 9..(oi * c + ci + 1) * 9];
-            // G g: 4 x 3.
-            let mut gg = [[0f32; 3]; 4];
-            for j in 0..3 {
-                let (g0, g1, g2) = (g[j], g[3 + j], g[6 + j]);
-                gg[0][j] = g0;
-                gg[1][j] = 0.5 * (g0 + g1 + g2);
-                gg[2][j] = 0.5 * (g0 - g1 + g2);
-                gg[3][j] = g2;
-            }
-            // (G g) Gᵀ: 4 x 4.
-            for (i, row) in gg.iter().enumerate() {
-                let [r0, r1, r2] = *row;
-                let values = [r0, 0.5 * (r0 + r1 + r2), 0.5 * (r0 - r1 + r2), r2];
-                for (j, value) in values.into_iter().enumerate() {
-                    u[((i * 4 + j) * o + oi) * c + ci] = value;
+            // G g: 6 x 3, one filter column at a time.
+            let columns: [[f32; ALPHA]; 3] =
+                std::array::from_fn(|j| filter_points(g[j], g[3 + j], g[6 + j]));
+            // (G g) Gᵀ: 6 x 6.
+            for i in 0..ALPHA {
+                let row = filter_points(columns[0][i], columns[1][i], columns[2][i]);
+                for (j, value) in row.into_iter().enumerate() {
+                    u[((i * ALPHA + j) * o + oi) * c + ci] = value;
                 }
             }
         }
@@ -55,89 +65,71 @@ fn transform_filters(weight: &[f32], o: usize, c: usize) -> Vec<f32> {
     u
 }
 
-/// The horizontal half of `Bᵀ d B` for one input row and every tile of a tile row: `h[j][tx]` is
-/// element `j` of `(d0 - d2, d1 + d2, d2 - d1, d1 - d3)` with `d_q = row[2 tx - 1 + q]` (zero outside).
-/// `even`/`odd` are scratch of `tiles_x + 1` values each.
-fn transform_row(row: Option<&[f32]>, even: &mut [f32], odd: &mut [f32], h: &mut [&mut [f32]; 4]) {
-    let Some(row) = row else {
-        h.iter_mut().for_each(|hj| hj.fill(0.0));
-        return;
-    };
-    // Padded row p = [0, row..., 0, 0]: even[k] = p[2k], odd[k] = p[2k + 1].
-    let w = row.len();
-    for (k, (e, o)) in even.iter_mut().zip(odd.iter_mut()).enumerate() {
-        let (pe, po) = (2 * k, 2 * k + 1);
-        *e = if pe >= 1 && pe <= w { row[pe - 1] } else { 0.0 };
-        *o = if po <= w { row[po - 1] } else { 0.0 };
-    }
-    let tiles_x = even.len() - 1;
-    let [h0, h1, h2, h3] = h;
-    for tx in 0..tiles_x {
-        let (d0, d1, d2, d3) = (even[tx], odd[tx], even[tx + 1], odd[tx + 1]);
-        h0[tx] = d0 - d2;
-        h1[tx] = d1 + d2;
-        h2[tx] = d2 - d1;
-        h3[tx] = d1 - d3;
+/// `out_j[t] = (Bᵀ d)_j` for `t < n`, `d_q = d[q][t]`.
+fn input_transform(d: [&[f32]; ALPHA], out: [&mut [f32]; ALPHA], n: usize) {
+    let [d0, d1, d2, d3, d4, d5] = d;
+    let [v0, v1, v2, v3, v4, v5] = out;
+    let (d0, d1, d2, d3, d4, d5) = (&d0[..n], &d1[..n], &d2[..n], &d3[..n], &d4[..n], &d5[..n]);
+    let (v0, v1, v2, v3, v4, v5) = (
+        &mut v0[..n],
+        &mut v1[..n],
+        &mut v2[..n],
+        &mut v3[..n],
+        &mut v4[..n],
+        &mut v5[..n],
+    );
+    for t in 0..n {
+        let (a, b, c, d, e, f) = (d0[t], d1[t], d2[t], d3[t], d4[t], d5[t]);
+        v0[t] = 4.0 * a - 5.0 * c + e;
+        v1[t] = -4.0 * (b + c) + d + e;
+        v2[t] = 4.0 * (b - c) - d + e;
+        v3[t] = 2.0 * (d - b) - c + e;
+        v4[t] = 2.0 * (b - d) - c + e;
+        v5[t] = 4.0 * b - 5.0 * d + f;
     }
 }
 
-/// `Aᵀ m A` for every tile of a tile row: `m[xi]` holds product `xi` of each tile (`tiles_x`
-/// values); writes the two output rows (`out_rows[dy]`, `w` values each, `None` past the bottom edge)
-/// with `bias` added and the ReLU applied if asked. `t` is scratch of `4 x 2 x tiles_x` values.
-fn inverse_transform_row(
-    m: [&[f32]; XI],
-    bias: f32,
-    relu: bool,
-    t: &mut [f32],
-    out_rows: [Option<&mut [f32]>; 2],
-) {
-    let tiles_x = m[0].len();
-    let (t0, t1) = t.split_at_mut(4 * tiles_x);
-    // Aᵀ m: combine the rows of each 4x4 tile.
-    for j in 0..4 {
-        let (a, b, c, d) = (m[j], m[4 + j], m[8 + j], m[12 + j]);
-        let (r0, r1) = (
-            &mut t0[j * tiles_x..(j + 1) * tiles_x],
-            &mut t1[j * tiles_x..(j + 1) * tiles_x],
-        );
-        for tx in 0..tiles_x {
-            r0[tx] = a[tx] + b[tx] + c[tx];
-            r1[tx] = b[tx] - c[tx] - d[tx];
-        }
-    }
-    // (Aᵀ m) A: combine the columns, interleaving even and odd output pixels.
-    for (rows, out) in [&*t0, &*t1].into_iter().zip(out_rows) {
-        let Some(out) = out else { continue };
-        let (c0, c1, c2, c3) = (
-            &rows[..tiles_x],
-            &rows[tiles_x..2 * tiles_x],
-            &rows[2 * tiles_x..3 * tiles_x],
-            &rows[3 * tiles_x..],
-        );
-        let w = out.len();
-        let activate = |v: f32| if relu { v.max(0.0) } else { v };
-        for (tx, pair) in out.chunks_mut(2).enumerate() {
-            pair[0] = activate(c0[tx] + c1[tx] + c2[tx] + bias);
-            if let Some(second) = pair.get_mut(1) {
-                *second = activate(c1[tx] - c2[tx] - c3[tx] + bias);
-            }
-        }
-        debug_assert_eq!(w.div_ceil(2), tiles_x);
+/// `out_r[t] = (Aᵀ m)_r` for `t < n`, `m_q = m[q][t]`.
+fn output_transform(m: [&[f32]; ALPHA], out: [&mut [f32]; M], n: usize) {
+    let [m0, m1, m2, m3, m4, m5] = m;
+    let [y0, y1, y2, y3] = out;
+    let (m0, m1, m2, m3, m4, m5) = (&m0[..n], &m1[..n], &m2[..n], &m3[..n], &m4[..n], &m5[..n]);
+    let (y0, y1, y2, y3) = (&mut y0[..n], &mut y1[..n], &mut y2[..n], &mut y3[..n]);
+    for t in 0..n {
+        let (sum12, diff12) = (m1[t] + m2[t], m1[t] - m2[t]);
+        let (sum34, diff34) = (m3[t] + m4[t], m3[t] - m4[t]);
+        y0[t] = m0[t] + sum12 + sum34;
+        y1[t] = diff12 + 2.0 * diff34;
+        y2[t] = sum12 + 4.0 * sum34;
+        y3[t] = diff12 + 8.0 * diff34 + m5[t];
     }
 }
 
-/// Four disjoint `len`-long slices of `data` at increasing `starts`.
-fn disjoint_rows(data: &mut [f32], starts: [usize; 4], len: usize) -> [&mut [f32]; 4] {
-    let (_, rest) = data.split_at_mut(starts[0]);
-    let (r0, rest) = rest.split_at_mut(starts[1] - starts[0]);
-    let (r1, rest) = rest.split_at_mut(starts[2] - starts[1]);
-    let (r2, r3) = rest.split_at_mut(starts[3] - starts[2]);
-    [
-        &mut r0[..len],
-        &mut r1[..len],
-        &mut r2[..len],
-        &mut r3[..len],
-    ]
+/// `N` disjoint `len`-long slices of `data` at strictly increasing `starts`.
+fn disjoint_rows<const N: usize>(
+    data: &mut [f32],
+    starts: [usize; N],
+    len: usize,
+) -> [&mut [f32]; N] {
+    let mut rest = &mut data[starts[0]..];
+    let mut offset = starts[0];
+    let mut rows = Vec::with_capacity(N);
+    for (i, &start) in starts.iter().enumerate() {
+        let next = starts.get(i + 1).copied();
+        let tail = std::mem::take(&mut rest);
+        let (row, after) = tail.split_at_mut(next.map_or(len, |n| n - offset));
+        debug_assert_eq!(start, offset);
+        rows.push(&mut row[..len]);
+        rest = after;
+        offset = next.unwrap_or(offset);
+    }
+    rows.try_into().unwrap_or_else(|_| unreachable!("N rows were pushed"))
+}
+
+/// `N` consecutive `len`-long slices of `data`.
+fn split_rows<const N: usize>(data: &mut [f32], len: usize) -> [&mut [f32]; N] {
+    let mut chunks = data.chunks_mut(len);
+    std::array::from_fn(|_| chunks.next().expect("scratch holds N rows"))
 }
 
 /// Runs `f` with this thread's scratch buffer grown to at least `len` values.
@@ -165,17 +157,19 @@ fn convolve_image(
 ) {
     let Geometry { c, o, h, w } = g;
     let hw = h * w;
-    let (tiles_y, tiles_x) = (h.div_ceil(2), w.div_ceil(2));
+    let (tiles_y, tiles_x) = (h.div_ceil(M), w.div_ceil(M));
     let rows_per_block = (BLOCK_TILES / tiles_x).clamp(1, tiles_y);
     let block_max = rows_per_block * tiles_x;
-    // Row scratch: even/odd (2 x (tiles_x + 1)), 4 rows x 4 horizontal transforms, the inverse's 8 rows.
-    let row_scratch = 2 * (tiles_x + 1) + 16 * tiles_x + 8 * tiles_x;
+    // Row scratch: 4 phases of a padded input row (tiles_x + 1 each), the horizontal transforms of
+    // the 6 input rows (36 x tiles_x), the inverse's 24 + 4 rows.
+    let phase_len = tiles_x + 1;
+    let row_scratch = M * phase_len + XI * tiles_x + (M * ALPHA + M) * tiles_x;
     with_scratch(XI * (c + o) * block_max + row_scratch, |scratch| {
         let (v_all, rest) = scratch.split_at_mut(XI * c * block_max);
         let (m_all, rest) = rest.split_at_mut(XI * o * block_max);
-        let (even, rest) = rest.split_at_mut(tiles_x + 1);
-        let (odd, rest) = rest.split_at_mut(tiles_x + 1);
-        let (hrows, inverse) = rest.split_at_mut(16 * tiles_x);
+        let (phases, rest) = rest.split_at_mut(M * phase_len);
+        let (hrows, rest) = rest.split_at_mut(XI * tiles_x);
+        let (vertical, horizontal) = rest.split_at_mut(M * ALPHA * tiles_x);
         for ty0 in (0..tiles_y).step_by(rows_per_block) {
             let ty1 = (ty0 + rows_per_block).min(tiles_y);
             let tb = (ty1 - ty0) * tiles_x;
@@ -184,30 +178,39 @@ fn convolve_image(
             for ci in 0..c {
                 let plane = &x_n[ci * hw..(ci + 1) * hw];
                 for ty in ty0..ty1 {
-                    // Horizontal transforms of the tile row's 4 input rows (2 ty - 1 ..= 2 ty + 2).
-                    let mut hr = hrows.chunks_mut(tiles_x);
-                    let mut hrs: [[&mut [f32]; 4]; 4] = std::array::from_fn(|_| {
-                        std::array::from_fn(|_| hr.next().expect("16 rows of scratch"))
-                    });
-                    for (r, h_r) in hrs.iter_mut().enumerate() {
-                        let y = 2 * ty as isize - 1 + r as isize;
-                        let row = (y >= 0 && y < h as isize)
-                            .then(|| &plane[y as usize * w..(y as usize + 1) * w]);
-                        transform_row(row, even, odd, h_r);
-                    }
-                    // Vertical half: combine rows, straight into each position's slice of v.
-                    let t0 = (ty - ty0) * tiles_x;
-                    for j in 0..4 {
-                        let (a, b, cc, d) = (&*hrs[0][j], &*hrs[1][j], &*hrs[2][j], &*hrs[3][j]);
-                        let start = |i: usize| ((i * 4 + j) * c + ci) * tb + t0;
-                        let [v0, v1, v2, v3] =
-                            disjoint_rows(v, [start(0), start(1), start(2), start(3)], tiles_x);
-                        for tx in 0..tiles_x {
-                            v0[tx] = a[tx] - cc[tx];
-                            v1[tx] = b[tx] + cc[tx];
-                            v2[tx] = cc[tx] - b[tx];
-                            v3[tx] = b[tx] - d[tx];
+                    // Horizontal transforms of the tile row's 6 input rows (M ty - 1 ..= M ty + 4):
+                    // hrows[r * 6 + j] holds element j of input row r, tile by tile.
+                    for r in 0..ALPHA {
+                        let y = (M * ty + r) as isize - 1;
+                        let out: [&mut [f32]; ALPHA] =
+                            split_rows(&mut hrows[r * ALPHA * tiles_x..], tiles_x);
+                        if y < 0 || y >= h as isize {
+                            out.into_iter().for_each(|row| row.fill(0.0));
+                            continue;
                         }
+                        let line = &plane[y as usize * w..(y as usize + 1) * w];
+                        // Padded row p = [0, line..., 0...]: phase k holds p[4 t + k].
+                        for k in 0..M {
+                            for t in 0..phase_len {
+                                let i = M * t + k;
+                                phases[k * phase_len + t] =
+                                    if i >= 1 && i <= w { line[i - 1] } else { 0.0 };
+                            }
+                        }
+                        let phase = |q: usize| {
+                            let start = (q % M) * phase_len + q / M;
+                            &phases[start..start + tiles_x]
+                        };
+                        input_transform(std::array::from_fn(phase), out, tiles_x);
+                    }
+                    // Vertical half: combine the rows, straight into each position's slice of v.
+                    let t0 = (ty - ty0) * tiles_x;
+                    for j in 0..ALPHA {
+                        let rows: [&[f32]; ALPHA] = std::array::from_fn(|r| {
+                            &hrows[(r * ALPHA + j) * tiles_x..(r * ALPHA + j + 1) * tiles_x]
+                        });
+                        let starts = std::array::from_fn(|i| ((i * ALPHA + j) * c + ci) * tb + t0);
+                        input_transform(rows, disjoint_rows(v, starts, tiles_x), tiles_x);
                     }
                 }
             }
@@ -229,20 +232,43 @@ fn convolve_image(
                 let plane = &mut out_n[oi * hw..(oi + 1) * hw];
                 for ty in ty0..ty1 {
                     let t0 = (ty - ty0) * tiles_x;
-                    let products: [&[f32]; XI] = std::array::from_fn(|xi| {
-                        &m[(xi * o + oi) * tb + t0..(xi * o + oi) * tb + t0 + tiles_x]
-                    });
-                    let (y0, y1) = (2 * ty, 2 * ty + 1);
-                    let (top, bottom) = plane[y0 * w..].split_at_mut(w);
-                    let bottom = (y1 < h).then(|| &mut bottom[..w]);
-                    inverse_transform_row(products, *b, relu, inverse, [Some(top), bottom]);
+                    let product = |xi: usize| {
+                        let start = (xi * o + oi) * tb + t0;
+                        &m[start..start + tiles_x]
+                    };
+                    // Aᵀ m: vertical[r * 6 + j] is row r of the output tile, column j of m.
+                    for j in 0..ALPHA {
+                        let starts: [usize; M] = std::array::from_fn(|r| (r * ALPHA + j) * tiles_x);
+                        output_transform(
+                            std::array::from_fn(|i| product(i * ALPHA + j)),
+                            disjoint_rows(vertical, starts, tiles_x),
+                            tiles_x,
+                        );
+                    }
+                    // (Aᵀ m) A: each output row, its 4 phases interleaved into the image.
+                    for r in 0..M {
+                        let y = M * ty + r;
+                        if y >= h {
+                            break;
+                        }
+                        let cols: [&[f32]; ALPHA] = std::array::from_fn(|j| {
+                            &vertical[(r * ALPHA + j) * tiles_x..(r * ALPHA + j + 1) * tiles_x]
+                        });
+                        let outs: [&mut [f32]; M] = split_rows(horizontal, tiles_x);
+                        output_transform(cols, outs, tiles_x);
+                        let out_row = &mut plane[y * w..(y + 1) * w];
+                        for (x, value) in out_row.iter_mut().enumerate() {
+                            let v = horizontal[(x % M) * tiles_x + x / M] + b;
+                            *value = if relu { v.max(0.0) } else { v };
+                        }
+                    }
                 }
             }
         }
     });
 }
 
-/// `relu(conv3x3(x, weight) + bias)` (or without the ReLU) by Winograd F(2x2, 3x3).
+/// `relu(conv3x3(x, weight) + bias)` (or without the ReLU) by Winograd F(4x4, 3x3).
 struct WinogradConv3x3 {
     relu: bool,
 }
@@ -287,7 +313,7 @@ impl CustomOp3 for WinogradConv3x3 {
     }
 }
 
-/// 3x3 convolution with padding 1 and stride 1 (PyTorch semantics) by Winograd F(2x2, 3x3): `x` is
+/// 3x3 convolution with padding 1 and stride 1 (PyTorch semantics) by Winograd F(4x4, 3x3): `x` is
 /// `N x C x H x W`, `weight` `O x C x 3 x 3`, `bias` `O`. No gradient (inference only).
 pub fn winograd_conv3x3(x: &Tensor, weight: &Tensor, bias: &Tensor) -> Result<Tensor> {
     x.contiguous()?.apply_op3_no_bwd(
@@ -310,11 +336,11 @@ pub fn winograd_conv3x3_relu(x: &Tensor, weight: &Tensor, bias: &Tensor) -> Resu
 mod tests {
     use super::*;
 
-    /// One channel, one filter, by hand: every output of a 5 x 6 image (odd height: a half tile at
-    /// the bottom) is the zero-padded 3x3 correlation.
+    /// One channel, one filter, by hand: every output of a 7 x 10 image (partial tiles at the right
+    /// and the bottom) is the zero-padded 3x3 correlation.
     #[test]
     fn one_channel_equals_the_direct_sum() {
-        let (h, w) = (5, 6);
+        let (h, w) = (7, 10);
         let x: Vec<f32> = (0..h * w).map(|i| (i as f32 * 0.37).sin()).collect();
         let g = [1.0, -2.0, 0.5, 3.0, 0.0, -1.0, 2.0, 1.5, -0.5];
         let geometry = Geometry { c: 1, o: 1, h, w };
