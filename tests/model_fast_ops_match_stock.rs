@@ -3,8 +3,8 @@
 
 use candle_core::{Device, Tensor};
 use pickmap::model::fast_conv::{conv3x3, conv3x3_relu};
-use pickmap::model::fast_upconv::conv_transpose2x2;
 use pickmap::model::fast_pool::{max_pool2x2, max_pool2x2_stock_ops};
+use pickmap::model::fast_upconv::conv_transpose2x2;
 use pickmap::model::loss::bce_with_logits;
 use pickmap::model::mini_unet::MiniUNet;
 use pickmap::model::winograd::{winograd_conv3x3, winograd_conv3x3_relu};

@@ -201,7 +201,11 @@ impl CustomOp3 for ConvTranspose2x2 {
 }
 
 /// The input geometry behind a gradient `N x O x 2H x 2W` and a weight `C x O x 2 x 2`.
-fn grad_geometry(grad: &Layout, weight_c_o: (usize, usize), op: &str) -> Result<(usize, UpGeometry)> {
+fn grad_geometry(
+    grad: &Layout,
+    weight_c_o: (usize, usize),
+    op: &str,
+) -> Result<(usize, UpGeometry)> {
     let (n, o, oh, ow) = grad.shape().dims4()?;
     let (c, wo) = weight_c_o;
     if wo != o || oh % 2 != 0 || ow % 2 != 0 || oh == 0 || ow == 0 {
@@ -332,9 +336,6 @@ impl CustomOp2 for ConvTranspose2x2GradWeight {
 /// ConvTranspose2d with kernel 2 and stride 2 (PyTorch semantics): `x` is `N x C x H x W`,
 /// `weight` `C x O x 2 x 2`, `bias` `O`; the output is `N x O x 2H x 2W`.
 pub fn conv_transpose2x2(x: &Tensor, weight: &Tensor, bias: &Tensor) -> Result<Tensor> {
-    x.contiguous()?.apply_op3(
-        &weight.contiguous()?,
-        &bias.contiguous()?,
-        ConvTranspose2x2,
-    )
+    x.contiguous()?
+        .apply_op3(&weight.contiguous()?, &bias.contiguous()?, ConvTranspose2x2)
 }

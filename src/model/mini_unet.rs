@@ -120,8 +120,8 @@ impl MiniUNet {
     /// The same function as [`MiniUNet::forward`] through the fast CPU ops of [`super::fast_conv`].
     pub fn forward_fast(&self, x: &Tensor) -> Result<Tensor> {
         use super::fast_conv::conv3x3_relu;
-        use super::fast_upconv::conv_transpose2x2;
         use super::fast_pool::max_pool2x2;
+        use super::fast_upconv::conv_transpose2x2;
         let conv_relu = |layer: &Conv2d, x: &Tensor| {
             conv3x3_relu(
                 x,
@@ -152,8 +152,8 @@ impl MiniUNet {
     /// [`MiniUNet::forward_fast`].
     pub fn forward_inference(&self, x: &Tensor) -> Result<Tensor> {
         use super::fast_conv::conv3x3_relu;
-        use super::fast_upconv::conv_transpose2x2;
         use super::fast_pool::max_pool2x2;
+        use super::fast_upconv::conv_transpose2x2;
         use super::winograd::winograd_conv3x3_relu;
         let params = |layer: &Conv2d| (layer.weight().clone(), layer.bias().cloned());
         let winograd = |layer: &Conv2d, x: &Tensor| {

@@ -123,7 +123,8 @@ fn disjoint_rows<const N: usize>(
         rest = after;
         offset = next.unwrap_or(offset);
     }
-    rows.try_into().unwrap_or_else(|_| unreachable!("N rows were pushed"))
+    rows.try_into()
+        .unwrap_or_else(|_| unreachable!("N rows were pushed"))
 }
 
 /// `N` consecutive `len`-long slices of `data`.
@@ -160,16 +161,22 @@ fn convolve_image(
     let (tiles_y, tiles_x) = (h.div_ceil(M), w.div_ceil(M));
     let rows_per_block = (BLOCK_TILES / tiles_x).clamp(1, tiles_y);
     let block_max = rows_per_block * tiles_x;
-    // Row scratch: 4 phases of a padded input row (tiles_x + 1 each), the horizontal transforms of
-    // the 6 input rows (36 x tiles_x), the inverse's 24 + 4 rows.
+    // Row scratch: a padded input row and its 4 phases (tiles_x + 1 each), the horizontal transforms
+    // of the block's input rows (6 x tiles_x per row), the inverse's 24 + 4 rows.
     let phase_len = tiles_x + 1;
-    let row_scratch = M * phase_len + XI * tiles_x + (M * ALPHA + M) * tiles_x;
+    let block_rows = M * rows_per_block + 2;
+    let row_scratch = M * (phase_len + 1)
+        + M * phase_len
+        + block_rows * ALPHA * tiles_x
+        + (M * ALPHA + M) * tiles_x;
     with_scratch(XI * (c + o) * block_max + row_scratch, |scratch| {
         let (v_all, rest) = scratch.split_at_mut(XI * c * block_max);
         let (m_all, rest) = rest.split_at_mut(XI * o * block_max);
+        let (padded, rest) = rest.split_at_mut(M * (phase_len + 1));
         let (phases, rest) = rest.split_at_mut(M * phase_len);
-        let (hrows, rest) = rest.split_at_mut(XI * tiles_x);
+        let (hrows, rest) = rest.split_at_mut(block_rows * ALPHA * tiles_x);
         let (vertical, horizontal) = rest.split_at_mut(M * ALPHA * tiles_x);
+        padded.fill(0.0);
         for ty0 in (0..tiles_y).step_by(rows_per_block) {
             let ty1 = (ty0 + rows_per_block).min(tiles_y);
             let tb = (ty1 - ty0) * tiles_x;
@@ -177,37 +184,38 @@ fn convolve_image(
             let m = &mut m_all[..XI * o * tb];
             for ci in 0..c {
                 let plane = &x_n[ci * hw..(ci + 1) * hw];
-                for ty in ty0..ty1 {
-                    // Horizontal transforms of the tile row's 6 input rows (M ty - 1 ..= M ty + 4):
-                    // hrows[r * 6 + j] holds element j of input row r, tile by tile.
-                    for r in 0..ALPHA {
-                        let y = (M * ty + r) as isize - 1;
-                        let out: [&mut [f32]; ALPHA] =
-                            split_rows(&mut hrows[r * ALPHA * tiles_x..], tiles_x);
-                        if y < 0 || y >= h as isize {
-                            out.into_iter().for_each(|row| row.fill(0.0));
-                            continue;
-                        }
-                        let line = &plane[y as usize * w..(y as usize + 1) * w];
-                        // Padded row p = [0, line..., 0...]: phase k holds p[4 t + k].
-                        for k in 0..M {
-                            for t in 0..phase_len {
-                                let i = M * t + k;
-                                phases[k * phase_len + t] =
-                                    if i >= 1 && i <= w { line[i - 1] } else { 0.0 };
-                            }
-                        }
-                        let phase = |q: usize| {
-                            let start = (q % M) * phase_len + q / M;
-                            &phases[start..start + tiles_x]
-                        };
-                        input_transform(std::array::from_fn(phase), out, tiles_x);
+                // Horizontal transforms of the block's input rows (M ty0 - 1 ..= M ty1), each once
+                // (neighbouring tile rows share two): hrows[lr * 6 + j] holds element j of local
+                // row lr, tile by tile.
+                for lr in 0..M * (ty1 - ty0) + 2 {
+                    let y = (M * ty0 + lr) as isize - 1;
+                    let out: [&mut [f32]; ALPHA] =
+                        split_rows(&mut hrows[lr * ALPHA * tiles_x..], tiles_x);
+                    if y < 0 || y >= h as isize {
+                        out.into_iter().for_each(|row| row.fill(0.0));
+                        continue;
                     }
-                    // Vertical half: combine the rows, straight into each position's slice of v.
-                    let t0 = (ty - ty0) * tiles_x;
+                    // Padded row p = [0, line..., 0...]: phase k holds p[4 t + k].
+                    padded[1..=w].copy_from_slice(&plane[y as usize * w..(y as usize + 1) * w]);
+                    for (k, phase) in phases.chunks_mut(phase_len).enumerate() {
+                        for (t, value) in phase.iter_mut().enumerate() {
+                            *value = padded[M * t + k];
+                        }
+                    }
+                    let phase = |q: usize| {
+                        let start = (q % M) * phase_len + q / M;
+                        &phases[start..start + tiles_x]
+                    };
+                    input_transform(std::array::from_fn(phase), out, tiles_x);
+                }
+                // Vertical half: combine the 6 rows of each tile row, straight into each
+                // position's slice of v.
+                for lt in 0..ty1 - ty0 {
+                    let t0 = lt * tiles_x;
                     for j in 0..ALPHA {
                         let rows: [&[f32]; ALPHA] = std::array::from_fn(|r| {
-                            &hrows[(r * ALPHA + j) * tiles_x..(r * ALPHA + j + 1) * tiles_x]
+                            let start = ((M * lt + r) * ALPHA + j) * tiles_x;
+                            &hrows[start..start + tiles_x]
                         });
                         let starts = std::array::from_fn(|i| ((i * ALPHA + j) * c + ci) * tb + t0);
                         input_transform(rows, disjoint_rows(v, starts, tiles_x), tiles_x);
