@@ -105,26 +105,21 @@ fn output_transform(m: [&[f32]; ALPHA], out: [&mut [f32]; M], n: usize) {
     }
 }
 
-/// `N` disjoint `len`-long slices of `data` at strictly increasing `starts`.
+/// `N` disjoint `len`-long slices of `data` at `starts`, each at least `len` past the one before.
 fn disjoint_rows<const N: usize>(
     data: &mut [f32],
     starts: [usize; N],
     len: usize,
 ) -> [&mut [f32]; N] {
-    let mut rest = &mut data[starts[0]..];
-    let mut offset = starts[0];
-    let mut rows = Vec::with_capacity(N);
-    for (i, &start) in starts.iter().enumerate() {
-        let next = starts.get(i + 1).copied();
-        let tail = std::mem::take(&mut rest);
-        let (row, after) = tail.split_at_mut(next.map_or(len, |n| n - offset));
-        debug_assert_eq!(start, offset);
-        rows.push(&mut row[..len]);
+    let mut rest = data;
+    let mut consumed = 0;
+    std::array::from_fn(|i| {
+        let (_, tail) = std::mem::take(&mut rest).split_at_mut(starts[i] - consumed);
+        let (row, after) = tail.split_at_mut(len);
+        consumed = starts[i] + len;
         rest = after;
-        offset = next.unwrap_or(offset);
-    }
-    rows.try_into()
-        .unwrap_or_else(|_| unreachable!("N rows were pushed"))
+        row
+    })
 }
 
 /// `N` consecutive `len`-long slices of `data`.
