@@ -1407,7 +1407,7 @@ fn bench_train(steps: usize, stock: bool, python: &str, profile: bool) -> Result
             }
             let start = Instant::now();
             let logits = if fast {
-                model.forward_inference(&x)?
+                model.forward_fast(&x)?
             } else {
                 model.forward(&x)?
             };
@@ -1421,9 +1421,9 @@ fn bench_train(steps: usize, stock: bool, python: &str, profile: bool) -> Result
                 torch_infer.push(t.time("infer")?);
             }
             if fast {
-                // The training convolutions for inference, interleaved, to show what Winograd saves.
+                // Every 3x3 layer by im2col, interleaved: what Winograd saves.
                 let start = Instant::now();
-                let logits = model.forward_fast(&x)?;
+                let logits = model.forward_im2col(&x)?;
                 std::hint::black_box(
                     candle_nn::ops::sigmoid(&logits)?
                         .sum_all()?
@@ -1442,7 +1442,7 @@ fn bench_train(steps: usize, stock: bool, python: &str, profile: bool) -> Result
         "fast ops:  batch-8 training step median {train:.3} s, 8-rotation inference median {infer:.3} s over {steps} steps"
     );
     println!(
-        "           inference with the training (im2col) convolutions instead of Winograd: median {:.3} s",
+        "           inference with im2col convolutions instead of Winograd: median {:.3} s",
         median(im2col_infer)
     );
     if let Some(t) = &twin {
@@ -1506,7 +1506,7 @@ fn bench_train(steps: usize, stock: bool, python: &str, profile: bool) -> Result
             start.elapsed().as_secs_f64(),
         );
         let start = Instant::now();
-        let logits = model.forward_inference(&x)?;
+        let logits = model.forward_fast(&x)?;
         std::hint::black_box(
             candle_nn::ops::sigmoid(&logits)?
                 .sum_all()?

@@ -97,14 +97,27 @@ fn winograd_convolution_matches_candle_on_even_and_odd_images() {
 }
 
 #[test]
-fn mini_unet_inference_path_matches_stock_forward() {
-    let (model, _) = MiniUNet::new_seeded(4, &Device::Cpu).unwrap();
-    let x = tensor(&[3, 3, 16, 24], 1.4).affine(0.5, 0.5).unwrap();
-    let r = relative(
-        &model.forward_inference(&x).unwrap(),
-        &model.forward(&x).unwrap(),
-    );
-    assert!(r < 1e-5, "outputs differ by {r}");
+fn winograd_gradients_match_candle() {
+    let x = candle_core::Var::from_tensor(&tensor(&[2, 6, 9, 10], 2.1)).unwrap();
+    let w = candle_core::Var::from_tensor(&tensor(&[5, 6, 3, 3], 2.2)).unwrap();
+    let b = candle_core::Var::from_tensor(&tensor(&[5], 2.3)).unwrap();
+    let target = tensor(&[2, 5, 9, 10], 2.4);
+    let loss = |out: Tensor| (out - &target).unwrap().sqr().unwrap().sum_all().unwrap();
+    let stock = x
+        .conv2d(&w, 1, 1, 1, 1)
+        .unwrap()
+        .broadcast_add(&b.reshape((1, 5, 1, 1)).unwrap())
+        .unwrap()
+        .relu()
+        .unwrap();
+    let stock = loss(stock).backward().unwrap();
+    let winograd = loss(winograd_conv3x3_relu(&x, &w, &b).unwrap())
+        .backward()
+        .unwrap();
+    for (name, var) in [("x", &x), ("weight", &w), ("bias", &b)] {
+        let r = relative(winograd.get(var).unwrap(), stock.get(var).unwrap());
+        assert!(r < 1e-5, "{name}: gradients differ by {r}");
+    }
 }
 
 #[test]
@@ -113,25 +126,26 @@ fn mini_unet_outputs_and_every_gradient_match() {
     let x = tensor(&[2, 3, 16, 16], 0.6).affine(0.5, 0.5).unwrap();
     let y = tensor(&[2, 1, 16, 16], 0.7).affine(0.5, 0.5).unwrap();
     let stock_out = model.forward(&x).unwrap();
-    let fast_out = model.forward_fast(&x).unwrap();
-    assert!(
-        relative(&fast_out, &stock_out) < 1e-5,
-        "outputs differ by {}",
-        relative(&fast_out, &stock_out)
-    );
     let stock_grads = bce_with_logits(&stock_out, &y).unwrap().backward().unwrap();
-    let fast_grads = bce_with_logits(&fast_out, &y).unwrap().backward().unwrap();
     let data = varmap.data().lock().unwrap();
     assert_eq!(data.len(), 16);
-    for (name, var) in data.iter() {
-        let s = stock_grads
-            .get(var.as_tensor())
-            .unwrap_or_else(|| panic!("no stock gradient for {name}"));
-        let f = fast_grads
-            .get(var.as_tensor())
-            .unwrap_or_else(|| panic!("no fast gradient for {name}"));
-        let r = relative(f, s);
-        assert!(r < 1e-5, "{name}: gradients differ by {r}");
+    for (path, fast_out) in [
+        ("Winograd", model.forward_fast(&x).unwrap()),
+        ("im2col", model.forward_im2col(&x).unwrap()),
+    ] {
+        let r = relative(&fast_out, &stock_out);
+        assert!(r < 1e-5, "{path}: outputs differ by {r}");
+        let fast_grads = bce_with_logits(&fast_out, &y).unwrap().backward().unwrap();
+        for (name, var) in data.iter() {
+            let s = stock_grads
+                .get(var.as_tensor())
+                .unwrap_or_else(|| panic!("no stock gradient for {name}"));
+            let f = fast_grads
+                .get(var.as_tensor())
+                .unwrap_or_else(|| panic!("{path}: no gradient for {name}"));
+            let r = relative(f, s);
+            assert!(r < 1e-5, "{path}: {name}: gradients differ by {r}");
+        }
     }
 }
 

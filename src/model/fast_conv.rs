@@ -310,23 +310,41 @@ impl CustomOp3 for Conv3x3 {
         res: &Tensor,
         grad_res: &Tensor,
     ) -> Result<(Option<Tensor>, Option<Tensor>, Option<Tensor>)> {
-        let grad = if self.relu {
-            grad_res.contiguous()?.apply_op2_no_bwd(res, &ReluMask)?
-        } else {
-            grad_res.contiguous()?
-        };
-        // The network input needs no gradient; skipping it saves the largest GEMM of the first layer.
-        let grad_x = if x.track_op() {
-            Some(grad.apply_op2_no_bwd(&weight.contiguous()?, &Conv3x3GradInput)?)
-        } else {
-            None
-        };
-        let grad_weight = x
-            .contiguous()?
-            .apply_op2_no_bwd(&grad, &Conv3x3GradWeight)?;
-        let grad_bias = grad.apply_op1_no_bwd(&ChannelSum)?;
-        Ok((grad_x, Some(grad_weight), Some(grad_bias)))
+        conv3x3_gradients(x, weight, res, grad_res, self.relu, im2col_input_gradient)
     }
+}
+
+/// The input gradient of a 3x3 convolution by im2col GEMMs.
+pub(super) fn im2col_input_gradient(grad: &Tensor, weight: &Tensor) -> Result<Tensor> {
+    grad.apply_op2_no_bwd(&weight.contiguous()?, &Conv3x3GradInput)
+}
+
+/// The gradients `(x, weight, bias)` of `relu?(conv3x3(x, weight) + bias)` from the op's output
+/// `res` and its gradient; `input_gradient(grad, weight)` computes the input's (im2col or Winograd).
+pub(super) fn conv3x3_gradients(
+    x: &Tensor,
+    weight: &Tensor,
+    res: &Tensor,
+    grad_res: &Tensor,
+    relu: bool,
+    input_gradient: impl FnOnce(&Tensor, &Tensor) -> Result<Tensor>,
+) -> Result<(Option<Tensor>, Option<Tensor>, Option<Tensor>)> {
+    let grad = if relu {
+        grad_res.contiguous()?.apply_op2_no_bwd(res, &ReluMask)?
+    } else {
+        grad_res.contiguous()?
+    };
+    // The network input needs no gradient; skipping it saves the largest GEMM of the first layer.
+    let grad_x = if x.track_op() {
+        Some(input_gradient(&grad, weight)?)
+    } else {
+        None
+    };
+    let grad_weight = x
+        .contiguous()?
+        .apply_op2_no_bwd(&grad, &Conv3x3GradWeight)?;
+    let grad_bias = grad.apply_op1_no_bwd(&ChannelSum)?;
+    Ok((grad_x, Some(grad_weight), Some(grad_bias)))
 }
 
 impl CustomOp2 for ReluMask {

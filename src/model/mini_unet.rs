@@ -117,49 +117,36 @@ impl MiniUNet {
         self.outc.forward(&x_conv2)
     }
 
-    /// The same function as [`MiniUNet::forward`] through the fast CPU ops of [`super::fast_conv`].
+    /// The same function as [`MiniUNet::forward`] through the fast CPU ops, for training and
+    /// inference: the 3x3 layers with 64 or more input channels by Winograd F(4x4, 3x3)
+    /// ([`super::winograd`]), the first layer by im2col ([`super::fast_conv`]), the up-convolutions
+    /// by [`super::fast_upconv`].
     pub fn forward_fast(&self, x: &Tensor) -> Result<Tensor> {
-        use super::fast_conv::conv3x3_relu;
-        use super::fast_pool::max_pool2x2;
-        use super::fast_upconv::conv_transpose2x2;
-        let conv_relu = |layer: &Conv2d, x: &Tensor| {
-            conv3x3_relu(
-                x,
-                layer.weight(),
-                layer.bias().expect("conv layers have biases"),
-            )
-        };
-        let up = |layer: &ConvTranspose2d, x: &Tensor| {
-            conv_transpose2x2(
-                x,
-                layer.weight(),
-                layer.bias().expect("conv layers have biases"),
-            )
-        };
-        let x_inc = conv_relu(&self.inc, x)?;
-        let x_down1 = conv_relu(&self.down1, &max_pool2x2(&x_inc)?)?;
-        let x_down2 = conv_relu(&self.down2, &max_pool2x2(&x_down1)?)?;
-        let x_up1 = up(&self.upconv1, &x_down2)?;
-        let x_conv1 = conv_relu(&self.conv1, &Tensor::cat(&[&x_up1, &x_down1], D::Minus(3))?)?;
-        let x_up2 = up(&self.upconv2, &x_conv1)?;
-        let x_conv2 = conv_relu(&self.conv2, &Tensor::cat(&[&x_up2, &x_inc], D::Minus(3))?)?;
-        // The 1x1 output layer is already a plain matmul in candle.
-        self.outc.forward(&x_conv2)
+        use super::winograd::winograd_conv3x3_relu;
+        // Three input channels: the transforms would cost more than the 27-long im2col GEMM.
+        self.forward_with(x, super::fast_conv::conv3x3_relu, winograd_conv3x3_relu)
     }
 
-    /// The same function as [`MiniUNet::forward`] for inference (no gradients): the 3x3 layers with
-    /// 64 or more input channels by Winograd F(4x4, 3x3) ([`super::winograd`]), the rest as in
-    /// [`MiniUNet::forward_fast`].
-    pub fn forward_inference(&self, x: &Tensor) -> Result<Tensor> {
+    /// [`MiniUNet::forward_fast`] with every 3x3 layer by im2col: the reference the Winograd path is
+    /// measured against (`bench train`).
+    pub fn forward_im2col(&self, x: &Tensor) -> Result<Tensor> {
         use super::fast_conv::conv3x3_relu;
+        self.forward_with(x, conv3x3_relu, conv3x3_relu)
+    }
+
+    /// The network with `first` for the 3-channel input layer and `wide` for the other 3x3 layers.
+    fn forward_with(
+        &self,
+        x: &Tensor,
+        first: fn(&Tensor, &Tensor, &Tensor) -> Result<Tensor>,
+        wide: fn(&Tensor, &Tensor, &Tensor) -> Result<Tensor>,
+    ) -> Result<Tensor> {
         use super::fast_pool::max_pool2x2;
         use super::fast_upconv::conv_transpose2x2;
-        use super::winograd::winograd_conv3x3_relu;
-        let params = |layer: &Conv2d| (layer.weight().clone(), layer.bias().cloned());
-        let winograd = |layer: &Conv2d, x: &Tensor| {
-            let (weight, bias) = params(layer);
-            winograd_conv3x3_relu(x, &weight, &bias.expect("conv layers have biases"))
-        };
+        let bias = |layer: &Conv2d| layer.bias().cloned().expect("conv layers have biases");
+        let conv = |f: fn(&Tensor, &Tensor, &Tensor) -> Result<Tensor>,
+                    layer: &Conv2d,
+                    x: &Tensor| { f(x, layer.weight(), &bias(layer)) };
         let up = |layer: &ConvTranspose2d, x: &Tensor| {
             conv_transpose2x2(
                 x,
@@ -167,15 +154,22 @@ impl MiniUNet {
                 layer.bias().expect("conv layers have biases"),
             )
         };
-        // Three input channels: the transforms would cost more than the 27-long im2col GEMM.
-        let (inc_weight, inc_bias) = params(&self.inc);
-        let x_inc = conv3x3_relu(x, &inc_weight, &inc_bias.expect("conv layers have biases"))?;
-        let x_down1 = winograd(&self.down1, &max_pool2x2(&x_inc)?)?;
-        let x_down2 = winograd(&self.down2, &max_pool2x2(&x_down1)?)?;
+        let x_inc = conv(first, &self.inc, x)?;
+        let x_down1 = conv(wide, &self.down1, &max_pool2x2(&x_inc)?)?;
+        let x_down2 = conv(wide, &self.down2, &max_pool2x2(&x_down1)?)?;
         let x_up1 = up(&self.upconv1, &x_down2)?;
-        let x_conv1 = winograd(&self.conv1, &Tensor::cat(&[&x_up1, &x_down1], D::Minus(3))?)?;
+        let x_conv1 = conv(
+            wide,
+            &self.conv1,
+            &Tensor::cat(&[&x_up1, &x_down1], D::Minus(3))?,
+        )?;
         let x_up2 = up(&self.upconv2, &x_conv1)?;
-        let x_conv2 = winograd(&self.conv2, &Tensor::cat(&[&x_up2, &x_inc], D::Minus(3))?)?;
+        let x_conv2 = conv(
+            wide,
+            &self.conv2,
+            &Tensor::cat(&[&x_up2, &x_inc], D::Minus(3))?,
+        )?;
+        // The 1x1 output layer is already a plain matmul in candle.
         self.outc.forward(&x_conv2)
     }
 }

@@ -53,7 +53,7 @@ pub fn predict_affordance(
         .collect();
     let refs: Vec<&RgbImage> = rotated.iter().collect();
     let x = images_to_tensor(&refs, &Device::Cpu)?;
-    let probabilities = candle_nn::ops::sigmoid(&model.forward_inference(&x)?)?;
+    let probabilities = candle_nn::ops::sigmoid(&model.forward_fast(&x)?)?;
     let heatmaps: Vec<Vec<f32>> = (0..ROTATION_BINS)
         .map(|k| probabilities.get(k)?.flatten_all()?.to_vec1::<f32>())
         .collect::<candle_core::Result<_>>()?;

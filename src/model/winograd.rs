@@ -5,8 +5,9 @@
 //! (Bᵀ d B)]A` for each 4x4 output tile `Y`, its 6x6 input patch `d` and the 3x3 filter `g`, with
 //! the interpolation points 0, ±1, ±2. The result differs from the direct sum by rounding (about
 //! 1e-6 relative on the MiniUNet's layers). The transforms run on whole rows of tiles at a time
-//! (plain loops the compiler vectorises). Forward only: training keeps [`super::fast_conv`], whose
-//! gradients are checked against PyTorch's.
+//! (plain loops the compiler vectorises). Backward: [`super::fast_conv`]'s im2col gradients. (The
+//! input gradient is itself a 3x3 convolution and could run here, but its rounding moved a
+//! weight gradient 1.0e-5 relative from PyTorch's, past the tolerance of the equality test.)
 
 use std::cell::RefCell;
 
@@ -14,7 +15,7 @@ use candle_core::{CpuStorage, CustomOp3, Layout, Result, Shape, Tensor};
 use gemm::Parallelism;
 use rayon::prelude::*;
 
-use super::fast_conv::{Geometry, contiguous_f32, dims_checked_3x3, gemm_f32};
+use super::fast_conv::{Geometry, contiguous_f32, conv3x3_gradients, dims_checked_3x3, gemm_f32};
 
 /// Outputs per tile side.
 const M: usize = 4;
@@ -314,24 +315,42 @@ impl CustomOp3 for WinogradConv3x3 {
             .for_each(|(out_n, x_n)| convolve_image(x_n, &u, bias, g, self.relu, par, out_n));
         Ok((CpuStorage::F32(out), Shape::from((n, g.o, g.h, g.w))))
     }
+
+    fn bwd(
+        &self,
+        x: &Tensor,
+        weight: &Tensor,
+        _bias: &Tensor,
+        res: &Tensor,
+        grad_res: &Tensor,
+    ) -> Result<(Option<Tensor>, Option<Tensor>, Option<Tensor>)> {
+        conv3x3_gradients(
+            x,
+            weight,
+            res,
+            grad_res,
+            self.relu,
+            super::fast_conv::im2col_input_gradient,
+        )
+    }
 }
 
 /// 3x3 convolution with padding 1 and stride 1 (PyTorch semantics) by Winograd F(4x4, 3x3): `x` is
-/// `N x C x H x W`, `weight` `O x C x 3 x 3`, `bias` `O`. No gradient (inference only).
+/// `N x C x H x W`, `weight` `O x C x 3 x 3`, `bias` `O`.
 pub fn winograd_conv3x3(x: &Tensor, weight: &Tensor, bias: &Tensor) -> Result<Tensor> {
-    x.contiguous()?.apply_op3_no_bwd(
+    x.contiguous()?.apply_op3(
         &weight.contiguous()?,
         &bias.contiguous()?,
-        &WinogradConv3x3 { relu: false },
+        WinogradConv3x3 { relu: false },
     )
 }
 
-/// `relu(winograd_conv3x3(x, weight, bias))` in one op.
+/// `relu(winograd_conv3x3(x, weight, bias))` in one op (the ReLU gradient reuses the op's output).
 pub fn winograd_conv3x3_relu(x: &Tensor, weight: &Tensor, bias: &Tensor) -> Result<Tensor> {
-    x.contiguous()?.apply_op3_no_bwd(
+    x.contiguous()?.apply_op3(
         &weight.contiguous()?,
         &bias.contiguous()?,
-        &WinogradConv3x3 { relu: true },
+        WinogradConv3x3 { relu: true },
     )
 }
 
