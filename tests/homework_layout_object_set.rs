@@ -1,5 +1,6 @@
-//! An external object set in the homework layout (textured OBJ visual, two-part collision OBJ) loads and
-//! renders with its texture colour.
+//! An external object set in the homework layout (textured OBJ visual, two-part collision OBJ,
+//! `<robot name="model.urdf">`) loads, is named by its folder, spawns in the sim and renders with its
+//! texture colour.
 
 mod common;
 
@@ -17,6 +18,7 @@ fn fixture_loads_with_texture_and_two_collision_parts() {
     let set = ObjectSet::open(dir.path()).unwrap();
     assert_eq!(set.names, vec!["Fixture".to_string()]);
     let model = set.load("Fixture").unwrap();
+    assert_eq!(model.name, "Fixture", "named by its folder, not its URDF robot");
     let link = &model.links[model.root];
     assert_eq!(link.contact.lateral_friction, Some(0.9));
     let Shape::Mesh { parts, .. } = &link.collisions[0].shape else {
@@ -62,4 +64,16 @@ fn fixture_renders_with_its_texture_colour() {
             rgb[c]
         );
     }
+}
+
+#[test]
+fn fixture_named_by_its_folder_spawns_in_the_sim() {
+    let dir = common::temp_dir("fixture-sim");
+    fixture::write_homework_object(dir.path());
+    let set = ObjectSet::open(dir.path()).unwrap();
+    let model = set.load("Fixture").unwrap();
+    let mut sim = pickmap::sim::Sim::new(common::workcell(), vec![model]).unwrap();
+    let report = sim.reset(3, &["Fixture".to_string()]).unwrap();
+    assert!(report.out_of_tote.is_empty(), "{report:?}");
+    assert_eq!(sim.counts().in_tote_1, 1);
 }

@@ -109,6 +109,7 @@ impl ObjectSet {
         self.dir.join(name).join("model.urdf")
     }
 
+    /// The object in folder `name`, named `name` whatever its URDF's robot is called.
     pub fn load(&self, name: &str) -> SceneResult<Model> {
         if !self.names.iter().any(|n| n == name) {
             return Err(SceneError::ObjectSet {
@@ -116,7 +117,10 @@ impl ObjectSet {
                 message: format!("no object '{name}' (has: {})", self.names.join(", ")),
             });
         }
-        load_urdf(&self.urdf_path(name))
+        // The homework's files name every robot "model.urdf": an object is named by its folder.
+        let mut model = load_urdf(&self.urdf_path(name))?;
+        model.name = name.to_string();
+        Ok(model)
     }
 
     /// Names in a split: from `split.csv` if present, else the homework's lists.

@@ -55,7 +55,8 @@ pub fn box_obj(c: [f64; 3], h: [f64; 3], first_vertex: usize, with_uv: bool) -> 
     s
 }
 
-/// Writes `<dir>/Fixture/{model.urdf, textured.obj, textured.mtl, texture_map.png, collision.obj}`.
+/// Writes `<dir>/Fixture/{model.urdf, textured.obj, textured.mtl, texture_map.png, collision.obj}`;
+/// the URDF's robot is called `model.urdf`, as in the homework's files.
 pub fn write_homework_object(dir: &Path) {
     let obj_dir = dir.join("Fixture");
     std::fs::create_dir_all(&obj_dir).unwrap();
@@ -80,7 +81,7 @@ pub fn write_homework_object(dir: &Path) {
     );
     std::fs::write(obj_dir.join("collision.obj"), collision).unwrap();
     let urdf = r#"<?xml version="1.0"?>
-<robot name="Fixture">
+<robot name="model.urdf">
   <link name="baseLink">
     <contact><lateral_friction value="0.9"/></contact>
     <inertial><origin xyz="0 0 0"/><mass value="0.1"/><inertia ixx="1e-4" ixy="0" ixz="0" iyy="1e-4" iyz="0" izz="1e-4"/></inertial>
