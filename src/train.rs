@@ -201,6 +201,9 @@ fn batch(
     Ok(Batch { x, y, weights })
 }
 
+/// Batches made ahead of the training step that uses them.
+const PREFETCH_BATCHES: usize = 2;
+
 struct Batch {
     x: Tensor,
     y: Tensor,
@@ -313,24 +316,42 @@ pub fn train_with_preview(
         }
         let mut order: Vec<usize> = (0..train_set.len()).collect();
         order.shuffle(&mut rng);
-        let (mut sum, mut count) = (0.0, 0usize);
-        for chunk in order.chunks(config.batch_size) {
-            let batch_samples: Vec<&Sample> = chunk.iter().map(|&i| train_set[i]).collect();
-            let b = batch(
-                kind,
-                &batch_samples,
-                config.augmentation.then_some(&mut rng),
-                &device,
-            )?;
-            let (_, loss) = output_and_loss(&net, &b)?;
-            let value = loss.to_scalar::<f32>()? as f64;
-            if !value.is_finite() {
-                return Err(TrainError::NotFinite { epoch, loss: value });
+        // Batches (augmentation included) are made on a second thread, a few ahead of the step that
+        // uses them, in the same order and from the same RNG as one thread would.
+        let (sum, count) = std::thread::scope(|scope| -> Result<(f64, usize), TrainError> {
+            let (to_step, batches) = std::sync::mpsc::sync_channel(PREFETCH_BATCHES);
+            let (rng, order, train_set, device) = (&mut rng, &order, &train_set, &device);
+            let augmentation = config.augmentation;
+            scope.spawn(move || {
+                for chunk in order.chunks(config.batch_size) {
+                    let batch_samples: Vec<&Sample> =
+                        chunk.iter().map(|&i| train_set[i]).collect();
+                    let made = batch(
+                        kind,
+                        &batch_samples,
+                        augmentation.then_some(&mut *rng),
+                        device,
+                    );
+                    // A closed channel: the step loop stopped on an error.
+                    if to_step.send(made.map(|b| (b, chunk.len()))).is_err() {
+                        break;
+                    }
+                }
+            });
+            let (mut sum, mut count) = (0.0, 0usize);
+            for made in batches {
+                let (b, samples) = made?;
+                let (_, loss) = output_and_loss(&net, &b)?;
+                let value = loss.to_scalar::<f32>()? as f64;
+                if !value.is_finite() {
+                    return Err(TrainError::NotFinite { epoch, loss: value });
+                }
+                opt.backward_step(&loss)?;
+                sum += value * samples as f64;
+                count += samples;
             }
-            opt.backward_step(&loss)?;
-            sum += value * batch_samples.len() as f64;
-            count += batch_samples.len();
-        }
+            Ok((sum, count))
+        })?;
         let train_loss = sum / count.max(1) as f64;
         let (test_out, test_loss) = output_and_loss(&net, &test_batch)?;
         let test_loss = test_loss.to_scalar::<f32>()? as f64;
