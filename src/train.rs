@@ -324,8 +324,7 @@ pub fn train_with_preview(
             let augmentation = config.augmentation;
             scope.spawn(move || {
                 for chunk in order.chunks(config.batch_size) {
-                    let batch_samples: Vec<&Sample> =
-                        chunk.iter().map(|&i| train_set[i]).collect();
+                    let batch_samples: Vec<&Sample> = chunk.iter().map(|&i| train_set[i]).collect();
                     let made = batch(
                         kind,
                         &batch_samples,

@@ -18,7 +18,10 @@ fn fixture_loads_with_texture_and_two_collision_parts() {
     let set = ObjectSet::open(dir.path()).unwrap();
     assert_eq!(set.names, vec!["Fixture".to_string()]);
     let model = set.load("Fixture").unwrap();
-    assert_eq!(model.name, "Fixture", "named by its folder, not its URDF robot");
+    assert_eq!(
+        model.name, "Fixture",
+        "named by its folder, not its URDF robot"
+    );
     let link = &model.links[model.root];
     assert_eq!(link.contact.lateral_friction, Some(0.9));
     let Shape::Mesh { parts, .. } = &link.collisions[0].shape else {
