@@ -211,9 +211,14 @@ pub fn procedural_objects(count: usize, seed: u64) -> Vec<ProceduralObject> {
         .collect()
 }
 
+/// Most procedural objects one set may hold: far more than a bin or a training run uses, and each
+/// object is generated in memory before anything is written.
+pub const MAX_PROCEDURAL_OBJECTS: usize = 10_000;
+
 /// Writes a homework-layout object set at `out`: a copy of every object of `shipped` (and its
 /// `split.csv`), plus `count` procedural objects from `seed`, listed as training objects. Refuses
-/// an `out` that already holds objects. Returns the procedural names.
+/// an `out` that already holds objects, and a `count` above [`MAX_PROCEDURAL_OBJECTS`], before
+/// writing anything. Returns the procedural names.
 pub fn write_object_set(
     shipped: &super::ObjectSet,
     out: &Path,
@@ -224,6 +229,14 @@ pub fn write_object_set(
         let path = path.to_path_buf();
         move |source| SceneError::Io { path, source }
     };
+    if count > MAX_PROCEDURAL_OBJECTS {
+        return Err(SceneError::ObjectSet {
+            dir: out.to_path_buf(),
+            message: format!(
+                "{count} procedural objects asked for; at most {MAX_PROCEDURAL_OBJECTS}"
+            ),
+        });
+    }
     if out.is_dir() && super::ObjectSet::open(out).is_ok() {
         return Err(SceneError::ObjectSet {
             dir: out.to_path_buf(),
@@ -287,6 +300,20 @@ mod tests {
             kinds.len() >= 4,
             "boxes, cylinders, spheres and two-part shapes: {kinds:?}"
         );
+    }
+
+    #[test]
+    fn too_many_objects_is_an_error_before_anything_is_written() {
+        let shipped =
+            crate::scene::ObjectSet::open(&crate::scene::ObjectSet::default_dir()).unwrap();
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("set");
+        let err = write_object_set(&shipped, &out, MAX_PROCEDURAL_OBJECTS + 1, 1).unwrap_err();
+        assert!(
+            err.to_string().contains("10001 procedural objects"),
+            "{err}"
+        );
+        assert!(!out.exists(), "nothing written");
     }
 
     #[test]
