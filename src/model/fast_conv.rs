@@ -13,7 +13,8 @@ use rayon::prelude::*;
 const TILE_PIXELS: usize = 2048;
 
 thread_local! {
-    /// im2col / gradient-column scratch, reused across tiles, layers and steps on each thread.
+    /// im2col / gradient-column / Winograd scratch, reused across tiles, layers and steps on each
+    /// thread (no op holds it while another runs).
     static SCRATCH: RefCell<Vec<f32>> = const { RefCell::new(Vec::new()) };
 }
 
@@ -70,14 +71,15 @@ impl Geometry {
             }
         });
     }
+}
 
-    /// GEMM threading: across images when there are enough of them, inside each GEMM otherwise.
-    pub(super) fn parallelism(n: usize) -> Parallelism {
-        if n >= rayon::current_num_threads() {
-            Parallelism::None
-        } else {
-            Parallelism::Rayon(0)
-        }
+/// GEMM threading for a batch of `n` images: across images when there are enough of them, inside
+/// each GEMM otherwise.
+pub(super) fn batch_parallelism(n: usize) -> Parallelism {
+    if n >= rayon::current_num_threads() {
+        Parallelism::None
+    } else {
+        Parallelism::Rayon(0)
     }
 }
 
@@ -145,7 +147,7 @@ fn col2im_tile_add(cols: &[f32], g: Geometry, y0: usize, y1: usize, dx: &mut [f3
 }
 
 /// Runs `f` with this thread's scratch buffer grown to at least `len` values.
-fn with_scratch<R>(len: usize, f: impl FnOnce(&mut [f32]) -> R) -> R {
+pub(super) fn with_scratch<R>(len: usize, f: impl FnOnce(&mut [f32]) -> R) -> R {
     SCRATCH.with(|cell| {
         let mut buf = cell.borrow_mut();
         if buf.len() < len {
@@ -225,11 +227,41 @@ struct ReluMask;
 /// `N x O x H x W -> O`: the bias gradient (candle's `sum((0, 2, 3))` runs on one thread).
 pub(super) struct ChannelSum;
 
-pub(super) fn dims_checked_3x3(
-    x: &Layout,
-    weight: &Layout,
+/// The checked operands of a 3x3 convolution op `(x, weight, bias)`.
+pub(super) struct Conv3x3Operands<'a> {
+    pub(super) n: usize,
+    pub(super) g: Geometry,
+    pub(super) x: &'a [f32],
+    pub(super) weight: &'a [f32],
+    pub(super) bias: &'a [f32],
+}
+
+/// Checks the shapes of a 3x3 convolution op's inputs and borrows them as contiguous f32.
+pub(super) fn conv3x3_operands<'a>(
     op: &'static str,
-) -> Result<(usize, Geometry)> {
+    (xs, xl): (&'a CpuStorage, &Layout),
+    (ws, wl): (&'a CpuStorage, &Layout),
+    (bs, bl): (&'a CpuStorage, &Layout),
+) -> Result<Conv3x3Operands<'a>> {
+    let (n, g) = dims_checked_3x3(xl, wl, op)?;
+    let (x, weight, bias) = (
+        contiguous_f32(xs, xl, op)?,
+        contiguous_f32(ws, wl, op)?,
+        contiguous_f32(bs, bl, op)?,
+    );
+    if bias.len() != g.o {
+        candle_core::bail!("{op}: bias has {} values for {} channels", bias.len(), g.o)
+    }
+    Ok(Conv3x3Operands {
+        n,
+        g,
+        x,
+        weight,
+        bias,
+    })
+}
+
+fn dims_checked_3x3(x: &Layout, weight: &Layout, op: &'static str) -> Result<(usize, Geometry)> {
     let (n, c, h, w) = x.shape().dims4()?;
     let (o, wc, kh, kw) = weight.shape().dims4()?;
     if (wc, kh, kw) != (c, 3, 3) {
@@ -257,21 +289,15 @@ impl CustomOp3 for Conv3x3 {
     ) -> Result<(CpuStorage, Shape)> {
         let _timer =
             super::op_profile::OpTimer::start(|| super::op_profile::label(self.name(), xl.dims()));
-        let (n, g) = dims_checked_3x3(xl, wl, self.name())?;
-        let (x, weight, bias) = (
-            contiguous_f32(xs, xl, self.name())?,
-            contiguous_f32(ws, wl, self.name())?,
-            contiguous_f32(bs, bl, self.name())?,
-        );
-        if bias.len() != g.o {
-            candle_core::bail!(
-                "conv3x3: bias has {} values for {} channels",
-                bias.len(),
-                g.o
-            )
-        }
+        let Conv3x3Operands {
+            n,
+            g,
+            x,
+            weight,
+            bias,
+        } = conv3x3_operands(self.name(), (xs, xl), (ws, wl), (bs, bl))?;
         let (hw, k) = (g.hw(), g.k());
-        let par = Geometry::parallelism(n);
+        let par = batch_parallelism(n);
         let mut out = vec![0f32; n * g.o * hw];
         out.par_chunks_mut(g.o * hw)
             .zip(x.par_chunks(g.c * hw))
@@ -437,7 +463,7 @@ impl CustomOp2 for Conv3x3GradInput {
         }
         let g = Geometry { c, o, h, w };
         let (hw, k) = (g.hw(), g.k());
-        let par = Geometry::parallelism(n);
+        let par = batch_parallelism(n);
         let mut dx = vec![0f32; n * c * hw];
         dx.par_chunks_mut(c * hw)
             .zip(grad.par_chunks(o * hw))
@@ -490,7 +516,7 @@ impl CustomOp2 for Conv3x3GradWeight {
         }
         let g = Geometry { c, o, h, w };
         let (hw, k) = (g.hw(), g.k());
-        let par = Geometry::parallelism(n);
+        let par = batch_parallelism(n);
         // One partial sum per image, added up in image order: the same bits whatever the thread
         // count or work stealing did (training is reproducible from its seed).
         let partials: Vec<Vec<f32>> = x

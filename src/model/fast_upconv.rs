@@ -7,10 +7,9 @@
 //! forward `P = Wt X + bias`, input gradient `dX = Wtᵀ dP`, weight gradient `dWt = dP Xᵀ`.
 
 use candle_core::{CpuStorage, CustomOp2, CustomOp3, Layout, Result, Shape, Tensor};
-use gemm::Parallelism;
 use rayon::prelude::*;
 
-use super::fast_conv::{ChannelSum, contiguous_f32, gemm_f32};
+use super::fast_conv::{ChannelSum, batch_parallelism, contiguous_f32, gemm_f32};
 use super::op_profile::{OpTimer, label};
 
 /// Input pixels per block: the block's planes (`4O x pixels`) stay in the caches.
@@ -40,14 +39,6 @@ impl UpGeometry {
 
     fn block_len(&self) -> usize {
         4 * self.o * (BLOCK_PIXELS / self.w).clamp(1, self.h) * self.w
-    }
-
-    fn parallelism(n: usize) -> Parallelism {
-        if n >= rayon::current_num_threads() {
-            Parallelism::None
-        } else {
-            Parallelism::Rayon(0)
-        }
     }
 }
 
@@ -145,7 +136,7 @@ impl CustomOp3 for ConvTranspose2x2 {
             )
         }
         let (hw, o4) = (g.hw(), 4 * g.o);
-        let par = UpGeometry::parallelism(n);
+        let par = batch_parallelism(n);
         let mut out = vec![0f32; n * o4 * hw];
         out.par_chunks_mut(o4 * hw)
             .zip(x.par_chunks(g.c * hw))
@@ -242,7 +233,7 @@ impl CustomOp2 for ConvTranspose2x2GradInput {
         let (wc, wo, _, _) = wl.shape().dims4()?;
         let (n, g) = grad_geometry(gl, (wc, wo), self.name())?;
         let (hw, o4) = (g.hw(), 4 * g.o);
-        let par = UpGeometry::parallelism(n);
+        let par = batch_parallelism(n);
         let mut dx = vec![0f32; n * g.c * hw];
         dx.par_chunks_mut(g.c * hw)
             .zip(grad.par_chunks(o4 * hw))
@@ -297,7 +288,7 @@ impl CustomOp2 for ConvTranspose2x2GradWeight {
             )
         }
         let (hw, o4) = (g.hw(), 4 * g.o);
-        let par = UpGeometry::parallelism(n);
+        let par = batch_parallelism(n);
         // One partial sum per image, added in image order: the same bits whatever the threads did.
         let partials: Vec<Vec<f32>> = x
             .par_chunks(c * hw)

@@ -9,13 +9,14 @@
 //! input gradient is itself a 3x3 convolution and could run here, but its rounding moved a
 //! weight gradient 1.0e-5 relative from PyTorch's, past the tolerance of the equality test.)
 
-use std::cell::RefCell;
-
 use candle_core::{CpuStorage, CustomOp3, Layout, Result, Shape, Tensor};
 use gemm::Parallelism;
 use rayon::prelude::*;
 
-use super::fast_conv::{Geometry, contiguous_f32, conv3x3_gradients, dims_checked_3x3, gemm_f32};
+use super::fast_conv::{
+    Conv3x3Operands, Geometry, batch_parallelism, conv3x3_gradients, conv3x3_operands, gemm_f32,
+    with_scratch,
+};
 
 /// Outputs per tile side.
 const M: usize = 4;
@@ -27,11 +28,6 @@ const XI: usize = ALPHA * ALPHA;
 /// Output tiles per block: the transformed inputs and products of one block (`36 x C x tiles` and
 /// `36 x O x tiles` floats) stay in the caches, and each GEMM is still wide enough to be efficient.
 const BLOCK_TILES: usize = 128;
-
-thread_local! {
-    /// Transformed-input and product scratch, reused across blocks, layers and calls on each thread.
-    static SCRATCH: RefCell<Vec<f32>> = const { RefCell::new(Vec::new()) };
-}
 
 /// `G (g0, g1, g2)`: the filter at the 6 points.
 fn filter_points(g0: f32, g1: f32, g2: f32) -> [f32; ALPHA] {
@@ -127,17 +123,6 @@ fn disjoint_rows<const N: usize>(
 fn split_rows<const N: usize>(data: &mut [f32], len: usize) -> [&mut [f32]; N] {
     let mut chunks = data.chunks_mut(len);
     std::array::from_fn(|_| chunks.next().expect("scratch holds N rows"))
-}
-
-/// Runs `f` with this thread's scratch buffer grown to at least `len` values.
-fn with_scratch<R>(len: usize, f: impl FnOnce(&mut [f32]) -> R) -> R {
-    SCRATCH.with(|cell| {
-        let mut buf = cell.borrow_mut();
-        if buf.len() < len {
-            buf.resize(len, 0.0);
-        }
-        f(&mut buf[..len])
-    })
 }
 
 /// The convolution of one image `x_n` (`C x H x W`) into `out_n` (`O x H x W`), `u` from
@@ -293,21 +278,15 @@ impl CustomOp3 for WinogradConv3x3 {
     ) -> Result<(CpuStorage, Shape)> {
         let _timer =
             super::op_profile::OpTimer::start(|| super::op_profile::label(self.name(), xl.dims()));
-        let (n, g) = dims_checked_3x3(xl, wl, self.name())?;
-        let (x, weight, bias) = (
-            contiguous_f32(xs, xl, self.name())?,
-            contiguous_f32(ws, wl, self.name())?,
-            contiguous_f32(bs, bl, self.name())?,
-        );
-        if bias.len() != g.o {
-            candle_core::bail!(
-                "winograd_conv3x3: bias has {} values for {} channels",
-                bias.len(),
-                g.o
-            )
-        }
+        let Conv3x3Operands {
+            n,
+            g,
+            x,
+            weight,
+            bias,
+        } = conv3x3_operands(self.name(), (xs, xl), (ws, wl), (bs, bl))?;
         let u = transform_filters(weight, g.o, g.c);
-        let par = Geometry::parallelism(n);
+        let par = batch_parallelism(n);
         let hw = g.h * g.w;
         let mut out = vec![0f32; n * g.o * hw];
         out.par_chunks_mut(g.o * hw)
