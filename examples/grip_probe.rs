@@ -12,6 +12,10 @@ use pickmap::scene::{ObjectSet, Workcell};
 use pickmap::sim::Sim;
 
 fn main() -> anyhow::Result<()> {
+    // RUST_LOG=pickmap=debug prints every phase of every grasp.
+    tracing_subscriber::fmt()
+        .with_env_filter(tracing_subscriber::EnvFilter::from_default_env())
+        .init();
     let assets = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets");
     let set = ObjectSet::open(&assets.join("objects"))?;
     let mut args = std::env::args().skip(1);

@@ -205,6 +205,7 @@ pub fn run_attempt(
         }
     };
     record.world_grasp = Some(world);
+    let lost_before = sim.counts().elsewhere;
     let t = Instant::now();
     let outcome = match choice.planned.take() {
         Some(task) => sim.execute_planned_grasp_observed(task, step),
@@ -222,6 +223,18 @@ pub fn run_attempt(
         }
         record.placed_in_tote_2 = Some(placed.in_tote_2);
         record.timings.place_s = t.elapsed().as_secs_f64();
+    }
+    let lost_after = sim.counts().elsewhere;
+    if lost_after != lost_before {
+        tracing::debug!(
+            seed = spec.scene_seed,
+            attempt = spec.index,
+            reason = ?outcome.reason,
+            placed_in_tote_2 = ?record.placed_in_tote_2,
+            object = ?outcome.object,
+            lost = lost_after as i64 - lost_before as i64,
+            "objects left both totes during this attempt"
+        );
     }
     Ok(Some(Attempt {
         record,

@@ -1,5 +1,6 @@
-//! The parallel-jaw gripper per the physics recipe: kinematic palm on the flange, two dynamic fingers on
-//! prismatic impulse joints; the leader is velocity-driven with a force limit, the follower tracks it.
+//! The parallel-jaw gripper: a kinematic palm on the flange and two dynamic fingers on prismatic impulse
+//! joints, both servoed to one sweeping travel with a force limit (a centred grip, as the 2F-85's
+//! linkage gives), and a friction hold on whatever both pads squeeze.
 
 use nalgebra::{Isometry3, Vector3};
 use rapier3d::prelude::{
@@ -7,6 +8,10 @@ use rapier3d::prelude::{
     PhysicsWorld, PrismaticJointBuilder, RigidBodyBuilder, RigidBodyHandle,
 };
 
+use super::hold::{
+    ATTACH_FORCE_FRACTION, Hold, HoldLimits, PadSqueeze, RELEASE_FORCE_N, measure_squeeze,
+};
+use super::objects::SimObject;
 use super::params::*;
 use super::{convert, groups, shapes};
 use crate::kinematics::chain::{JointPositions, link_poses};
@@ -14,6 +19,8 @@ use crate::scene::Model;
 
 /// Upper limit of each finger's travel (m); the opening is twice this.
 pub const FINGER_TRAVEL_M: f64 = 0.0425;
+/// The pads' friction wins over an object's lower one.
+const PAD_COMBINE_RULE: CoefficientCombineRule = CoefficientCombineRule::Max;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum GripperCommand {
@@ -23,18 +30,22 @@ pub enum GripperCommand {
 
 pub struct Gripper {
     pub palm: RigidBodyHandle,
-    /// Leader, follower.
+    /// Left, right.
     pub fingers: [RigidBodyHandle; 2],
     joints: [ImpulseJointHandle; 2],
     /// Joint axes in the palm frame.
     axes: [Vector3<f64>; 2],
     pub command: GripperCommand,
-    /// The leader's servo target (m of travel).
+    /// Both fingers' servo target (m of travel).
     target_travel_m: f64,
     pub palm_colliders: Vec<ColliderHandle>,
     pub finger_colliders: [Vec<ColliderHandle>; 2],
     /// Pad centre height below the flange (m).
     pub tool_tip_m: f64,
+    /// Friction coefficient of the pads (from the finger links' URDF contact).
+    pad_friction: f64,
+    /// The friction hold on the object both pads squeeze, if any.
+    hold: Option<Hold>,
 }
 
 impl Gripper {
@@ -71,6 +82,10 @@ impl Gripper {
         let mut joints = [ImpulseJointHandle::invalid(); 2];
         let mut finger_colliders: [Vec<ColliderHandle>; 2] = Default::default();
         let mut axes = [Vector3::x(); 2];
+        let pad_friction = model.links[model.joints[joints_urdf[0]].child]
+            .contact
+            .lateral_friction
+            .unwrap_or(PAD_FRICTION);
         for (k, &j) in joints_urdf.iter().enumerate() {
             let joint = &model.joints[j];
             let link = joint.child;
@@ -82,11 +97,11 @@ impl Gripper {
             for c in shapes::colliders_with_mass(
                 &shapes::link_shapes(&model.links[link]),
                 FINGER_MASS_KG,
-                PAD_FRICTION,
+                pad_friction,
                 0.0,
             ) {
                 let c = c
-                    .friction_combine_rule(CoefficientCombineRule::Max)
+                    .friction_combine_rule(PAD_COMBINE_RULE)
                     .collision_groups(groups::finger());
                 finger_colliders[k].push(world.insert_collider(c, Some(body)));
             }
@@ -94,21 +109,18 @@ impl Gripper {
             let axis_in_palm = joint.parent_from_joint.rotation * joint.axis.into_inner();
             axes[k] = axis_in_palm;
             let anchor = joint.parent_from_joint.translation.vector;
-            let mut builder = PrismaticJointBuilder::new(convert::vector(&axis_in_palm))
+            let builder = PrismaticJointBuilder::new(convert::vector(&axis_in_palm))
                 .local_anchor1(convert::vector(&anchor))
                 .local_anchor2(rapier3d::math::Vector::ZERO)
                 .limits([0.0, FINGER_TRAVEL_M as f32])
                 .motor_model(MotorModel::ForceBased)
-                .contacts_enabled(false);
-            builder = if k == 0 {
-                builder
-                    .motor_position(FINGER_TRAVEL_M as f32, LEADER_STIFFNESS, LEADER_DAMPING)
-                    .motor_max_force(GRIP_FORCE_N)
-            } else {
-                builder
-                    .motor_position(FINGER_TRAVEL_M as f32, MIMIC_STIFFNESS, MIMIC_DAMPING)
-                    .motor_max_force(4.0 * GRIP_FORCE_N)
-            };
+                .contacts_enabled(false)
+                .motor_position(
+                    FINGER_TRAVEL_M as f32,
+                    FINGER_SERVO_STIFFNESS,
+                    FINGER_SERVO_DAMPING,
+                )
+                .motor_max_force(GRIP_FORCE_N);
             joints[k] = world.insert_impulse_joint(palm, body, builder);
             fingers[k] = body;
         }
@@ -127,6 +139,8 @@ impl Gripper {
             palm_colliders,
             finger_colliders,
             tool_tip_m,
+            pad_friction,
+            hold: None,
         }
     }
 
@@ -148,28 +162,159 @@ impl Gripper {
         self.finger_travel_m(world, 0) + self.finger_travel_m(world, 1)
     }
 
-    /// Applies the command to the leader and re-targets the follower at the leader's travel (mimic).
+    /// Applies the command. Both fingers servo to one travel that sweeps at the finger speed; once
+    /// blocked they squeeze with the force limit. A linkage force ties their travels together, as the
+    /// 2F-85's linkage does, so the grip is centred on the tool (the first finger to touch pushes the
+    /// object to the middle). Opening ends any hold.
     pub fn control(&mut self, world: &mut PhysicsWorld) {
-        let leader = self.finger_travel_m(world, 0) as f32;
-        // The leader's servo target sweeps at the finger speed, so the fingers close at that speed and,
-        // once blocked, squeeze harder until the force limit.
         let step = FINGER_SPEED_M_S as f64 * DT_S;
         self.target_travel_m = match self.command {
             GripperCommand::Open => (self.target_travel_m + step).min(FINGER_TRAVEL_M),
             GripperCommand::Close => (self.target_travel_m - step).max(0.0),
         };
-        if let Some(j) = world.impulse_joints.get_mut(self.joints[0], true) {
-            j.data.set_motor_position(
-                JointAxis::LinX,
-                self.target_travel_m as f32,
-                LEADER_STIFFNESS,
-                LEADER_DAMPING,
-            );
+        if self.command == GripperCommand::Open {
+            self.release_hold(world);
         }
-        if let Some(j) = world.impulse_joints.get_mut(self.joints[1], true) {
-            j.data
-                .set_motor_position(JointAxis::LinX, leader, MIMIC_STIFFNESS, MIMIC_DAMPING);
+        for &joint in &self.joints {
+            if let Some(j) = world.impulse_joints.get_mut(joint, true) {
+                j.data.set_motor_position(
+                    JointAxis::LinX,
+                    self.target_travel_m as f32,
+                    FINGER_SERVO_STIFFNESS,
+                    FINGER_SERVO_DAMPING,
+                );
+            }
         }
+        self.apply_linkage(world);
+    }
+
+    /// Pushes the fingers towards equal travel with a spring-damper on their difference (equal and
+    /// opposite along the closing axis, so it moves the grip, not its squeeze).
+    fn apply_linkage(&self, world: &mut PhysicsWorld) {
+        let Some(palm) = world.bodies.get(self.palm) else {
+            return;
+        };
+        let palm_rotation = convert::to_isometry(palm.position()).rotation;
+        let travel = [0, 1].map(|k| self.finger_travel_m(world, k));
+        let speed = [0, 1].map(|k| {
+            world.bodies.get(self.fingers[k]).map_or(0.0, |b| {
+                convert::to_vector3(b.linvel()).dot(&(palm_rotation * self.axes[k]))
+            })
+        });
+        let difference_m = travel[0] - travel[1];
+        let difference_m_s = speed[0] - speed[1];
+        let force_n = LINKAGE_STIFFNESS_N_M * difference_m + LINKAGE_DAMPING_N_S_M * difference_m_s;
+        for (k, sign) in [(0, -1.0), (1, 1.0)] {
+            let direction = palm_rotation * self.axes[k];
+            if let Some(b) = world.bodies.get_mut(self.fingers[k]) {
+                b.apply_impulse(
+                    convert::vector(&(direction * (sign * force_n * DT_S))),
+                    true,
+                );
+            }
+        }
+    }
+
+    /// The closing axis in the world frame (unit; from the right finger towards the left one's side).
+    fn closing_axis(&self, world: &PhysicsWorld) -> Vector3<f64> {
+        world
+            .bodies
+            .get(self.palm)
+            .map(|b| convert::to_isometry(b.position()).rotation * self.axes[0])
+            .unwrap_or_else(|| self.axes[0])
+    }
+
+    /// How hard the pads press `object`.
+    pub fn squeeze(&self, world: &PhysicsWorld, object: &SimObject) -> PadSqueeze {
+        measure_squeeze(
+            world,
+            &self.finger_colliders,
+            &object.colliders,
+            &self.closing_axis(world),
+            DT_S,
+        )
+    }
+
+    /// After a physics step: keeps, caps or ends the hold from the pad forces just measured, or
+    /// forms one while closing when both pads press one object with enough force.
+    pub fn update_hold(&mut self, world: &mut PhysicsWorld, objects: &[SimObject]) {
+        let opening_m = self.opening_m(world);
+        if let Some(hold) = &self.hold {
+            let squeeze = objects
+                .get(hold.object)
+                .map(|o| self.squeeze(world, o))
+                .unwrap_or_default();
+            if squeeze.both_at_least(RELEASE_FORCE_N) {
+                hold.update(world, self.palm, &squeeze, opening_m, DT_S);
+            } else {
+                tracing::debug!(
+                    object = hold.object,
+                    ?squeeze,
+                    "the pads no longer squeeze the held object: hold released"
+                );
+                self.release_hold(world);
+            }
+            return;
+        }
+        if self.command != GripperCommand::Close {
+            return;
+        }
+        let attach_n = ATTACH_FORCE_FRACTION * GRIP_FORCE_N as f64;
+        let Some((index, object, squeeze)) = objects.iter().enumerate().find_map(|(i, o)| {
+            let s = self.squeeze(world, o);
+            if s.normal_n.iter().any(|&n| n > 0.0) {
+                tracing::trace!(object = i, ?s, "squeeze while closing");
+            }
+            s.both_at_least(attach_n).then_some((i, o, s))
+        }) else {
+            return;
+        };
+        let friction = self.friction_on(world, object);
+        if !friction.is_finite() {
+            return;
+        }
+        let limits = HoldLimits::new(friction, &squeeze, opening_m);
+        tracing::debug!(object = index, ?squeeze, ?limits, friction, "hold formed");
+        let palm_from_grip = Isometry3::translation(0.0, 0.0, self.tool_tip_m);
+        let pads: Vec<ColliderHandle> = self.finger_colliders.iter().flatten().copied().collect();
+        self.hold = Hold::attach(
+            world,
+            self.palm,
+            palm_from_grip,
+            (index, object.body),
+            friction,
+            &limits,
+            &pads,
+        );
+    }
+
+    /// The pads' friction coefficient on `object`, combined as the contacts combine it.
+    fn friction_on(&self, world: &PhysicsWorld, object: &SimObject) -> f64 {
+        object
+            .colliders
+            .iter()
+            .filter_map(|&c| world.colliders.get(c))
+            .map(|c| {
+                CoefficientCombineRule::combine(
+                    self.pad_friction as f32,
+                    c.friction(),
+                    PAD_COMBINE_RULE,
+                    c.friction_combine_rule(),
+                ) as f64
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// Ends the hold, if any (before its object leaves the world).
+    pub fn release_hold(&mut self, world: &mut PhysicsWorld) {
+        if let Some(hold) = self.hold.take() {
+            hold.release(world);
+        }
+    }
+
+    /// Index of the object the hold carries, if any.
+    pub fn held_object(&self) -> Option<usize> {
+        self.hold.as_ref().map(|h| h.object)
     }
 
     /// Moves the palm to `world_from_flange` by the end of the next step.

@@ -4,6 +4,7 @@ mod arm;
 pub mod convert;
 mod gripper;
 mod groups;
+mod hold;
 pub mod objects;
 pub mod params;
 mod shapes;
@@ -198,6 +199,7 @@ impl Sim {
 
     /// Removes every object.
     pub fn remove_objects(&mut self) {
+        self.gripper.release_hold(&mut self.world);
         for o in self.objects.drain(..) {
             self.world.remove_body_with_colliders(o.body, true);
         }
@@ -231,11 +233,18 @@ impl Sim {
         false
     }
 
-    /// One physics step: the arm and palm move to their targets, the fingers follow their motors.
+    /// One physics step: the arm and palm move to their targets, the fingers follow their motors,
+    /// and the pads' friction hold follows what they squeeze.
     pub fn step(&mut self) {
         self.gripper.control(&mut self.world);
         self.world.step();
+        self.gripper.update_hold(&mut self.world, &self.objects);
         self.steps += 1;
+    }
+
+    /// The object the pads hold by friction (both squeeze it), if any.
+    pub fn held_object(&self) -> Option<usize> {
+        self.gripper.held_object()
     }
 
     /// Sets the arm's joint target for the next step (the palm follows the flange).

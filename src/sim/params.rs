@@ -6,17 +6,14 @@ pub const DT_S: f64 = 1.0 / 240.0;
 pub const SOLVER_ITERATIONS: usize = 8;
 /// Contact softness natural frequency (Hz); rapier's default 30 lets light fingers punch through.
 pub const CONTACT_NATURAL_FREQUENCY_HZ: f32 = 100.0;
-/// Pad friction (combined with Max); object friction comes from each URDF (0.8 for ours).
+/// Pad friction where the gripper URDF gives none (combined with Max); object friction comes from each URDF (0.8 for ours).
 pub const PAD_FRICTION: f64 = 1.0;
 /// Finger mass (kg).
 pub const FINGER_MASS_KG: f64 = 0.2;
 /// Closing speed of the finger motor (m/s).
 pub const FINGER_SPEED_M_S: f32 = 0.1;
-/// Grip-force limit of the leading finger's motor (N).
+/// Grip-force limit of each finger's motor (N).
 pub const GRIP_FORCE_N: f32 = 100.0;
-/// Position coupling of the following finger to the leader (stiffness N/m, damping N s/m).
-pub const MIMIC_STIFFNESS: f32 = 20_000.0;
-pub const MIMIC_DAMPING: f32 = 200.0;
 /// Joint speed and acceleration limits of arm moves (rad/s, rad/s^2).
 pub const JOINT_SPEED_RAD_S: f64 = 3.0;
 pub const JOINT_ACCELERATION_RAD_S2: f64 = 10.0;
@@ -29,9 +26,13 @@ pub const REST_ANGULAR_RAD_S: f64 = 0.1;
 /// Longest settling of one dropped object, and of the whole pile, before a warning (s).
 pub const SETTLE_ONE_MAX_S: f64 = 3.0;
 pub const SETTLE_ALL_MAX_S: f64 = 5.0;
-/// Leader finger position servo (N/m, N s/m); with the force limit it closes at a bounded speed and grips at GRIP_FORCE_N.
-pub const LEADER_STIFFNESS: f32 = 50_000.0;
-pub const LEADER_DAMPING: f32 = 100.0;
+/// Linkage between the fingers' travels (N/m, N s/m): explicit forces, so the stiffness stays well
+/// inside what a 0.2 kg finger at 1/240 s integrates stably.
+pub const LINKAGE_STIFFNESS_N_M: f64 = 5_000.0;
+pub const LINKAGE_DAMPING_N_S_M: f64 = 40.0;
+/// Finger position servo (N/m, N s/m); with the force limit it closes at a bounded speed and grips at GRIP_FORCE_N.
+pub const FINGER_SERVO_STIFFNESS: f32 = 50_000.0;
+pub const FINGER_SERVO_DAMPING: f32 = 100.0;
 /// Joint speed and acceleration while carrying an object to tote 2 (rad/s, rad/s^2).
 pub const CARRY_SPEED_RAD_S: f64 = 1.5;
 pub const CARRY_ACCELERATION_RAD_S2: f64 = 1.5;
