@@ -19,6 +19,8 @@ use crate::scene::Model;
 
 /// Upper limit of each finger's travel (m); the opening is twice this.
 pub const FINGER_TRAVEL_M: f64 = 0.0425;
+/// The fingers count as blocked once they lag the closing sweep by this much (m).
+const STALL_LAG_M: f64 = 0.003;
 /// The pads' friction wins over an object's lower one.
 const PAD_COMBINE_RULE: CoefficientCombineRule = CoefficientCombineRule::Max;
 
@@ -46,6 +48,8 @@ pub struct Gripper {
     pad_friction: f64,
     /// The friction hold on the object both pads squeeze, if any.
     hold: Option<Hold>,
+    /// Closing and blocked: the fingers push with the force limit.
+    squeezing: bool,
 }
 
 impl Gripper {
@@ -141,6 +145,7 @@ impl Gripper {
             tool_tip_m,
             pad_friction,
             hold: None,
+            squeezing: false,
         }
     }
 
@@ -175,11 +180,26 @@ impl Gripper {
         if self.command == GripperCommand::Open {
             self.release_hold(world);
         }
+        // The 2F-85 closes at its set speed until the fingers stop short of the requested position
+        // (an object), then applies its set force. Here: once the fingers lag the sweep, the servo
+        // target jumps beyond the closed stop so the force limit acts at once.
+        let mean_travel_m = 0.5 * (self.finger_travel_m(world, 0) + self.finger_travel_m(world, 1));
+        match self.command {
+            GripperCommand::Open => self.squeezing = false,
+            GripperCommand::Close => {
+                self.squeezing |= self.target_travel_m < mean_travel_m - STALL_LAG_M;
+            }
+        }
+        let target_m = if self.squeezing {
+            -FINGER_TRAVEL_M
+        } else {
+            self.target_travel_m
+        };
         for &joint in &self.joints {
             if let Some(j) = world.impulse_joints.get_mut(joint, true) {
                 j.data.set_motor_position(
                     JointAxis::LinX,
-                    self.target_travel_m as f32,
+                    target_m as f32,
                     FINGER_SERVO_STIFFNESS,
                     FINGER_SERVO_DAMPING,
                 );
@@ -263,7 +283,8 @@ impl Gripper {
         let Some((index, object, squeeze)) = objects.iter().enumerate().find_map(|(i, o)| {
             let s = self.squeeze(world, o);
             if s.normal_n.iter().any(|&n| n > 0.0) {
-                tracing::trace!(object = i, ?s, "squeeze while closing");
+                let travel = [0, 1].map(|k| self.finger_travel_m(world, k));
+                tracing::trace!(object = i, ?s, ?travel, "squeeze while closing");
             }
             s.both_at_least(attach_n).then_some((i, o, s))
         }) else {
