@@ -57,6 +57,11 @@ enum Command {
         count: usize,
         #[arg(long, default_value_t = 0)]
         seed: u64,
+        /// Write every object as meshes, as the homework's YCB files are: a visual OBJ with its
+        /// colours, a collision OBJ of one convex part per shape, `<robot name="model.urdf">`
+        /// (with `--count 0`: the shipped objects as a mesh set).
+        #[arg(long)]
+        meshes: bool,
         #[command(flatten)]
         set: ObjectSetArg,
     },
@@ -464,17 +469,20 @@ fn run(cli: Cli) -> Result<()> {
             out,
             count,
             seed,
+            meshes,
             set,
         }) => {
             let shipped = set.open()?;
-            let names = pickmap::scene::procedural::write_object_set(&shipped, &out, count, seed)
-                .with_context(|| format!("writing the object set {}", out.display()))?;
+            let names =
+                pickmap::scene::procedural::write_object_set(&shipped, &out, count, seed, meshes)
+                    .with_context(|| format!("writing the object set {}", out.display()))?;
             println!(
-                "wrote {} shipped and {} procedural objects ({} .. {}) to {}",
+                "wrote {} shipped and {} procedural objects ({} .. {}){} to {}",
                 shipped.names.len(),
                 names.len(),
                 names.first().map_or("-", String::as_str),
                 names.last().map_or("-", String::as_str),
+                if meshes { " as meshes" } else { "" },
                 out.display()
             );
             Ok(())

@@ -3,6 +3,7 @@
 pub mod description;
 pub mod error;
 pub mod mesh;
+pub mod mesh_export;
 pub mod mesh_file;
 pub mod object_set;
 pub mod placement;

@@ -9,6 +9,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::error::{SceneError, SceneResult};
+use super::mesh_export::write_model_as_meshes;
 
 /// Name prefix of generated objects (`Proc000`, `Proc001`, ...).
 pub const PROCEDURAL_PREFIX: &str = "Proc";
@@ -216,14 +217,16 @@ pub fn procedural_objects(count: usize, seed: u64) -> Vec<ProceduralObject> {
 pub const MAX_PROCEDURAL_OBJECTS: usize = 10_000;
 
 /// Writes a homework-layout object set at `out`: a copy of every object of `shipped` (and its
-/// `split.csv`), plus `count` procedural objects from `seed`, listed as training objects. Refuses
-/// an `out` that already holds objects, and a `count` above [`MAX_PROCEDURAL_OBJECTS`], before
-/// writing anything. Returns the procedural names.
+/// `split.csv`), plus `count` procedural objects from `seed`, listed as training objects. With
+/// `meshes`, every object is written as meshes instead (see [`write_model_as_meshes`]), as the
+/// homework's YCB files are. Refuses an `out` that already holds objects, and a `count` above
+/// [`MAX_PROCEDURAL_OBJECTS`], before writing anything. Returns the procedural names.
 pub fn write_object_set(
     shipped: &super::ObjectSet,
     out: &Path,
     count: usize,
     seed: u64,
+    meshes: bool,
 ) -> SceneResult<Vec<String>> {
     let io = |path: &Path| {
         let path = path.to_path_buf();
@@ -246,9 +249,13 @@ pub fn write_object_set(
     let mut split = String::from("name,split\n");
     for name in &shipped.names {
         let dir = out.join(name);
-        std::fs::create_dir_all(&dir).map_err(io(&dir))?;
-        let from = shipped.urdf_path(name);
-        std::fs::copy(&from, dir.join("model.urdf")).map_err(io(&from))?;
+        if meshes {
+            write_model_as_meshes(&shipped.load(name)?, &dir)?;
+        } else {
+            std::fs::create_dir_all(&dir).map_err(io(&dir))?;
+            let from = shipped.urdf_path(name);
+            std::fs::copy(&from, dir.join("model.urdf")).map_err(io(&from))?;
+        }
         let kind = match shipped.split.iter().find(|(n, _)| n == name) {
             Some((_, super::object_set::Split::Test)) => "test",
             Some((_, super::object_set::Split::Train)) => "train",
@@ -262,6 +269,9 @@ pub fn write_object_set(
         std::fs::create_dir_all(&dir).map_err(io(&dir))?;
         let path = dir.join("model.urdf");
         std::fs::write(&path, o.urdf()).map_err(io(&path))?;
+        if meshes {
+            write_model_as_meshes(&super::urdf::load_urdf(&path)?, &dir)?;
+        }
         let _ = writeln!(split, "{},train", o.name);
     }
     let split_path = out.join("split.csv");
@@ -308,7 +318,8 @@ mod tests {
             crate::scene::ObjectSet::open(&crate::scene::ObjectSet::default_dir()).unwrap();
         let dir = tempfile::tempdir().unwrap();
         let out = dir.path().join("set");
-        let err = write_object_set(&shipped, &out, MAX_PROCEDURAL_OBJECTS + 1, 1).unwrap_err();
+        let err =
+            write_object_set(&shipped, &out, MAX_PROCEDURAL_OBJECTS + 1, 1, false).unwrap_err();
         assert!(
             err.to_string().contains("10001 procedural objects"),
             "{err}"
@@ -322,7 +333,7 @@ mod tests {
             crate::scene::ObjectSet::open(&crate::scene::ObjectSet::default_dir()).unwrap();
         let dir = tempfile::tempdir().unwrap();
         let out = dir.path().join("set");
-        let names = write_object_set(&shipped, &out, 3, 1).unwrap();
+        let names = write_object_set(&shipped, &out, 3, 1, false).unwrap();
         assert_eq!(names, ["Proc000", "Proc001", "Proc002"]);
         let set = crate::scene::ObjectSet::open(&out).unwrap();
         assert_eq!(set.names.len(), shipped.names.len() + 3);
@@ -334,7 +345,7 @@ mod tests {
         );
         assert!(set.load("Proc001").is_ok());
         assert!(
-            write_object_set(&shipped, &out, 3, 1).is_err(),
+            write_object_set(&shipped, &out, 3, 1, false).is_err(),
             "an existing set is never written over"
         );
     }

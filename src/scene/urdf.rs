@@ -392,7 +392,7 @@ fn resolve_material(
 
 /// Drawable parts of a visual: primitives tessellated, mesh parts with their material resolved.
 /// A mesh part's own (MTL) material wins, tinted by the URDF colour; otherwise the URDF material applies.
-fn render_parts(shape: &Shape, material: Option<&Material>) -> Vec<MeshPart> {
+pub(crate) fn render_parts(shape: &Shape, material: Option<&Material>) -> Vec<MeshPart> {
     let base = material.cloned().unwrap_or_default();
     let one = |mesh: Arc<TriMesh>| {
         vec![MeshPart {
