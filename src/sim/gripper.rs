@@ -280,12 +280,26 @@ impl Gripper {
             return;
         }
         let attach_n = ATTACH_FORCE_FRACTION * GRIP_FORCE_N as f64;
+        // Only bodies the first finger touches can be squeezed by both.
+        let touched: Vec<RigidBodyHandle> = self.finger_colliders[0]
+            .iter()
+            .flat_map(|&fc| world.narrow_phase.contact_pairs_with(fc))
+            .filter(|pair| pair.has_any_active_contact())
+            .filter_map(|pair| {
+                let other = if self.finger_colliders[0].contains(&pair.collider1) {
+                    pair.collider2
+                } else {
+                    pair.collider1
+                };
+                world.colliders.get(other)?.parent()
+            })
+            .collect();
         let Some((index, object, squeeze)) = objects.iter().enumerate().find_map(|(i, o)| {
-            let s = self.squeeze(world, o);
-            if s.normal_n.iter().any(|&n| n > 0.0) {
-                let travel = [0, 1].map(|k| self.finger_travel_m(world, k));
-                tracing::trace!(object = i, ?s, ?travel, "squeeze while closing");
+            if !touched.contains(&o.body) {
+                return None;
             }
+            let s = self.squeeze(world, o);
+            tracing::trace!(object = i, ?s, "squeeze while closing");
             s.both_at_least(attach_n).then_some((i, o, s))
         }) else {
             return;
