@@ -77,9 +77,13 @@ fn draw_grasp_overlay(
 }
 
 /// The labeling keys pressed this frame as commands: A / D rotate, Q / Enter confirm, Esc clears,
-/// Backspace undoes, S skips the animation.
+/// Backspace undoes, S skips the animation. None while a text field has the keyboard: typing a path
+/// must not turn the grasp, start the robot or undo a saved label.
 pub fn camera_key_commands(ctx: &egui::Context) -> Vec<LabelCommand> {
     use egui::Key;
+    if ctx.text_edit_focused() {
+        return Vec::new();
+    }
     ctx.input(|i| {
         let mut out = Vec::new();
         for (key, command) in [
