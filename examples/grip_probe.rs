@@ -59,7 +59,7 @@ fn main() -> anyhow::Result<()> {
             kept += 1;
         }
         println!(
-            "seed {seed}: finger travel in the grip leader {:.4} m, follower {:.4} m; in tote 2 after the place: {}",
+            "seed {seed}: finger travel in the grip left {:.4} m, right {:.4} m; in tote 2 after the place: {}",
             travel_m[0], travel_m[1], place.in_tote_2
         );
     }

@@ -183,7 +183,8 @@ impl Gripper {
         // The 2F-85 closes at its set speed until the fingers stop short of the requested position
         // (an object), then applies its set force. Here: once the fingers lag the sweep, the servo
         // target jumps beyond the closed stop so the force limit acts at once.
-        let mean_travel_m = 0.5 * (self.finger_travel_m(world, 0) + self.finger_travel_m(world, 1));
+        let travel_m = [0, 1].map(|k| self.finger_travel_m(world, k));
+        let mean_travel_m = 0.5 * (travel_m[0] + travel_m[1]);
         match self.command {
             GripperCommand::Open => self.squeezing = false,
             GripperCommand::Close => {
@@ -205,23 +206,22 @@ impl Gripper {
                 );
             }
         }
-        self.apply_linkage(world);
+        self.apply_linkage(world, travel_m);
     }
 
-    /// Pushes the fingers towards equal travel with a spring-damper on their difference (equal and
-    /// opposite along the closing axis, so it moves the grip, not its squeeze).
-    fn apply_linkage(&self, world: &mut PhysicsWorld) {
+    /// Pushes the fingers (at `travel_m`) towards equal travel with a spring-damper on their
+    /// difference (equal and opposite along the closing axis, so it moves the grip, not its squeeze).
+    fn apply_linkage(&self, world: &mut PhysicsWorld, travel_m: [f64; 2]) {
         let Some(palm) = world.bodies.get(self.palm) else {
             return;
         };
         let palm_rotation = convert::to_isometry(palm.position()).rotation;
-        let travel = [0, 1].map(|k| self.finger_travel_m(world, k));
         let speed = [0, 1].map(|k| {
             world.bodies.get(self.fingers[k]).map_or(0.0, |b| {
                 convert::to_vector3(b.linvel()).dot(&(palm_rotation * self.axes[k]))
             })
         });
-        let difference_m = travel[0] - travel[1];
+        let difference_m = travel_m[0] - travel_m[1];
         let difference_m_s = speed[0] - speed[1];
         let force_n = LINKAGE_STIFFNESS_N_M * difference_m + LINKAGE_DAMPING_N_S_M * difference_m_s;
         for (k, sign) in [(0, -1.0), (1, 1.0)] {

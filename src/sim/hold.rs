@@ -210,19 +210,25 @@ impl Hold {
         dt_s: f64,
     ) {
         let limits = HoldLimits::new(self.friction, squeeze, opening_m);
-        let anchor = self.current_anchor(world, palm);
-        let Some(joint) = world.impulse_joints.get_mut(self.joint, false) else {
+        let Some(joint) = world.impulse_joints.get(self.joint) else {
             return;
         };
         let dt = dt_s as f32;
-        let mut sliding = false;
+        let sliding = limits.per_axis().iter().any(|&(axis, _)| {
+            joint
+                .data
+                .motor(axis)
+                .is_some_and(|m| m.impulse.abs() >= SLIDING_SHARE * m.max_force * dt)
+        });
+        // Only a sliding hold needs the bodies' poses: it re-anchors where the object slid to.
+        let anchor = sliding.then(|| self.current_anchor(world, palm)).flatten();
+        let Some(joint) = world.impulse_joints.get_mut(self.joint, false) else {
+            return;
+        };
         for (axis, cap) in limits.per_axis() {
-            if let Some(m) = joint.data.motor(axis) {
-                sliding |= m.impulse.abs() >= SLIDING_SHARE * m.max_force * dt;
-            }
             joint.data.set_motor_max_force(axis, cap);
         }
-        if sliding && let Some(object_from_grip) = anchor {
+        if let Some(object_from_grip) = anchor {
             joint
                 .data
                 .set_local_frame2(convert::pose(&object_from_grip));
