@@ -23,6 +23,19 @@ pub const FINGER_INNER_M: f64 = 0.0425;
 pub const FINGER_OUTER_M: f64 = 0.0565;
 pub const FINGER_WIDTH_M: f64 = 0.022;
 
+/// Steepest outline the pads may meet (degrees from square to the closing direction): inside the
+/// friction cone of the softest pair (atan 0.8 is 39 degrees), with room for pixel steps. Beyond it a
+/// pad meets a corner or the flank of a round object and squeezes it out of the jaw.
+pub const MAX_CONTACT_ANGLE_DEG: f64 = 30.0;
+/// How far to either side of the grasp line the outline's slope is read (pixels; the pads are about
+/// 5 px wide at the tote's depth).
+pub const OUTLINE_PROBE_PX: f64 = 2.5;
+/// Least height of the object's top above the pads' lower edge (m) for a grasp that squeezes.
+pub const MIN_PAD_CONTACT_HEIGHT_M: f64 = 0.008;
+/// Added to the cost of a grasp whose pads do not meet the outline square or touch only a sliver:
+/// more than any other grasp's cost (at most 5 + 8 + 9 + 1.6), so these come last.
+pub const NOT_SQUARE_COST: f64 = 100.0;
+
 /// A proposed grasp with the width it would close across.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Candidate {
@@ -65,20 +78,44 @@ fn principal_axis_deg(pixels: &[(f64, f64)], centre: (f64, f64)) -> f64 {
     0.5 * (2.0 * sxy).atan2(sxx - syy).to_degrees()
 }
 
-/// Width (pixels) of the object along `angle_deg` through `point`, over a slab 2 px either side.
-fn width_px(pixels: &[(f64, f64)], point: (f64, f64), angle_deg: f64) -> f64 {
+/// Where the object's section along `angle_deg` begins and ends (pixels along that direction from
+/// `point`), over the pixels within `half_slab_px` of the line `across_px` to the side of `point`.
+fn chord_px(
+    pixels: &[(f64, f64)],
+    point: (f64, f64),
+    angle_deg: f64,
+    across_px: f64,
+    half_slab_px: f64,
+) -> Option<(f64, f64)> {
     let (s, c) = angle_deg.to_radians().sin_cos();
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for &(x, y) in pixels {
         let (dx, dy) = (x - point.0, y - point.1);
         let along = dx * c + dy * s;
         let across = -dx * s + dy * c;
-        if across.abs() <= 2.0 {
+        if (across - across_px).abs() <= half_slab_px {
             lo = lo.min(along);
             hi = hi.max(along);
         }
     }
-    if lo > hi { 0.0 } else { hi - lo + 1.0 }
+    (lo <= hi).then_some((lo, hi))
+}
+
+/// Width (pixels) of the object along `angle_deg` through `point`, over a slab 2 px either side.
+fn width_px(pixels: &[(f64, f64)], point: (f64, f64), angle_deg: f64) -> f64 {
+    chord_px(pixels, point, angle_deg, 0.0, 2.0).map_or(0.0, |(lo, hi)| hi - lo + 1.0)
+}
+
+/// The steepest angle (degrees) between the closing direction and the object's outline where either
+/// pad meets it, from the outline's slope between lines [`OUTLINE_PROBE_PX`] to either side: 0 for
+/// faces square to the closing direction, near 90 for a pad that would land on a corner or on the
+/// flank of a round object far off its centre. `None` when a side line misses the object (a section
+/// narrower than the probe: a tip or a corner).
+fn contact_angle_deg(pixels: &[(f64, f64)], point: (f64, f64), angle_deg: f64) -> Option<f64> {
+    let side = |across: f64| chord_px(pixels, point, angle_deg, across, 0.75);
+    let (a, b) = (side(-OUTLINE_PROBE_PX)?, side(OUTLINE_PROBE_PX)?);
+    let slope = |d: f64| (d / (2.0 * OUTLINE_PROBE_PX)).atan().to_degrees().abs();
+    Some(slope(b.0 - a.0).max(slope(b.1 - a.1)))
 }
 
 /// Candidate grasps on object `mask_id`, best first: points along the object's long axis, each closing
@@ -185,10 +222,23 @@ fn propose(
         let pixels = section(depth as f64);
         let metres_per_px = depth as f64 / camera.intrinsics.fx_px;
         let across = major + 90.0;
-        for offset_bins in [0i32, 1, -1, 2, -2] {
+        // Every rotation, nearest to across the long axis first: a round object has no long axis,
+        // and a box may fit the jaw both ways.
+        for offset_bins in [0i32, 1, -1, 2, -2, 3, -3, 4] {
             let nearest = ((across.rem_euclid(180.0) / BIN_DEG).round() as i32 + offset_bins)
                 .rem_euclid(ROTATION_BINS as i32);
             let angle = bin_angle_deg(nearest as usize);
+            // The fingers close symmetrically: centre the grasp on the section, not on the axis.
+            let Some((lo, hi)) = chord_px(&pixels, (px, py), angle, 0.0, 2.0) else {
+                continue;
+            };
+            let (s, c) = angle.to_radians().sin_cos();
+            let mid = 0.5 * (lo + hi);
+            let (px, py) = ((px + mid * c).round(), (py + mid * s).round());
+            // The centre of a hollow section (a clamp's jaws) can be off the object.
+            if !pixels.contains(&(px, py)) {
+                continue;
+            }
             if out
                 .iter()
                 .any(|c| c.grasp.x == px && c.grasp.y == py && c.grasp.angle_deg == angle)
@@ -199,6 +249,18 @@ fn propose(
             if width_m > MAX_GRASP_WIDTH_M || width_m <= 0.0 {
                 continue;
             }
+            // A pad on a corner or a flank squeezes the object out unless it turns square in the
+            // jaw: such grasps come after every square one.
+            let square = contact_angle_deg(&pixels, (px, py), angle)
+                .is_some_and(|deg| deg <= MAX_CONTACT_ANGLE_DEG);
+            let Ok(depth) = obs.depth_at(px as i64, py as i64) else {
+                continue;
+            };
+            // Pads that would touch only a sliver of a thin part (a scissors blade on the floor)
+            // push it down and away instead of squeezing it.
+            let square = square
+                && pad_contact_height_m(camera, (px, py), angle, depth as f64)
+                    .is_some_and(|h| h >= MIN_PAD_CONTACT_HEIGHT_M);
             // The whole silhouette (sides in perspective, about a pixel each) must fit the open jaw too:
             // a lying can whose top band is narrow can still be too fat to let go of.
             if width_px(whole, (px, py), angle) * metres_per_px
@@ -210,7 +272,11 @@ fn propose(
                 continue;
             }
             let misalignment = ((angle - across + 90.0).rem_euclid(180.0) - 90.0).abs();
-            let cost = penalty + step.unsigned_abs() as f64 + misalignment / 10.0 + width_m * 20.0;
+            let cost = penalty
+                + if square { 0.0 } else { NOT_SQUARE_COST }
+                + step.unsigned_abs() as f64
+                + misalignment / 10.0
+                + width_m * 20.0;
             out.push(Candidate {
                 grasp: ImageGrasp::new(px, py, angle),
                 width_m,
@@ -253,7 +319,7 @@ pub fn next_pick_with(
 ) -> Option<OraclePick> {
     let ids: std::collections::BTreeSet<u32> =
         obs.mask.iter().copied().filter(|&m| m != 0).collect();
-    let mut best: Option<(usize, f32, OraclePick)> = None;
+    let mut best: Option<((bool, usize), f32, OraclePick)> = None;
     for id in ids {
         let list = candidates_with(obs, camera, id, check_clearance);
         if list.is_empty() {
@@ -264,14 +330,17 @@ pub fn next_pick_with(
             .filter(|&i| obs.mask[i] == id)
             .map(|i| obs.depth_m[i])
             .fold(f32::INFINITY, f32::min);
+        // Objects with a square grasp first; then those failed on least, then the highest.
+        let square = list[0].cost < NOT_SQUARE_COST;
+        let key = (!square, failed);
         let better = match &best {
             None => true,
-            Some((f, t, _)) => failed < *f || (failed == *f && top < *t),
+            Some((k, t, _)) => key < *k || (key == *k && top < *t),
         };
         if better {
             let taken = failed % list.len();
             best = Some((
-                failed,
+                key,
                 top,
                 OraclePick {
                     mask_id: id,
@@ -282,6 +351,20 @@ pub fn next_pick_with(
         }
     }
     best.map(|(_, _, pick)| pick)
+}
+
+/// How far the surface at the grasp pixel stands above the pads' lower edge once the tool tip is
+/// where the grasp sequence puts it (m).
+fn pad_contact_height_m(
+    camera: &Camera,
+    pixel: (f64, f64),
+    angle_deg: f64,
+    depth_m: f64,
+) -> Option<f64> {
+    let surface = camera.pixel_to_world(pixel.0, pixel.1, depth_m).ok()?;
+    let grasp = ImageGrasp::new(pixel.0, pixel.1, angle_deg);
+    let world = camera.image_grasp_to_world(&grasp, depth_m).ok()?;
+    Some(surface.z - (tool_tip_z(world.position_m.z) - PAD_HALF_HEIGHT_M))
 }
 
 /// Whether the descending gripper clears everything the depth image shows: nothing under the palm rail
@@ -384,6 +467,100 @@ mod tests {
             // A bar 41 px long is about 0.35 m: never closed along its length.
             assert!(c.iter().all(|k| k.width_m < MAX_GRASP_WIDTH_M));
         }
+    }
+
+    /// An observation with one object (mask 1) where `inside(x, y)` holds, its top at `top_depth_m`
+    /// above a floor at depth 0.695 (the tote floor's top seen from the homework camera).
+    fn object(inside: impl Fn(f64, f64) -> bool, top_depth_m: f32) -> Observation {
+        let mut mask = vec![0u32; 128 * 128];
+        let mut depth_m = vec![0.695f32; 128 * 128];
+        for y in 0..128 {
+            for x in 0..128 {
+                if inside(x as f64, y as f64) {
+                    mask[y * 128 + x] = 1;
+                    depth_m[y * 128 + x] = top_depth_m;
+                }
+            }
+        }
+        Observation {
+            width: 128,
+            height: 128,
+            rgb: vec![0; 128 * 128 * 3],
+            depth_m,
+            mask,
+        }
+    }
+
+    #[test]
+    fn grasps_on_a_disc_pass_near_its_centre() {
+        // A disc of radius 8 px (about 31 mm at depth 0.3 m). A line at distance d from the centre
+        // meets the outline at asin(d / r) from square, so square grasps keep d <= r sin 30 = 4 px
+        // (plus a pixel of outline steps).
+        let (cx, cy, r) = (64.0, 64.0, 8.0);
+        let disc = object(|x, y| (x - cx).powi(2) + (y - cy).powi(2) <= r * r, 0.3);
+        let c = candidates(&disc, &Camera::homework_top_down(), 1);
+        assert!(!c.is_empty());
+        let best = c[0].grasp;
+        assert!(
+            (best.x - cx).abs() <= 1.0 && (best.y - cy).abs() <= 1.0,
+            "{best:?}"
+        );
+        let square: Vec<_> = c.iter().filter(|k| k.cost < NOT_SQUARE_COST).collect();
+        assert!(square.len() >= 4, "{} square of {}", square.len(), c.len());
+        for k in square {
+            let (s, co) = k.grasp.angle_deg.to_radians().sin_cos();
+            let off_line = (-(k.grasp.x - cx) * s + (k.grasp.y - cy) * co).abs();
+            let along = ((k.grasp.x - cx) * co + (k.grasp.y - cy) * s).abs();
+            assert!(
+                off_line <= 0.5 * r + 1.0,
+                "{k:?}: {off_line} px off the centre"
+            );
+            // Centred on the chord: the pads are equally far from the outline.
+            assert!(along <= 1.0, "{k:?}: {along} px along the closing axis");
+        }
+        // Grasps at the flank are still proposed, after every square one.
+        assert!(c.iter().any(|k| k.cost >= NOT_SQUARE_COST));
+    }
+
+    #[test]
+    fn grasps_across_a_corner_come_after_square_ones() {
+        // A 10 x 40 px bar at 45 degrees and depth 0.3 m (39 x 156 mm): across it is square; the
+        // rotation bins along it cut its corners and its ends.
+        let bar45 = object(
+            |x, y| {
+                let (dx, dy) = (x - 64.0, y - 64.0);
+                let along = (dx + dy) / 2f64.sqrt();
+                let across = (dy - dx) / 2f64.sqrt();
+                along.abs() <= 20.0 && across.abs() <= 5.0
+            },
+            0.3,
+        );
+        let c = candidates(&bar45, &Camera::homework_top_down(), 1);
+        for k in c.iter().filter(|k| k.cost < NOT_SQUARE_COST) {
+            let misaligned = ((k.grasp.angle_deg - 135.0 + 90.0).rem_euclid(180.0) - 90.0).abs();
+            assert!(misaligned <= 22.5 + 1e-9, "{k:?} is not across the bar");
+        }
+        assert_eq!(c[0].grasp.angle_deg, 135.0, "{:?}", c[0]);
+    }
+
+    #[test]
+    fn a_part_lower_than_the_pads_reach_is_not_squeezed() {
+        // A blade 3 mm tall on the floor: the pads stop 3 mm above the floor, so they would touch
+        // nothing of it (it is still proposed, last).
+        let blade = object(
+            |x, y| (x - 64.0).abs() <= 12.0 && (y - 64.0).abs() <= 2.0,
+            0.692,
+        );
+        let c = candidates(&blade, &Camera::homework_top_down(), 1);
+        assert!(!c.is_empty());
+        assert!(c.iter().all(|k| k.cost >= NOT_SQUARE_COST), "{:?}", c[0]);
+        // The same outline 5 cm tall is squeezed.
+        let block = object(
+            |x, y| (x - 64.0).abs() <= 12.0 && (y - 64.0).abs() <= 2.0,
+            0.645,
+        );
+        let c = candidates(&block, &Camera::homework_top_down(), 1);
+        assert!(c[0].cost < NOT_SQUARE_COST, "{:?}", c[0]);
     }
 
     #[test]
