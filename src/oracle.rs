@@ -27,13 +27,17 @@ pub const FINGER_WIDTH_M: f64 = 0.022;
 /// friction cone of the softest pair (atan 0.8 is 39 degrees), with room for pixel steps. Beyond it a
 /// pad meets a corner or the flank of a round object and squeezes it out of the jaw.
 pub const MAX_CONTACT_ANGLE_DEG: f64 = 30.0;
-/// How far to either side of the grasp line the outline's slope is read (pixels; the pads are about
-/// 5 px wide at the tote's depth).
-pub const OUTLINE_PROBE_PX: f64 = 2.5;
+/// How far to either side of the grasp line the outline's slope is read (pixels; the pads are 22 mm,
+/// about 2.5 px, wide at the tote's depth).
+pub const OUTLINE_PROBE_PX: f64 = 1.5;
 /// Least height of the object's top above the pads' lower edge (m) for a grasp that squeezes.
 pub const MIN_PAD_CONTACT_HEIGHT_M: f64 = 0.008;
+/// A top that fills less of the rectangle it spans is hollow (a disc fills 0.79, a clamp's C about
+/// half).
+pub const SOLID_FILL: f64 = 0.7;
 /// Added to the cost of a grasp whose pads do not meet the outline square or touch only a sliver:
-/// more than any other grasp's cost (at most 5 + 8 + 9 + 1.6), so these come last.
+/// more than any other grasp's cost (a section penalty of 5, a position on the object, at most 9
+/// for misalignment and 1.6 for width), so these come last.
 pub const NOT_SQUARE_COST: f64 = 100.0;
 
 /// A proposed grasp with the width it would close across.
@@ -109,13 +113,47 @@ fn width_px(pixels: &[(f64, f64)], point: (f64, f64), angle_deg: f64) -> f64 {
 /// The steepest angle (degrees) between the closing direction and the object's outline where either
 /// pad meets it, from the outline's slope between lines [`OUTLINE_PROBE_PX`] to either side: 0 for
 /// faces square to the closing direction, near 90 for a pad that would land on a corner or on the
-/// flank of a round object far off its centre. `None` when a side line misses the object (a section
-/// narrower than the probe: a tip or a corner).
-fn contact_angle_deg(pixels: &[(f64, f64)], point: (f64, f64), angle_deg: f64) -> Option<f64> {
+/// flank of a round object far off its centre. A section narrower than the pads (both side lines
+/// miss the object: a clamp's jaw, a handle) counts as square; one that ends on one side only (a
+/// corner, a flank) counts as 90.
+fn contact_angle_deg(pixels: &[(f64, f64)], point: (f64, f64), angle_deg: f64) -> f64 {
     let side = |across: f64| chord_px(pixels, point, angle_deg, across, 0.75);
-    let (a, b) = (side(-OUTLINE_PROBE_PX)?, side(OUTLINE_PROBE_PX)?);
-    let slope = |d: f64| (d / (2.0 * OUTLINE_PROBE_PX)).atan().to_degrees().abs();
-    Some(slope(b.0 - a.0).max(slope(b.1 - a.1)))
+    match (side(-OUTLINE_PROBE_PX), side(OUTLINE_PROBE_PX)) {
+        (None, None) => 0.0,
+        (Some(a), Some(b)) => {
+            let slope = |d: f64| (d / (2.0 * OUTLINE_PROBE_PX)).atan().to_degrees().abs();
+            slope(b.0 - a.0).max(slope(b.1 - a.1))
+        }
+        _ => 90.0,
+    }
+}
+
+/// Whether the jaw could close on `top` some way round: its narrowest extent (over directions
+/// 11.25 degrees apart, at the depth of its nearest pixel) is at most [`MAX_GRASP_WIDTH_M`] and a
+/// pixel. A jaw that closes on a corner of a wider solid top (a can's lid) turns the object square
+/// and stalls on it. A hollow top (less than [`SOLID_FILL`] of the rectangle it spans, a clamp's
+/// jaws) may still hold a part that fits.
+fn top_fits_jaw(obs: &Observation, camera: &Camera, top: &[(f64, f64)]) -> bool {
+    let nearest_m = (top.iter())
+        .filter_map(|&(x, y)| obs.depth_at(x as i64, y as i64).ok())
+        .fold(f32::INFINITY, f32::min) as f64;
+    if !nearest_m.is_finite() {
+        return false;
+    }
+    let metres_per_px = nearest_m / camera.intrinsics.fx_px;
+    let extent_px = |deg: f64| {
+        let (s, c) = deg.to_radians().sin_cos();
+        let (lo, hi) = (top.iter()).fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+            let along = p.0 * c + p.1 * s;
+            (lo.min(along), hi.max(along))
+        });
+        hi - lo + 1.0
+    };
+    let (narrowest_deg, narrowest_px) = (0..16)
+        .map(|k| (k as f64 * 11.25, extent_px(k as f64 * 11.25)))
+        .fold((0.0, f64::INFINITY), |a, b| if b.1 < a.1 { b } else { a });
+    let fill = top.len() as f64 / (narrowest_px * extent_px(narrowest_deg + 90.0));
+    (narrowest_px - 1.0) * metres_per_px <= MAX_GRASP_WIDTH_M || fill < SOLID_FILL
 }
 
 /// Candidate grasps on object `mask_id`, best first: points along the object's long axis, each closing
@@ -135,18 +173,21 @@ pub fn candidates_with(
     let whole = object_top_pixels_within(obs, mask_id, f64::INFINITY);
     let top = object_top_pixels(obs, mask_id);
     let mut out = Vec::new();
-    // First the object's top; then, for objects whose top is not graspable (a drill lying on its
-    // battery), every part at its own height, at a cost.
-    propose(
-        obs,
-        camera,
-        &top,
-        &whole,
-        check_clearance,
-        0.0,
-        |_| top.clone(),
-        &mut out,
-    );
+    // First the object's top, unless it is too wide for the jaw every way round (a can's lid): a pad
+    // on its corner would only push it. Then, for objects whose top is not graspable (a drill lying
+    // on its battery), every part at its own height, at a cost.
+    if top_fits_jaw(obs, camera, &top) {
+        propose(
+            obs,
+            camera,
+            &top,
+            &whole,
+            check_clearance,
+            0.0,
+            |_| top.clone(),
+            &mut out,
+        );
+    }
     if out.len() < 3 {
         let local = |depth_m: f64| -> Vec<(f64, f64)> {
             whole
@@ -199,8 +240,11 @@ fn propose(
     );
     let major = principal_axis_deg(axis_pixels, centre);
     let (ms, mc) = major.to_radians().sin_cos();
+    // Points along the long axis (snapped to the nearest object pixel); when none of them gives a
+    // square grasp, a 2-px lattice over the whole object (a clamp's jaw off the axis). Each costs its
+    // distance from the centre in 3-px steps.
+    let mut points: Vec<((f64, f64), f64)> = Vec::new();
     for step in [0i32, -1, 1, -2, 2, -3, 3, -4, 4, -6, 6, -8, 8] {
-        // Along the long axis, snapped to the nearest object pixel.
         let target = (
             centre.0 + 3.0 * step as f64 * mc,
             centre.1 + 3.0 * step as f64 * ms,
@@ -216,72 +260,92 @@ fn propose(
         if (px - target.0).powi(2) + (py - target.1).powi(2) > 9.0 {
             continue; // off the object (e.g. a bent banana's chord)
         }
-        let Ok(depth) = obs.depth_at(px as i64, py as i64) else {
-            continue;
-        };
-        let pixels = section(depth as f64);
-        let metres_per_px = depth as f64 / camera.intrinsics.fx_px;
-        let across = major + 90.0;
-        // Every rotation, nearest to across the long axis first: a round object has no long axis,
-        // and a box may fit the jaw both ways.
-        for offset_bins in [0i32, 1, -1, 2, -2, 3, -3, 4] {
-            let nearest = ((across.rem_euclid(180.0) / BIN_DEG).round() as i32 + offset_bins)
-                .rem_euclid(ROTATION_BINS as i32);
-            let angle = bin_angle_deg(nearest as usize);
-            // The fingers close symmetrically: centre the grasp on the section, not on the axis.
-            let Some((lo, hi)) = chord_px(&pixels, (px, py), angle, 0.0, 2.0) else {
-                continue;
-            };
-            let (s, c) = angle.to_radians().sin_cos();
-            let mid = 0.5 * (lo + hi);
-            let (px, py) = ((px + mid * c).round(), (py + mid * s).round());
-            // The centre of a hollow section (a clamp's jaws) can be off the object.
-            if !pixels.contains(&(px, py)) {
-                continue;
-            }
-            if out
-                .iter()
-                .any(|c| c.grasp.x == px && c.grasp.y == py && c.grasp.angle_deg == angle)
-            {
-                continue;
-            }
-            let width_m = width_px(&pixels, (px, py), angle) * metres_per_px;
-            if width_m > MAX_GRASP_WIDTH_M || width_m <= 0.0 {
-                continue;
-            }
-            // A pad on a corner or a flank squeezes the object out unless it turns square in the
-            // jaw: such grasps come after every square one.
-            let square = contact_angle_deg(&pixels, (px, py), angle)
-                .is_some_and(|deg| deg <= MAX_CONTACT_ANGLE_DEG);
+        points.push(((px, py), step.unsigned_abs() as f64));
+    }
+    let distance = |p: &(f64, f64)| ((p.0 - centre.0).powi(2) + (p.1 - centre.1).powi(2)).sqrt();
+    let mut lattice: Vec<((f64, f64), f64)> = (axis_pixels.iter())
+        .filter(|p| p.0 as i64 % 2 == 0 && p.1 as i64 % 2 == 0)
+        .map(|p| (*p, 0.5 + distance(p) / 3.0))
+        .collect();
+    lattice.sort_by(|a, b| a.1.total_cmp(&b.1));
+    let first = out.len();
+    // Only on the top: off the top, lattice points fall on flanks seen in perspective.
+    let lattice_too = penalty == 0.0;
+    for (pass, points) in [points, lattice].into_iter().enumerate() {
+        let square_found = out[first..]
+            .iter()
+            .any(|c| c.cost < penalty + NOT_SQUARE_COST);
+        if pass == 1 && (square_found || !lattice_too) {
+            break;
+        }
+        for ((px, py), position_cost) in points {
             let Ok(depth) = obs.depth_at(px as i64, py as i64) else {
                 continue;
             };
-            // Pads that would touch only a sliver of a thin part (a scissors blade on the floor)
-            // push it down and away instead of squeezing it.
-            let square = square
-                && pad_contact_height_m(camera, (px, py), angle, depth as f64)
-                    .is_some_and(|h| h >= MIN_PAD_CONTACT_HEIGHT_M);
-            // The whole silhouette (sides in perspective, about a pixel each) must fit the open jaw too:
-            // a lying can whose top band is narrow can still be too fat to let go of.
-            if width_px(whole, (px, py), angle) * metres_per_px
-                > MAX_GRASP_WIDTH_M + 2.0 * metres_per_px
-            {
-                continue;
+            let pixels = section(depth as f64);
+            let metres_per_px = depth as f64 / camera.intrinsics.fx_px;
+            let across = major + 90.0;
+            // Every rotation, nearest to across the long axis first: a round object has no long axis,
+            // and a box may fit the jaw both ways.
+            for offset_bins in [0i32, 1, -1, 2, -2, 3, -3, 4] {
+                let nearest = ((across.rem_euclid(180.0) / BIN_DEG).round() as i32 + offset_bins)
+                    .rem_euclid(ROTATION_BINS as i32);
+                let angle = bin_angle_deg(nearest as usize);
+                // The fingers close symmetrically: centre the grasp on the section, not on the axis.
+                let Some((lo, hi)) = chord_px(&pixels, (px, py), angle, 0.0, 2.0) else {
+                    continue;
+                };
+                let (s, c) = angle.to_radians().sin_cos();
+                let mid = 0.5 * (lo + hi);
+                let (px, py) = ((px + mid * c).round(), (py + mid * s).round());
+                // The centre of a hollow section (a clamp's jaws) can be off the object.
+                if !pixels.contains(&(px, py)) {
+                    continue;
+                }
+                if out
+                    .iter()
+                    .any(|c| c.grasp.x == px && c.grasp.y == py && c.grasp.angle_deg == angle)
+                {
+                    continue;
+                }
+                let width_m = width_px(&pixels, (px, py), angle) * metres_per_px;
+                if width_m > MAX_GRASP_WIDTH_M || width_m <= 0.0 {
+                    continue;
+                }
+                // A pad on a corner or a flank squeezes the object out unless it turns square in the
+                // jaw: such grasps come after every square one.
+                let square = contact_angle_deg(&pixels, (px, py), angle) <= MAX_CONTACT_ANGLE_DEG;
+                let Ok(depth) = obs.depth_at(px as i64, py as i64) else {
+                    continue;
+                };
+                // Pads that would touch only a sliver of a thin part (a scissors blade on the floor)
+                // push it down and away instead of squeezing it.
+                let square = square
+                    && pad_contact_height_m(camera, (px, py), angle, depth as f64)
+                        .is_some_and(|h| h >= MIN_PAD_CONTACT_HEIGHT_M);
+                // The whole silhouette (sides in perspective, about a pixel each) must fit the open jaw too:
+                // a lying can whose top band is narrow can still be too fat to let go of.
+                if width_px(whole, (px, py), angle) * metres_per_px
+                    > MAX_GRASP_WIDTH_M + 2.0 * metres_per_px
+                {
+                    continue;
+                }
+                if check_clearance && !clear_of_gripper(obs, camera, (px, py), angle, depth as f64)
+                {
+                    continue;
+                }
+                let misalignment = ((angle - across + 90.0).rem_euclid(180.0) - 90.0).abs();
+                let cost = penalty
+                    + if square { 0.0 } else { NOT_SQUARE_COST }
+                    + position_cost
+                    + misalignment / 10.0
+                    + width_m * 20.0;
+                out.push(Candidate {
+                    grasp: ImageGrasp::new(px, py, angle),
+                    width_m,
+                    cost,
+                });
             }
-            if check_clearance && !clear_of_gripper(obs, camera, (px, py), angle, depth as f64) {
-                continue;
-            }
-            let misalignment = ((angle - across + 90.0).rem_euclid(180.0) - 90.0).abs();
-            let cost = penalty
-                + if square { 0.0 } else { NOT_SQUARE_COST }
-                + step.unsigned_abs() as f64
-                + misalignment / 10.0
-                + width_m * 20.0;
-            out.push(Candidate {
-                grasp: ImageGrasp::new(px, py, angle),
-                width_m,
-                cost,
-            });
         }
     }
 }
@@ -561,6 +625,36 @@ mod tests {
         );
         let c = candidates(&block, &Camera::homework_top_down(), 1);
         assert!(c[0].cost < NOT_SQUARE_COST, "{:?}", c[0]);
+    }
+
+    #[test]
+    fn a_lid_wider_than_the_jaw_every_way_has_no_grasp() {
+        // A can's lid 0.099 m across at depth 0.645 m (8.45 mm a pixel: radius 5.9 px): chords near
+        // its rim are short, but a jaw closing there only pushes the can.
+        let camera = Camera::homework_top_down();
+        let lid = object(
+            |x, y| (x - 64.0).powi(2) + (y - 64.0).powi(2) <= 5.9f64.powi(2),
+            0.645,
+        );
+        assert!(candidates_with(&lid, &camera, 1, false).is_empty());
+        // A lid 0.06 m across fits.
+        let small = object(
+            |x, y| (x - 64.0).powi(2) + (y - 64.0).powi(2) <= 3.6f64.powi(2),
+            0.645,
+        );
+        assert!(!candidates(&small, &camera, 1).is_empty());
+        // A hollow outline as wide as the big lid (a clamp's C, 2-px jaws) still has grasps on a jaw.
+        let clamp = object(
+            |x, y| {
+                let (dx, dy) = (x - 64.0, y - 64.0);
+                let outer = dx.abs() <= 5.0 && dy.abs() <= 5.0;
+                let gap = dx > -4.0 && dy.abs() < 4.0;
+                outer && !gap
+            },
+            0.645,
+        );
+        let c = candidates_with(&clamp, &camera, 1, false);
+        assert!(c.iter().any(|k| k.cost < NOT_SQUARE_COST), "{c:?}");
     }
 
     #[test]
