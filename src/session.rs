@@ -317,33 +317,42 @@ impl LabelSession {
         Ok(Some(LabelEvent::Failed { reason }))
     }
 
+    /// The label an undo would remove, as (object, index): the current object's last, or the
+    /// previous object's when it has none.
+    pub fn undo_target(&self) -> Option<(String, usize)> {
+        self.undo_position()
+            .map(|(k, index)| (self.objects[k].clone(), index))
+    }
+
+    /// [`Self::undo_target`] as (object position, label index).
+    fn undo_position(&self) -> Option<(usize, usize)> {
+        let last = self.objects.len().checked_sub(1)?;
+        (0..=self.object_index.min(last)).rev().find_map(|k| {
+            let n = self.labels.count(&self.objects[k]);
+            (n > 0).then_some((k, n - 1))
+        })
+    }
+
     fn undo(&mut self) -> Result<Option<LabelEvent>, SessionError> {
-        // The last label made: the current object's, or the previous object's when it has none.
-        let mut k = self.object_index.min(self.objects.len().saturating_sub(1));
-        loop {
-            let name = self.objects[k].clone();
-            if self.labels.count(&name) > 0 {
-                let list = self.labels.by_object.get_mut(&name).expect("has labels");
-                list.pop();
-                if list.is_empty() {
-                    self.labels.by_object.remove(&name);
-                }
-                let index = self.labels.count(&name);
-                self.labels.save(&self.out_dir)?;
-                let _ = std::fs::remove_file(self.out_dir.join(image_name(&name, index)));
-                self.object_index = k;
-                self.pending = None;
-                self.load_scene()?;
-                self.message = format!("removed {name} label {}", index + 1);
-                return Ok(Some(LabelEvent::Undone {
-                    object: name,
-                    index,
-                }));
+        let Some((k, index)) = self.undo_position() else {
+            return Ok(None);
+        };
+        let name = self.objects[k].clone();
+        if let Some(list) = self.labels.by_object.get_mut(&name) {
+            list.pop();
+            if list.is_empty() {
+                self.labels.by_object.remove(&name);
             }
-            if k == 0 {
-                return Ok(None);
-            }
-            k -= 1;
         }
+        self.labels.save(&self.out_dir)?;
+        let _ = std::fs::remove_file(self.out_dir.join(image_name(&name, index)));
+        self.object_index = k;
+        self.pending = None;
+        self.load_scene()?;
+        self.message = format!("removed {name} label {}", index + 1);
+        Ok(Some(LabelEvent::Undone {
+            object: name,
+            index,
+        }))
     }
 }

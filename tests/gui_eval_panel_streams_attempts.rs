@@ -44,6 +44,11 @@ fn a_random_pick_training_run_streams_scenes_and_lists_every_attempt() {
         .unwrap_or_else(|| panic!("{}", p.status()));
     assert_eq!(report.attempts.len(), 15);
     assert!(p.status().starts_with("done: "), "{}", p.status());
+    let line = format!(
+        "{} of 15 attempts succeeded",
+        report.attempts.iter().filter(|a| a.success).count()
+    );
+    assert!(p.status().contains(&line), "{} lacks {line}", p.status());
     // Scenes arrive while grasps run, not only once per attempt.
     assert!(
         p.frames > p.attempts.len(),

@@ -15,20 +15,7 @@ use pickmap::train::{TrainConfig, TrainEvent, train};
 #[test]
 fn a_two_epoch_run_appears_in_the_panel() {
     let labels = common::temp_dir("gui-train-labels");
-    let mut json = serde_json::Map::new();
-    let mut list = Vec::new();
-    for i in 0..10u32 {
-        let img = image::RgbImage::from_pixel(128, 128, image::Rgb([90, 90, 95 + i as u8]));
-        img.save(labels.path().join(format!("YcbHammer_{i}_rgb.png")))
-            .unwrap();
-        list.push(serde_json::json!([30 + 5 * i, 40, 0.0]));
-    }
-    json.insert("YcbHammer".into(), serde_json::Value::Array(list));
-    std::fs::write(
-        labels.path().join("labels.json"),
-        serde_json::Value::Object(json).to_string(),
-    )
-    .unwrap();
+    common::fixture::write_flat_labels(labels.path(), 10);
     let out = common::temp_dir("gui-train-out");
     let config = TrainConfig {
         epochs: 2,
@@ -61,18 +48,7 @@ fn a_two_epoch_run_appears_in_the_panel() {
 #[test]
 fn an_affordance_epoch_fills_the_eight_map_strip() {
     let labels = common::temp_dir("gui-train-strip-labels");
-    let mut list = Vec::new();
-    for i in 0..10u32 {
-        let img = image::RgbImage::from_pixel(128, 128, image::Rgb([90, 90, 95 + i as u8]));
-        img.save(labels.path().join(format!("YcbHammer_{i}_rgb.png")))
-            .unwrap();
-        list.push(serde_json::json!([30 + 5 * i, 40, 45.0]));
-    }
-    std::fs::write(
-        labels.path().join("labels.json"),
-        serde_json::json!({ "YcbHammer": list }).to_string(),
-    )
-    .unwrap();
+    common::fixture::write_flat_labels_at(labels.path(), 10, 45.0);
     let out = common::temp_dir("gui-train-strip-out");
     let config = TrainConfig {
         epochs: 1,

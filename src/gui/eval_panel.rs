@@ -282,14 +282,16 @@ impl EvalPanel {
         }
         let successes = self.attempts.iter().filter(|a| a.success).count();
         self.message = format!(
-            "{} with {}: {} attempts, {} successes ({:.0}%){}",
+            "{} with {}: {}, {} ({:.0} %){}",
             self.task.name(),
             self.model,
-            self.attempts.len(),
-            successes,
+            counted(self.attempts.len(), "attempt"),
+            counted(successes, "success"),
             100.0 * successes as f64 / self.attempts.len().max(1) as f64,
             match (self.task, self.objects_left) {
-                (EvalTask::EmptyBin, Some(left)) => format!(", {left} objects left in tote 1"),
+                (EvalTask::EmptyBin, Some(left)) => {
+                    format!(", {} left in tote 1", counted(left, "object"))
+                }
                 _ => String::new(),
             }
         );
@@ -300,17 +302,8 @@ impl EvalPanel {
             match r {
                 Ok(report) => {
                     self.message = format!(
-                        "done: {}/{} successes ({:.0}%){}; results.json in {}",
-                        report.successes,
-                        report.attempts.len(),
-                        100.0 * report.success_rate,
-                        match (&report.objects_left, &report.left_in_tote_1) {
-                            (Some(l), Some(names)) if !names.is_empty() => {
-                                format!(", {l} objects left ({})", names.join(", "))
-                            }
-                            (Some(l), _) => format!(", {l} objects left"),
-                            _ => String::new(),
-                        },
+                        "done: {}; results.json in {}",
+                        report_summary(&report),
                         self.vis_dir.display()
                     );
                     self.report = Some(report);
@@ -338,7 +331,11 @@ impl EvalPanel {
                 ] {
                     ui.selectable_value(&mut self.task, t, t.name());
                 }
-                ui.add(egui::DragValue::new(&mut self.seed).prefix("seed "));
+                // The pick tasks use the homework's scene seeds; the seed picks their random
+                // baseline's choices only.
+                let seeded = self.task == EvalTask::EmptyBin || self.model == "random";
+                ui.add_enabled(seeded, egui::DragValue::new(&mut self.seed).prefix("seed "))
+                    .on_disabled_hover_text("pick tasks use the homework's scene seeds");
                 ui.add(
                     egui::DragValue::new(&mut self.n_past_actions)
                         .range(0..=25)
@@ -406,5 +403,56 @@ impl EvalPanel {
                 }
             });
         });
+    }
+}
+
+/// `n` and the noun, singular for one: "1 attempt", "3 attempts", "2 successes".
+fn counted(n: usize, noun: &str) -> String {
+    match (n, noun.ends_with('s')) {
+        (1, _) => format!("1 {noun}"),
+        (_, true) => format!("{n} {noun}es"),
+        _ => format!("{n} {noun}s"),
+    }
+}
+
+/// A finished evaluation in one line: successes of attempts, and for empty_bin the objects left in
+/// tote 1 and those lost outside both totes, by name.
+pub fn report_summary(report: &EvalReport) -> String {
+    let mut line = format!(
+        "{} of {} succeeded ({:.0} %)",
+        report.successes,
+        counted(report.attempts.len(), "attempt"),
+        100.0 * report.success_rate
+    );
+    let named = |n: usize, names: &Option<Vec<String>>| match names {
+        Some(names) if !names.is_empty() => format!("{n} ({})", names.join(", ")),
+        _ => n.to_string(),
+    };
+    if let Some(left) = report.objects_left {
+        let object = if left == 1 { "object" } else { "objects" };
+        line += &format!(
+            ", {} {object} left in tote 1",
+            named(left, &report.left_in_tote_1)
+        );
+    }
+    if let Some(lost) = report.objects_lost {
+        line += &format!(
+            ", {} lost outside both totes",
+            named(lost, &report.lost_objects)
+        );
+    }
+    line
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn counts_read_as_english() {
+        assert_eq!(counted(1, "attempt"), "1 attempt");
+        assert_eq!(counted(0, "attempt"), "0 attempts");
+        assert_eq!(counted(2, "success"), "2 successes");
+        assert_eq!(counted(1, "object"), "1 object");
     }
 }

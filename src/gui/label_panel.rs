@@ -52,14 +52,19 @@ pub struct LabelPanel {
     pending_use: Option<ImageGrasp>,
     /// The heat-map textures need the current prediction uploaded.
     heatmaps_dirty: bool,
+    /// An undo asked for and not yet confirmed: the saved label (object, index) it would remove.
+    confirm_undo: Option<(String, usize)>,
 }
 
 impl LabelPanel {
-    pub fn new(gpu: Arc<Gpu>, labels_dir: PathBuf, object_set: Option<PathBuf>) -> Self {
-        let data_dir = labels_dir
-            .parent()
-            .map(PathBuf::from)
-            .unwrap_or_else(|| "data".into());
+    /// A label panel saving to `labels_dir`; "predict" reads `<data_dir>/<model>/best.safetensors`
+    /// unless a checkpoint is typed in.
+    pub fn new(
+        gpu: Arc<Gpu>,
+        labels_dir: PathBuf,
+        data_dir: PathBuf,
+        object_set: Option<PathBuf>,
+    ) -> Self {
         let (session, error) = match open_session(&gpu, labels_dir, object_set) {
             Ok(s) => (Some(s), None),
             Err(e) => (None, Some(e)),
@@ -85,14 +90,22 @@ impl LabelPanel {
             pending_predict: false,
             pending_use: None,
             heatmaps_dirty: false,
+            confirm_undo: None,
         }
     }
 
     /// Applies a command to the session (the GUI's clicks and keys end up here).
+    /// An undo removes a saved label and its image, so it asks first: the first undo shows which
+    /// label it would remove, a second one removes it, any other command keeps it.
     pub fn apply(&mut self, command: LabelCommand) {
         let Some(session) = self.session.as_mut() else {
             return;
         };
+        let asked = self.confirm_undo.take();
+        if matches!(command, LabelCommand::Undo) && asked.is_none() {
+            self.confirm_undo = session.undo_target();
+            return;
+        }
         match session.apply(command) {
             Ok(Some(event)) => {
                 if !matches!(event, LabelEvent::Started) {
@@ -123,6 +136,11 @@ impl LabelPanel {
         }
     }
 
+    /// The saved label an unconfirmed undo would remove.
+    pub fn undo_awaiting_confirmation(&self) -> Option<&(String, usize)> {
+        self.confirm_undo.as_ref()
+    }
+
     pub fn last_event(&self) -> Option<&LabelEvent> {
         self.last_event.as_ref()
     }
@@ -138,6 +156,16 @@ impl LabelPanel {
             Some(s) => format!("{} - {}", s.progress(), s.message),
             None => "no labeling session".into(),
         }
+    }
+
+    /// The last error (a failed prediction, a session that did not open).
+    pub fn error(&self) -> Option<&str> {
+        self.error.as_deref()
+    }
+
+    /// The grasp the last prediction proposed.
+    pub fn predicted(&self) -> Option<ImageGrasp> {
+        self.predicted
     }
 
     fn run_prediction(&mut self) {
@@ -205,7 +233,7 @@ impl LabelPanel {
                     Some(g) => ui.monospace(format!("grasp pixel ({:.0}, {:.0}), angle {:.1} deg", g.x, g.y, g.angle_deg)),
                     None => ui.monospace("click the image to place a grasp"),
                 };
-                ui.label("Keys: click = grasp point | A = 22.5 deg counter-clockwise | D = clockwise | Q / Enter = try it | Esc = clear | Backspace = undo | S = skip animation");
+                ui.label("Keys: click = grasp point | A = 22.5 deg counter-clockwise | D = clockwise | Q / Enter = try it | Esc = clear | Backspace = undo (asks first) | S = skip animation");
                 ui.horizontal(|ui| {
                     ui.add(egui::Slider::new(&mut self.zoom, 4.0..=8.0).text("zoom"));
                     let before = self.image;
@@ -240,6 +268,20 @@ impl LabelPanel {
                         self.pending_command = Some(LabelCommand::Undo);
                     }
                 });
+                if let Some((object, index)) = self.confirm_undo.clone() {
+                    ui.horizontal(|ui| {
+                        ui.colored_label(
+                            Color32::from_rgb(255, 170, 40),
+                            format!("Remove the saved label {object} {} and its image? Backspace again removes it; any other labeling key keeps it.", index + 1),
+                        );
+                        if ui.button("remove it").clicked() {
+                            self.pending_command = Some(LabelCommand::Undo);
+                        }
+                        if ui.button("keep it").clicked() {
+                            self.confirm_undo = None;
+                        }
+                    });
+                }
                 ui.separator();
                 ui.horizontal(|ui| {
                     ui.label("predict with");

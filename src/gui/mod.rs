@@ -80,6 +80,7 @@ impl App {
             label: LabelPanel::new(
                 gpu.clone(),
                 options.labels_dir.clone(),
+                options.data_dir.clone(),
                 options.object_set.clone(),
             ),
             train: TrainPanel::new(options.labels_dir.clone(), options.data_dir.clone()),

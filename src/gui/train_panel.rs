@@ -1,5 +1,7 @@
 //! The train panel: choose a model and options, start and stop training on a worker thread, and
-//! watch the loss curves, the learning rate, a live heat map and the checkpoint status.
+//! watch the loss curves, the learning rate, a live heat map and the checkpoint status. Every run
+//! writes a new folder `<data>/runs/<model>-<n>/`; the model in `<data>/<model>/` is replaced only
+//! when the user asks for it and confirms.
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -42,6 +44,36 @@ pub struct TrainPanel {
     pub preview: Option<HeatmapPreview>,
     preview_dirty: bool,
     message: String,
+    /// The folder of the running or the last run of this panel.
+    pub run_dir: Option<PathBuf>,
+    /// The user asked to replace `<data>/<model>/` with the last run and has not confirmed yet.
+    confirm_replace: bool,
+}
+
+/// The files of a run that make up a model folder (what `eval` and the other panels read).
+const MODEL_FILES: [&str; 4] = [
+    "best.safetensors",
+    "best.json",
+    "history.csv",
+    "loss_curve.png",
+];
+
+/// Makes the next run folder `<data>/runs/<model>-<n>/` (n from 001, the first not taken).
+pub fn create_run_dir(data_dir: &Path, model: ModelKind) -> std::io::Result<PathBuf> {
+    let runs = data_dir.join("runs");
+    std::fs::create_dir_all(&runs)?;
+    for n in 1..100_000 {
+        let dir = runs.join(format!("{}-{n:03}", model.name()));
+        match std::fs::create_dir(&dir) {
+            Ok(()) => return Ok(dir),
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
+            Err(e) => return Err(e),
+        }
+    }
+    Err(std::io::Error::other(format!(
+        "no free run folder left in {}",
+        runs.display()
+    )))
 }
 
 impl TrainPanel {
@@ -63,23 +95,26 @@ impl TrainPanel {
             preview: None,
             preview_dirty: false,
             message: String::new(),
+            run_dir: None,
+            confirm_replace: false,
         };
         p.load_history();
         p
     }
 
-    fn out_dir(&self) -> PathBuf {
+    /// The model folder the other tabs and `eval` read: `<data>/<model>/`.
+    pub fn model_dir(&self) -> PathBuf {
         self.data_dir.join(self.model.name())
     }
 
     /// Shows the last finished run of the chosen model (its history.csv), if there is one.
     pub fn load_history(&mut self) {
-        let path = self.out_dir().join("history.csv");
+        let path = self.model_dir().join("history.csv");
         self.history = read_history(&path);
         self.total_epochs = self.history.len();
         self.best = None;
         self.message = if self.history.is_empty() {
-            format!("no training history in {}", self.out_dir().display())
+            format!("no training history in {}", self.model_dir().display())
         } else {
             format!("showing {} ({} epochs)", path.display(), self.history.len())
         };
@@ -93,11 +128,21 @@ impl TrainPanel {
         if self.running.is_some() {
             return;
         }
+        let run_dir = match create_run_dir(&self.data_dir, self.model) {
+            Ok(d) => d,
+            Err(e) => {
+                self.message = format!(
+                    "cannot make a run folder in {}: {e}",
+                    self.data_dir.join("runs").display()
+                );
+                return;
+            }
+        };
         let config = TrainConfig {
             epochs: self.epochs,
             augmentation: self.augmentation,
             seed: self.seed,
-            ..TrainConfig::homework(self.model, self.labels_dir.clone(), self.out_dir())
+            ..TrainConfig::homework(self.model, self.labels_dir.clone(), run_dir.clone())
         };
         let (tx, rx) = std::sync::mpsc::channel();
         let stop = Arc::new(AtomicBool::new(false));
@@ -117,7 +162,14 @@ impl TrainPanel {
         self.history.clear();
         self.best = None;
         self.total_epochs = self.epochs;
-        self.message = format!("training {} for {} epochs", self.model.name(), self.epochs);
+        self.message = format!(
+            "training {} for {} epochs into {}",
+            self.model.name(),
+            self.epochs,
+            run_dir.display()
+        );
+        self.run_dir = Some(run_dir);
+        self.confirm_replace = false;
         self.running = Some(Running {
             events: rx,
             stop,
@@ -211,6 +263,50 @@ impl TrainPanel {
         self.message.clone()
     }
 
+    /// The last run's checkpoint, once it has one and no run is going.
+    pub fn finished_run_checkpoint(&self) -> Option<PathBuf> {
+        if self.running.is_some() {
+            return None;
+        }
+        let best = self.run_dir.as_ref()?.join("best.safetensors");
+        best.is_file().then_some(best)
+    }
+
+    /// Copies the last run's model files over `<data>/<model>/` (each written atomically, the
+    /// checkpoint first), after the user confirmed.
+    pub fn replace_model_with_run(&mut self) -> Result<PathBuf, String> {
+        self.confirm_replace = false;
+        let run = (self.finished_run_checkpoint())
+            .and_then(|p| p.parent().map(Path::to_path_buf))
+            .ok_or_else(|| "no finished run with a checkpoint to use".to_string())?;
+        let target = self.model_dir();
+        std::fs::create_dir_all(&target)
+            .map_err(|e| format!("cannot create {}: {e}", target.display()))?;
+        for name in MODEL_FILES {
+            let from = run.join(name);
+            if !from.is_file() {
+                continue;
+            }
+            let bytes =
+                std::fs::read(&from).map_err(|e| format!("cannot read {}: {e}", from.display()))?;
+            let to = target.join(name);
+            crate::dataset::labels::write_atomic(&to, &bytes).map_err(|e| e.to_string())?;
+        }
+        self.message = format!(
+            "{} now holds the model of {}",
+            target.display(),
+            run.display()
+        );
+        self.load_history_keeping_message();
+        Ok(target)
+    }
+
+    fn load_history_keeping_message(&mut self) {
+        let message = std::mem::take(&mut self.message);
+        self.load_history();
+        self.message = message;
+    }
+
     pub fn ui(&mut self, ui: &mut egui::Ui) {
         self.poll();
         if self.running.is_some() {
@@ -236,6 +332,8 @@ impl TrainPanel {
             });
             if before != self.model {
                 self.epochs = self.model.default_epochs();
+                self.run_dir = None;
+                self.confirm_replace = false;
                 self.load_history();
             }
             if self.running.is_none() {
@@ -246,16 +344,44 @@ impl TrainPanel {
                 self.stop();
             }
         });
-        ui.label(match self.best {
-            Some((e, l)) => format!(
-                "checkpoint: best epoch {e}, test loss {l:.5}, in {}",
-                self.out_dir().display()
+        ui.label(match (&self.run_dir, self.best) {
+            (Some(run), Some((e, l))) => format!(
+                "this run: best epoch {e}, test loss {l:.5}, in {}",
+                run.display()
             ),
-            None => format!(
-                "checkpoint: {}",
-                self.out_dir().join("best.safetensors").display()
+            (Some(run), None) => format!("this run writes to {}", run.display()),
+            (None, _) => format!(
+                "model: {} (a run writes to a new folder in {})",
+                self.model_dir().join("best.safetensors").display(),
+                self.data_dir.join("runs").display()
             ),
         });
+        if self.finished_run_checkpoint().is_some() {
+            let target = self.model_dir();
+            ui.horizontal(|ui| {
+                if !self.confirm_replace {
+                    if ui
+                        .button(format!("use this run as {}", target.display()))
+                        .clicked()
+                    {
+                        self.confirm_replace = true;
+                    }
+                } else {
+                    ui.colored_label(
+                        egui::Color32::from_rgb(230, 160, 40),
+                        format!("replace the model in {}?", target.display()),
+                    );
+                    if ui.button("yes, replace it").clicked()
+                        && let Err(e) = self.replace_model_with_run()
+                    {
+                        self.message = format!("error: {e}");
+                    }
+                    if ui.button("cancel").clicked() {
+                        self.confirm_replace = false;
+                    }
+                }
+            });
+        }
         let plot_size = Vec2::new(ui.available_width().max(300.0), 300.0);
         ui.label("log10 loss per epoch (train, test) and log10 learning rate");
         let line = |name: &str, f: fn(&HistoryPoint) -> f64| {

@@ -99,3 +99,26 @@ pub fn write_homework_object(dir: &Path) {
 "#;
     std::fs::write(obj_dir.join("model.urdf"), urdf).unwrap();
 }
+
+/// `n` flat grey 128 x 128 label images of the hammer in `dir` with labels.json (homework format),
+/// grasps spread along a row at `angle_deg`: enough for a training run of an epoch or two.
+pub fn write_flat_labels_at(dir: &Path, n: u32, angle_deg: f64) {
+    std::fs::create_dir_all(dir).unwrap();
+    let mut list = Vec::new();
+    for i in 0..n {
+        let img = image::RgbImage::from_pixel(128, 128, image::Rgb([90, 90, 95 + i as u8]));
+        img.save(dir.join(format!("YcbHammer_{i}_rgb.png")))
+            .unwrap();
+        list.push(serde_json::json!([30 + 5 * i, 40, angle_deg]));
+    }
+    std::fs::write(
+        dir.join("labels.json"),
+        serde_json::json!({ "YcbHammer": list }).to_string(),
+    )
+    .unwrap();
+}
+
+/// [`write_flat_labels_at`] with horizontal grasps.
+pub fn write_flat_labels(dir: &Path, n: u32) {
+    write_flat_labels_at(dir, n, 0.0);
+}
