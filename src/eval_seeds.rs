@@ -13,7 +13,7 @@ use crate::policy::Policy;
 use crate::render::Renderer;
 use crate::sim::Sim;
 
-/// The seeds the evaluation target is stated on (issue 5: 10000000, 1, 2, 3, 4).
+/// The seeds the evaluation target is stated on (the homework's: 10000000, 1, 2, 3, 4).
 pub const HOMEWORK_EMPTY_BIN_SEEDS: [u64; 5] = [EMPTY_BIN_SEED, 1, 2, 3, 4];
 /// Target: mean objects left over the bins at most this...
 pub const TARGET_MEAN_OBJECTS_LEFT: f64 = 2.0;

@@ -80,7 +80,7 @@ enum Command {
         checkpoint: PathBuf,
         #[arg(long, default_value = "data/labels")]
         labels: PathBuf,
-        /// Which images: the test split (the check), the train split, or all.
+        /// Which images: the test split (the peak check's own), the train split, or all.
         #[arg(long, default_value = "test")]
         split: pickmap::train::SplitPart,
     },
@@ -152,7 +152,7 @@ struct GuiArgs {
 
 #[derive(Args)]
 struct PipelineArgs {
-    /// The CI-sized run: 2 epochs per model, pick_testing once per object, one empty_bin seed of 10 attempts.
+    /// The CI-sized run: 16 affordance and 2 action-regression epochs, pick_testing once per object, one empty_bin seed of 5 attempts.
     #[arg(long)]
     quick: bool,
     /// Where labels, models, evaluations and report.md go.

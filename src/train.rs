@@ -583,8 +583,8 @@ impl std::str::FromStr for SplitPart {
     }
 }
 
-/// For every image of the chosen part of the split (`Test`: the "peaks within 3 px"
-/// check; `Train`: whether the model fits its labels at all, without augmentation), the peak of
+/// For every image of the chosen part of the split (`Test`: the "peaks within 3 px" check;
+/// `Train`: whether the model fits its labels at all, without augmentation), the peak of
 /// the label's bin heat map against the labelled centre.
 pub fn split_peaks(
     model: &crate::model::mini_unet::MiniUNet,

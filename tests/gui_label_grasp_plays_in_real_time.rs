@@ -1,5 +1,5 @@
 //! A confirmed grasp in the label panel plays at 1x in real time: at 60 frames a second it takes as
-//! many frames as the grasp's simulated seconds, under the issue's 4 s, and the next scene is in place
+//! many frames as the grasp's simulated seconds, under the 4 s a grasp may take, and the next scene is in place
 //! on the frame the grasp ends. Prints the measured times.
 
 mod common;
@@ -90,7 +90,7 @@ fn an_oracle_grasp_plays_in_real_time_and_the_next_scene_follows() {
     );
     assert!(
         played_s <= 4.0,
-        "the issue asks for at most 4 s a grasp: {played_s} s"
+        "a grasp may take at most 4 s: {played_s} s"
     );
     assert!(
         slowest_frame_s < 1.0,
