@@ -1,6 +1,6 @@
 //! Pure pinhole camera model: intrinsics, `world_from_camera`, project / unproject, image grasp <-> world grasp.
 //!
-//! Conventions (DESIGN.md): pixels follow OpenCV (`x` = column, `y` = row,
+//! Conventions (docs/ARCHITECTURE.md, scene and camera facts): pixels follow OpenCV (`x` = column, `y` = row,
 //! origin at the top-left pixel, integer coordinates at pixel centres); the
 //! camera frame is OpenCV's (x right, y down, z along the optical axis);
 //! depth is metric distance along the optical axis.
@@ -334,7 +334,7 @@ mod tests {
     }
 
     #[test]
-    #[allow(clippy::approx_constant)] // DESIGN.md states the check with depth 0.7071
+    #[allow(clippy::approx_constant)] // the camera facts state the check with depth 0.7071
     fn pixel_origin_at_design_depth_is_the_stated_world_point() {
         let cam = Camera::homework_top_down();
         let p = cam.pixel_to_world(0.0, 0.0, 0.7071).unwrap();

@@ -10,25 +10,8 @@ use std::path::Path;
 use egui::Vec2;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
-use pickmap::gui::{App, AppOptions, Tab, TrainPanel};
+use pickmap::gui::{App, Tab, TrainPanel};
 use pickmap::model::ModelKind;
-
-fn app(tab: Tab, labels: &Path, data: &Path) -> App {
-    let gpu = pickmap::render::Gpu::headless().expect("a Vulkan adapter (lavapipe in CI)");
-    App::new(
-        gpu,
-        AppOptions {
-            tab,
-            labels_dir: labels.to_path_buf(),
-            data_dir: data.to_path_buf(),
-            object_set: None,
-            screenshot: None,
-            screenshot_after_frames: 0,
-            frame_times: None,
-            start_training: false,
-        },
-    )
-}
 
 #[test]
 fn predict_reads_the_data_folder() {
@@ -40,7 +23,7 @@ fn predict_reads_the_data_folder() {
         .with_size(Vec2::new(1400.0, 900.0))
         .build_ui_state(
             |ui, app: &mut App| app.draw(ui),
-            app(Tab::Label, &labels, &data),
+            common::gui::app_with_data(Tab::Label, &labels, &data),
         );
     h.state_mut().label.animate = false;
     h.run_steps(2);

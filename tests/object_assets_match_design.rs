@@ -1,4 +1,5 @@
-//! The shipped objects have the homework names, split, sizes, masses and frictions of DESIGN.md.
+//! The shipped objects have the homework names, split, sizes, masses and frictions of the scene facts
+//! (docs/ARCHITECTURE.md).
 
 mod common;
 
@@ -6,7 +7,7 @@ use pickmap::scene::ObjectSet;
 use pickmap::scene::object_set::{Split, TEST_OBJECTS, TRAIN_OBJECTS};
 use pickmap::scene::placement::model_aabb;
 
-/// Bounding boxes (x, y, z in the object frame, m) from DESIGN.md; round objects as diameter.
+/// Bounding boxes (x, y, z in the object frame, m) from the scene facts; round objects as diameter.
 const SIZES: [(&str, [f64; 3]); 15] = [
     ("YcbBanana", [0.19, 0.08, 0.04]),
     ("YcbChipsCan", [0.079, 0.079, 0.24]),

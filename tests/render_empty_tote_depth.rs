@@ -1,4 +1,5 @@
-//! With only the empty tote, the rendered depth agrees with the camera facts of DESIGN.md.
+//! With only the empty tote, the rendered depth agrees with the camera facts
+//! (docs/ARCHITECTURE.md).
 
 mod common;
 
@@ -23,7 +24,7 @@ fn floor_depth_under_centre_and_tote_extent_in_the_image() {
         (centre - expected).abs() < 0.002,
         "depth at (64, 64) = {centre}, expected {expected}"
     );
-    // DESIGN.md: the floor under the image centre reads about 0.695.
+    // The camera facts: the floor under the image centre reads about 0.695.
     assert!((centre - 0.695).abs() < 0.002, "{centre}");
     assert_eq!(
         obs.mask_at(64, 64).unwrap(),
@@ -31,7 +32,7 @@ fn floor_depth_under_centre_and_tote_extent_in_the_image() {
         "the tote is background in the mask"
     );
 
-    // DESIGN.md: the floor spans about rows 28-100 (centre column) and columns 18-110 (centre row).
+    // The camera facts: the floor spans about rows 28-100 (centre column) and columns 18-110 (centre row).
     let is_floor = |x: i64, y: i64| (obs.depth_at(x, y).unwrap() as f64 - expected).abs() < 0.003;
     let rows: Vec<i64> = (0..128).filter(|&y| is_floor(64, y)).collect();
     let cols: Vec<i64> = (0..128).filter(|&x| is_floor(x, 64)).collect();

@@ -1,4 +1,4 @@
-//! The tote and the gripper have the sizes DESIGN.md states.
+//! The tote and the gripper have the sizes the scene facts state (docs/ARCHITECTURE.md).
 
 mod common;
 
@@ -20,7 +20,7 @@ fn tote_outer_size_and_floor_height() {
         );
     }
     assert!(b.min.z.abs() < 1e-9, "stands on the ground");
-    // DESIGN.md: floor top about z = 0.012-0.016.
+    // The scene facts: floor top about z = 0.012-0.016.
     assert!((0.012..=0.016).contains(&TOTE_FLOOR_TOP_M));
     let floor = tote.links[0]
         .collisions

@@ -10,15 +10,14 @@ use crate::vision::draw::DRAWN_FINGER_HALF_WIDTH_PX;
 /// The accessibility label of the camera view (tests find it by this).
 pub const CAMERA_VIEW_LABEL: &str = "camera view";
 
-/// Draws `texture` (an image of `size_px`) at `zoom` screen points per pixel with `grasp` on top.
-/// Returns the pixel clicked, if any.
+/// Draws `texture` (an image of `size_px`) at `zoom` screen points per pixel with `grasps` on top
+/// (each in its colour, later ones over earlier ones). Returns the pixel clicked, if any.
 pub fn camera_view(
     ui: &mut egui::Ui,
     texture: &egui::TextureHandle,
     size_px: [u32; 2],
     zoom: f32,
-    grasp: Option<ImageGrasp>,
-    color: Color32,
+    grasps: &[(ImageGrasp, Color32)],
 ) -> Option<(u32, u32)> {
     let size = Vec2::new(size_px[0] as f32 * zoom, size_px[1] as f32 * zoom);
     let (rect, response) = ui.allocate_exact_size(size, Sense::click());
@@ -30,8 +29,8 @@ pub fn camera_view(
         Rect::from_min_max(pos2(0.0, 0.0), pos2(1.0, 1.0)),
         Color32::WHITE,
     );
-    if let Some(g) = grasp {
-        draw_grasp_overlay(&painter, rect.min, zoom, &g, color);
+    for (g, color) in grasps {
+        draw_grasp_overlay(&painter, rect.min, zoom, g, *color);
     }
     let clicked = response
         .clicked()

@@ -129,6 +129,11 @@ impl LabelPanel {
         match r {
             Ok(Some(e)) => {
                 self.camera_dirty = true;
+                if !matches!(e, LabelEvent::Started) {
+                    // A new scene (or the same one reset): the old prediction is not about it.
+                    self.prediction = None;
+                    self.predicted = None;
+                }
                 self.last_event = Some(e);
             }
             Ok(None) => {}
@@ -225,9 +230,11 @@ impl LabelPanel {
             ui.vertical(|ui| {
                 ui.heading(&progress);
                 if let Some(t) = self.camera_texture.get() {
-                    let shown = pending.or(self.predicted);
-                    let color = if pending.is_some() { Color32::from_rgb(255, 60, 60) } else { Color32::GREEN };
-                    clicked = camera_view(ui, t, [w, h], self.zoom, shown, color);
+                    // The prediction in green under the grasp being placed in red: both stay visible.
+                    let shown: Vec<_> = (self.predicted.map(|g| (g, Color32::GREEN)).into_iter())
+                        .chain(pending.map(|g| (g, Color32::from_rgb(255, 60, 60))))
+                        .collect();
+                    clicked = camera_view(ui, t, [w, h], self.zoom, &shown);
                 }
                 match pending {
                     Some(g) => ui.monospace(format!("grasp pixel ({:.0}, {:.0}), angle {:.1} deg", g.x, g.y, g.angle_deg)),
@@ -291,7 +298,7 @@ impl LabelPanel {
                         self.pending_predict = true;
                     }
                     if let Some(g) = self.predicted
-                        && ui.button("use prediction").clicked()
+                        && ui.button("try prediction").on_hover_text("the robot executes the predicted grasp (green)").clicked()
                     {
                         self.pending_use = Some(g);
                     }
@@ -317,6 +324,7 @@ impl LabelPanel {
             for _ in 0..turns {
                 self.apply(LabelCommand::RotateClockwise);
             }
+            self.apply(LabelCommand::Confirm);
         }
         self.heatmap_strip(ui);
     }

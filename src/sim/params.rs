@@ -1,4 +1,5 @@
-//! The physics recipe (DESIGN.md) as named constants: several rapier defaults silently break grasping.
+//! The physics recipe (docs/ARCHITECTURE.md) as named constants: several rapier defaults silently
+//! break grasping.
 
 /// Physics step (s).
 pub const DT_S: f64 = 1.0 / 240.0;

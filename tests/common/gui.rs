@@ -7,13 +7,18 @@ use pickmap::gui::{App, AppOptions, CAMERA_VIEW_LABEL, Tab};
 
 /// The app in label mode over `labels` (also its data folder), on the machine's adapter.
 pub fn label_app(labels: &std::path::Path) -> App {
+    app_with_data(Tab::Label, labels, labels)
+}
+
+/// The app on `tab` with its labels and data folders, on the machine's adapter.
+pub fn app_with_data(tab: Tab, labels: &std::path::Path, data: &std::path::Path) -> App {
     let gpu = pickmap::render::Gpu::headless().expect("a Vulkan adapter (lavapipe in CI)");
     App::new(
         gpu,
         AppOptions {
-            tab: Tab::Label,
+            tab,
             labels_dir: labels.to_path_buf(),
-            data_dir: labels.to_path_buf(),
+            data_dir: data.to_path_buf(),
             object_set: None,
             screenshot: None,
             screenshot_after_frames: 0,

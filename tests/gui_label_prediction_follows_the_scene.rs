@@ -1,0 +1,58 @@
+//! A prediction in the label tab stays drawn beside a grasp being placed, "try prediction" makes
+//! the robot execute exactly the predicted grasp, and the next scene starts without the old
+//! prediction.
+
+mod common;
+
+use std::path::Path;
+
+use egui::Vec2;
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use pickmap::gui::{App, Tab};
+use pickmap::session::LabelEvent;
+
+#[test]
+fn try_prediction_executes_it_and_a_new_scene_clears_it() {
+    let root = common::temp_dir("gui-predict-scene");
+    let (labels, data) = (root.path().join("labels"), root.path().join("data"));
+    std::fs::create_dir_all(data.join("affordance")).unwrap();
+    let shipped = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/affordance");
+    for name in ["best.safetensors", "best.json"] {
+        std::fs::copy(shipped.join(name), data.join("affordance").join(name)).unwrap();
+    }
+    let mut h = Harness::builder()
+        .with_size(Vec2::new(1400.0, 900.0))
+        .build_ui_state(
+            |ui, app: &mut App| app.draw(ui),
+            common::gui::app_with_data(Tab::Label, &labels, &data),
+        );
+    h.state_mut().label.animate = false;
+    h.run_steps(2);
+    h.get_by_label("predict").click();
+    h.run_steps(2);
+    let predicted = h.state().label.predicted().expect("a prediction");
+
+    // Placing a grasp by hand keeps the prediction.
+    common::gui::click_pixel(&mut h, 10, 10);
+    assert_eq!(h.state().label.predicted(), Some(predicted));
+
+    // "try prediction" executes the predicted grasp, not the hand-placed one.
+    h.get_by_label("try prediction").click();
+    h.run_steps(2);
+    let session = h.state().label.session.as_ref().unwrap();
+    match h.state().label.last_event() {
+        Some(LabelEvent::Saved { object, index: 0 }) => {
+            let saved = session.labels().by_object[object][0];
+            assert_eq!(
+                (saved.x, saved.y),
+                (predicted.x.round(), predicted.y.round())
+            );
+            assert_eq!(saved.angle_deg, predicted.angle_deg);
+        }
+        Some(LabelEvent::Failed { .. }) => {}
+        other => panic!("try prediction did not execute a grasp: {other:?}"),
+    }
+    // Saved or failed, the scene was (re)loaded: the old prediction is gone.
+    assert!(h.state().label.predicted().is_none());
+}
