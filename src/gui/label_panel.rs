@@ -158,6 +158,7 @@ impl LabelPanel {
             Some(s) if s.is_running() => {
                 format!("{} - the robot is trying the grasp (S skips)", s.progress())
             }
+            Some(s) if s.message.is_empty() => s.progress(),
             Some(s) => format!("{} - {}", s.progress(), s.message),
             None => "no labeling session".into(),
         }
@@ -260,7 +261,7 @@ impl LabelPanel {
                 let size = Vec2::new((ui.available_width() - 8.0).max(200.0), 420.0);
                 let snapshot = session.scene_snapshot();
                 self.scene.ui(ui, session.renderer_mut(), &snapshot, size);
-                ui.horizontal(|ui| {
+                ui.horizontal_wrapped(|ui| {
                     if ui.button("reset view").clicked() {
                         self.scene.reset();
                     }
