@@ -108,6 +108,8 @@ impl LabelPanel {
         }
         match session.apply(command) {
             Ok(Some(event)) => {
+                // Something happened after the error: the status says what, the log keeps both.
+                self.error = None;
                 if !matches!(event, LabelEvent::Started) {
                     self.camera_dirty = true;
                     self.prediction = None;
@@ -129,6 +131,7 @@ impl LabelPanel {
         match r {
             Ok(Some(e)) => {
                 self.camera_dirty = true;
+                self.error = None;
                 if !matches!(e, LabelEvent::Started) {
                     // A new scene (or the same one reset): the old prediction is not about it.
                     self.prediction = None;
@@ -164,6 +167,13 @@ impl LabelPanel {
         }
     }
 
+    /// Puts `text` in the session's status message.
+    fn session_message(&mut self, text: String) {
+        if let Some(s) = self.session.as_mut() {
+            s.message = text;
+        }
+    }
+
     /// The last error (a failed prediction, a session that did not open).
     pub fn error(&self) -> Option<&str> {
         self.error.as_deref()
@@ -184,6 +194,8 @@ impl LabelPanel {
             });
         match result {
             Ok(p) => {
+                self.error = None;
+                self.session_message(format!("predicted with {}", path.display()));
                 self.predicted = Some(p.grasp);
                 self.prediction = p.heatmaps.map(|h| (h, path.display().to_string()));
                 self.heatmaps_dirty = true;

@@ -5,6 +5,7 @@ mod camera_view;
 mod checkpoint_field;
 mod eval_panel;
 mod label_panel;
+mod message_log;
 mod scene_view;
 mod texture;
 mod train_panel;
@@ -12,6 +13,7 @@ mod train_panel;
 pub use camera_view::{CAMERA_VIEW_LABEL, camera_key_commands};
 pub use eval_panel::EvalPanel;
 pub use label_panel::LabelPanel;
+pub use message_log::{Entry, Level, MessageLog};
 pub use train_panel::TrainPanel;
 
 use std::path::PathBuf;
@@ -25,6 +27,17 @@ pub enum Tab {
     Label,
     Train,
     Eval,
+}
+
+impl Tab {
+    /// The name its panel's messages carry in the log.
+    pub fn source(self) -> &'static str {
+        match self {
+            Self::Label => "label",
+            Self::Train => "train",
+            Self::Eval => "eval",
+        }
+    }
 }
 
 impl std::str::FromStr for Tab {
@@ -70,6 +83,9 @@ pub struct App {
     /// Wall time between the starts of successive frames (ms): the whole frame as a user sees it.
     frame_intervals_ms: Vec<f64>,
     last_frame_start: Option<std::time::Instant>,
+    /// Every status the panels reported, newest last.
+    pub log: MessageLog,
+    show_log: bool,
 }
 
 impl App {
@@ -91,6 +107,8 @@ impl App {
             frame_times_ms: Vec::new(),
             frame_intervals_ms: Vec::new(),
             last_frame_start: None,
+            log: MessageLog::default(),
+            show_log: false,
         };
         if app.options.start_training {
             app.train.start();
@@ -124,15 +142,34 @@ impl App {
                     ui.selectable_value(&mut self.tab, Tab::Eval, "Evaluate");
                 });
             });
-        let status = match self.tab {
-            Tab::Label => self.label.status(),
-            Tab::Train => self.train.status(),
-            Tab::Eval => self.eval.status(),
-        };
+        let now = message_log::now_utc_s();
+        self.log
+            .observe(Tab::Label.source(), &self.label.status(), now);
+        self.log
+            .observe(Tab::Train.source(), &self.train.status(), now);
+        self.log
+            .observe(Tab::Eval.source(), &self.eval.status(), now);
         egui::Panel::bottom("status")
             .frame(bare(egui::Frame::side_top_panel(&style)))
             .show(ui, |ui| {
-                ui.label(status);
+                if self.show_log {
+                    egui::ScrollArea::vertical()
+                        .max_height(160.0)
+                        .stick_to_bottom(true)
+                        .show(ui, |ui| {
+                            for e in self.log.entries() {
+                                ui.label(entry_text(e, true));
+                            }
+                        });
+                    ui.separator();
+                }
+                ui.horizontal(|ui| {
+                    let label = format!("log ({})", self.log.len());
+                    ui.toggle_value(&mut self.show_log, label);
+                    if let Some(e) = self.log.newest_from(self.tab.source()) {
+                        ui.label(entry_text(e, false));
+                    }
+                });
             });
         egui::CentralPanel::default()
             .frame(bare(egui::Frame::central_panel(&style)))
@@ -169,11 +206,30 @@ impl App {
         ctx.request_repaint();
     }
 
+    /// The status line as shown: the newest message of the shown panel.
+    pub fn status_line(&self) -> String {
+        (self.log.newest_from(self.tab.source())).map_or(String::new(), |e| e.text.clone())
+    }
+
     /// The median UI frame time so far (ms).
     pub fn median_frame_ms(&self) -> Option<f64> {
         let mut v = self.frame_times_ms.clone();
         v.sort_by(f64::total_cmp);
         v.get(v.len() / 2).copied()
+    }
+}
+
+/// A log entry as the status bar shows it: errors in red; with `stamped`, its time and panel first.
+fn entry_text(e: &Entry, stamped: bool) -> egui::RichText {
+    let text = if stamped {
+        format!("{} {:<5} {}", e.time(), e.source, e.text)
+    } else {
+        e.text.clone()
+    };
+    let text = egui::RichText::new(text);
+    match e.level {
+        Level::Error => text.color(egui::Color32::from_rgb(255, 110, 90)),
+        Level::Info => text,
     }
 }
 
