@@ -1,4 +1,4 @@
-//! A prediction in the label tab stays drawn beside a grasp being placed, "try prediction" makes
+//! A prediction in the label tab runs on a worker, stays drawn beside a grasp being placed, "try prediction" makes
 //! the robot execute exactly the predicted grasp, and the next scene starts without the old
 //! prediction.
 
@@ -29,8 +29,20 @@ fn try_prediction_executes_it_and_a_new_scene_clears_it() {
         );
     h.state_mut().label.animate = false;
     h.run_steps(2);
+    // The prediction runs on a worker: the frame that starts it returns before it ends (loading
+    // the model and 8 rotations take most of a second here), and the window keeps drawing.
     h.get_by_label("predict").click();
-    h.run_steps(2);
+    let t = std::time::Instant::now();
+    h.run_steps(1);
+    assert!(
+        h.state().label.is_predicting(),
+        "the prediction ran on the UI thread"
+    );
+    assert!(t.elapsed().as_secs_f64() < 0.5, "{:?}", t.elapsed());
+    while h.state().label.is_predicting() {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        h.run_steps(1);
+    }
     let predicted = h.state().label.predicted().expect("a prediction");
 
     // Placing a grasp by hand keeps the prediction.

@@ -27,8 +27,7 @@ fn predict_reads_the_data_folder() {
         );
     h.state_mut().label.animate = false;
     h.run_steps(2);
-    h.get_by_label("predict").click();
-    h.run_steps(2);
+    common::gui::predict_and_wait(&mut h);
     let expected = data.join("affordance").join("best.safetensors");
     let error = h.state().label.error().unwrap_or_default().to_string();
     assert!(
@@ -44,8 +43,7 @@ fn predict_reads_the_data_folder() {
     for name in ["best.safetensors", "best.json"] {
         std::fs::copy(shipped.join(name), data.join("affordance").join(name)).unwrap();
     }
-    h.get_by_label("predict").click();
-    h.run_steps(2);
+    common::gui::predict_and_wait(&mut h);
     assert!(
         h.state().label.predicted().is_some(),
         "{:?}",

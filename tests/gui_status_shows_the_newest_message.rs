@@ -21,8 +21,7 @@ fn an_error_followed_by_a_success_shows_the_success() {
             common::gui::app_with_data(Tab::Label, &labels, &data),
         );
     h.run_steps(2);
-    h.get_by_label("predict").click();
-    h.run_steps(2);
+    common::gui::predict_and_wait(&mut h);
     let error = h.state().status_line();
     assert!(error.starts_with("error"), "{error}");
     assert!(
@@ -35,8 +34,7 @@ fn an_error_followed_by_a_success_shows_the_success() {
     for name in ["best.safetensors", "best.json"] {
         std::fs::copy(shipped.join(name), data.join("affordance").join(name)).unwrap();
     }
-    h.get_by_label("predict").click();
-    h.run_steps(2);
+    common::gui::predict_and_wait(&mut h);
     let now = h.state().status_line();
     assert!(now.contains("predicted with"), "{now}");
     assert!(h.query_by_label_contains("predicted with").is_some());

@@ -10,8 +10,9 @@ use super::camera_view::{camera_key_commands, camera_view};
 use super::checkpoint_field::{checkpoint_field, chosen_checkpoint};
 use super::scene_view::SceneView;
 use super::texture::TextureSlot;
+use crate::background::spawn_low_priority;
 use crate::grasp::{ImageGrasp, ROTATION_BINS, bin_angle_deg};
-use crate::model::predict::{AffordancePrediction, predict};
+use crate::model::predict::{AffordancePrediction, Prediction, predict};
 use crate::model::{ModelKind, Net};
 use crate::render::{Gpu, Renderer};
 use crate::scene::object_set::Split;
@@ -54,6 +55,20 @@ pub struct LabelPanel {
     heatmaps_dirty: bool,
     /// An undo asked for and not yet confirmed: the saved label (object, index) it would remove.
     confirm_undo: Option<(String, usize)>,
+    /// A prediction running on its worker.
+    predicting: Option<PredictionJob>,
+}
+
+/// A prediction on its worker: where the result comes, the checkpoint, and the scene it is for.
+struct PredictionJob {
+    result: std::sync::mpsc::Receiver<Result<Prediction, String>>,
+    path: PathBuf,
+    scene: (Option<u64>, usize),
+}
+
+/// What identifies the scene a prediction is for: its seed and how many labels exist.
+fn scene_key(session: &LabelSession) -> (Option<u64>, usize) {
+    (session.scene_seed(), session.labels().total())
 }
 
 impl LabelPanel {
@@ -91,6 +106,7 @@ impl LabelPanel {
             pending_use: None,
             heatmaps_dirty: false,
             confirm_undo: None,
+            predicting: None,
         }
     }
 
@@ -184,20 +200,62 @@ impl LabelPanel {
         self.predicted
     }
 
-    fn run_prediction(&mut self) {
+    /// Whether a prediction is running on its worker.
+    pub fn is_predicting(&self) -> bool {
+        self.predicting.is_some()
+    }
+
+    /// Starts a prediction of the current scene on a worker thread (the window keeps drawing).
+    fn start_prediction(&mut self) {
         let Some(session) = &self.session else { return };
+        if self.predicting.is_some() {
+            return;
+        }
         let path = chosen_checkpoint(&self.checkpoint, self.model_kind.name(), &self.data_dir);
-        let result = Net::load(self.model_kind, &path, &candle_core::Device::Cpu)
-            .map_err(|e| e.to_string())
-            .and_then(|(net, _)| {
-                predict(&net, &session.observation().rgb_image(), &[]).map_err(|e| e.to_string())
-            });
+        let image = session.observation().rgb_image();
+        let kind = self.model_kind;
+        let (tx, rx) = std::sync::mpsc::channel();
+        let job_path = path.clone();
+        let job = move || {
+            let result = Net::load(kind, &job_path, &candle_core::Device::Cpu)
+                .map_err(|e| e.to_string())
+                .and_then(|(net, _)| predict(&net, &image, &[]).map_err(|e| e.to_string()));
+            let _ = tx.send(result);
+        };
+        match spawn_low_priority("predict", job) {
+            Ok(_) => {
+                self.predicting = Some(PredictionJob {
+                    result: rx,
+                    path,
+                    scene: scene_key(session),
+                });
+                self.session_message("predicting...".into());
+            }
+            Err(e) => self.error = Some(format!("cannot start the prediction thread: {e}")),
+        }
+    }
+
+    /// Takes a finished prediction; one made for a scene that has changed since is dropped.
+    fn poll_prediction(&mut self) {
+        let Some(job) = &self.predicting else { return };
+        let result = match job.result.try_recv() {
+            Ok(r) => r,
+            Err(std::sync::mpsc::TryRecvError::Empty) => return,
+            Err(std::sync::mpsc::TryRecvError::Disconnected) => {
+                Err("the prediction thread stopped without a result".into())
+            }
+        };
+        let job = self.predicting.take().expect("a job");
+        if self.session.as_ref().map(scene_key) != Some(job.scene) {
+            self.session_message("the scene changed during the prediction; predict again".into());
+            return;
+        }
         match result {
             Ok(p) => {
                 self.error = None;
-                self.session_message(format!("predicted with {}", path.display()));
+                self.session_message(format!("predicted with {}", job.path.display()));
                 self.predicted = Some(p.grasp);
-                self.prediction = p.heatmaps.map(|h| (h, path.display().to_string()));
+                self.prediction = p.heatmaps.map(|h| (h, job.path.display().to_string()));
                 self.heatmaps_dirty = true;
                 self.camera_dirty = true;
             }
@@ -206,6 +264,11 @@ impl LabelPanel {
     }
 
     pub fn ui(&mut self, ui: &mut egui::Ui) {
+        self.poll_prediction();
+        if self.predicting.is_some() {
+            ui.ctx()
+                .request_repaint_after(std::time::Duration::from_millis(50));
+        }
         let Some(session) = self.session.as_mut() else {
             ui.label(self.error.clone().unwrap_or_default());
             return;
@@ -326,7 +389,7 @@ impl LabelPanel {
             self.apply(c);
         }
         if std::mem::take(&mut self.pending_predict) {
-            self.run_prediction();
+            self.start_prediction();
         }
         if let Some(g) = self.pending_use.take() {
             self.apply(LabelCommand::SetPixel {

@@ -47,3 +47,19 @@ pub fn click_pixel(h: &mut Harness<'static, App>, x: u32, y: u32) {
         h.run_steps(1);
     }
 }
+
+/// Clicks "predict" in the label tab and lets frames run until the prediction's worker is done.
+pub fn predict_and_wait(h: &mut Harness<'static, App>) {
+    h.get_by_label("predict").click();
+    h.run_steps(1);
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(120);
+    while h.state().label.is_predicting() {
+        assert!(
+            std::time::Instant::now() < deadline,
+            "the prediction did not end"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        h.run_steps(1);
+    }
+    h.run_steps(1);
+}
