@@ -485,29 +485,15 @@ mod tests {
     use super::*;
 
     fn bar(angle_deg: f64) -> Observation {
-        // A 40 x 6 px bar centred at (64, 64), long axis at `angle_deg`.
+        // A 40 x 6 px bar centred at (64, 64), long axis at `angle_deg`, 5 cm proud of the floor.
         let (s, c) = angle_deg.to_radians().sin_cos();
-        let mut mask = vec![0u32; 128 * 128];
-        for y in 0..128 {
-            for x in 0..128 {
-                let (dx, dy) = (x as f64 - 64.0, y as f64 - 64.0);
-                if (dx * c + dy * s).abs() <= 20.0 && (-dx * s + dy * c).abs() <= 3.0 {
-                    mask[y * 128 + x] = 1;
-                }
-            }
-        }
-        // The bar stands 5 cm proud of a floor at depth 0.695.
-        let depth_m = mask
-            .iter()
-            .map(|&m| if m == 1 { 0.645 } else { 0.695 })
-            .collect();
-        Observation {
-            width: 128,
-            height: 128,
-            rgb: vec![0; 128 * 128 * 3],
-            depth_m,
-            mask,
-        }
+        object(
+            |x, y| {
+                let (dx, dy) = (x - 64.0, y - 64.0);
+                (dx * c + dy * s).abs() <= 20.0 && (-dx * s + dy * c).abs() <= 3.0
+            },
+            0.645,
+        )
     }
 
     #[test]

@@ -3,7 +3,7 @@
 
 mod common;
 
-use egui::{Event, Key, Modifiers, Vec2};
+use egui::{Event, Key, Modifiers};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use pickmap::grasp::ImageGrasp;
@@ -30,10 +30,7 @@ fn keys_typed_into_the_checkpoint_field_do_not_label() {
     let labels = common::temp_dir("gui-label-typing");
     let mut app = common::gui::label_app(labels.path());
     app.label.animate = false;
-    let mut h = Harness::builder()
-        .with_size(Vec2::new(1400.0, 900.0))
-        .build_ui_state(|ui, app: &mut App| app.draw(ui), app);
-    h.run_steps(2);
+    let mut h = common::gui::app_harness(app);
     common::gui::click_pixel(&mut h, 40, 40);
     let pending = |h: &Harness<'static, App>| h.state().label.session.as_ref().unwrap().pending();
     assert_eq!(pending(&h), Some(ImageGrasp::new(40.0, 40.0, 0.0)));

@@ -4,31 +4,17 @@
 
 mod common;
 
-use std::path::Path;
-
-use egui::Vec2;
-use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
-use pickmap::gui::{App, Tab};
+use pickmap::gui::Tab;
 use pickmap::session::LabelEvent;
 
 #[test]
 fn try_prediction_executes_it_and_a_new_scene_clears_it() {
     let root = common::temp_dir("gui-predict-scene");
     let (labels, data) = (root.path().join("labels"), root.path().join("data"));
-    std::fs::create_dir_all(data.join("affordance")).unwrap();
-    let shipped = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/affordance");
-    for name in ["best.safetensors", "best.json"] {
-        std::fs::copy(shipped.join(name), data.join("affordance").join(name)).unwrap();
-    }
-    let mut h = Harness::builder()
-        .with_size(Vec2::new(1400.0, 900.0))
-        .build_ui_state(
-            |ui, app: &mut App| app.draw(ui),
-            common::gui::app_with_data(Tab::Label, &labels, &data),
-        );
+    common::gui::copy_shipped_affordance(&data);
+    let mut h = common::gui::app_harness(common::gui::app_with_data(Tab::Label, &labels, &data));
     h.state_mut().label.animate = false;
-    h.run_steps(2);
     // The prediction runs on a worker: the frame that starts it returns before it ends (loading
     // the model and 8 rotations take most of a second here), and the window keeps drawing.
     h.get_by_label("predict").click();

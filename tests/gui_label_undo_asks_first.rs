@@ -4,7 +4,7 @@
 
 mod common;
 
-use egui::{Key, Vec2};
+use egui::Key;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use pickmap::gui::App;
@@ -24,10 +24,7 @@ fn backspace_asks_before_it_removes_a_saved_label() {
     let labels = common::temp_dir("gui-label-undo");
     let mut app = common::gui::label_app(labels.path());
     app.label.animate = false;
-    let mut h = Harness::builder()
-        .with_size(Vec2::new(1400.0, 900.0))
-        .build_ui_state(|ui, app: &mut App| app.draw(ui), app);
-    h.run_steps(2);
+    let mut h = common::gui::app_harness(app);
     // Save a label: the oracle's best grasp on the first scene, turned to its angle with D.
     let obs = (h.state().label.session.as_ref().unwrap().observation()).clone();
     let camera = pickmap::camera::Camera::homework_top_down();

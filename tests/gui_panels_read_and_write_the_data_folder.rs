@@ -5,12 +5,10 @@
 
 mod common;
 
-use std::path::Path;
-
 use egui::Vec2;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
-use pickmap::gui::{App, Tab, TrainPanel};
+use pickmap::gui::{Tab, TrainPanel};
 use pickmap::model::ModelKind;
 
 #[test]
@@ -19,14 +17,8 @@ fn predict_reads_the_data_folder() {
     let (labels, data) = (root.path().join("labels"), root.path().join("elsewhere"));
     std::fs::create_dir_all(&labels).unwrap();
     // No model in the data folder yet: the error names the file it looked for there.
-    let mut h = Harness::builder()
-        .with_size(Vec2::new(1400.0, 900.0))
-        .build_ui_state(
-            |ui, app: &mut App| app.draw(ui),
-            common::gui::app_with_data(Tab::Label, &labels, &data),
-        );
+    let mut h = common::gui::app_harness(common::gui::app_with_data(Tab::Label, &labels, &data));
     h.state_mut().label.animate = false;
-    h.run_steps(2);
     common::gui::predict_and_wait(&mut h);
     let expected = data.join("affordance").join("best.safetensors");
     let error = h.state().label.error().unwrap_or_default().to_string();
@@ -38,11 +30,7 @@ fn predict_reads_the_data_folder() {
     assert!(h.state().label.predicted().is_none());
 
     // With the shipped model copied there, the same button predicts a grasp.
-    std::fs::create_dir_all(data.join("affordance")).unwrap();
-    let shipped = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/affordance");
-    for name in ["best.safetensors", "best.json"] {
-        std::fs::copy(shipped.join(name), data.join("affordance").join(name)).unwrap();
-    }
+    common::gui::copy_shipped_affordance(&data);
     common::gui::predict_and_wait(&mut h);
     assert!(
         h.state().label.predicted().is_some(),

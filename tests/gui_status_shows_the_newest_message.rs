@@ -3,24 +3,14 @@
 
 mod common;
 
-use std::path::Path;
-
-use egui::Vec2;
-use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
-use pickmap::gui::{App, Level, Tab};
+use pickmap::gui::{Level, Tab};
 
 #[test]
 fn an_error_followed_by_a_success_shows_the_success() {
     let root = common::temp_dir("gui-status");
     let (labels, data) = (root.path().join("labels"), root.path().join("data"));
-    let mut h = Harness::builder()
-        .with_size(Vec2::new(1400.0, 900.0))
-        .build_ui_state(
-            |ui, app: &mut App| app.draw(ui),
-            common::gui::app_with_data(Tab::Label, &labels, &data),
-        );
-    h.run_steps(2);
+    let mut h = common::gui::app_harness(common::gui::app_with_data(Tab::Label, &labels, &data));
     common::gui::predict_and_wait(&mut h);
     let error = h.state().status_line();
     assert!(error.starts_with("error"), "{error}");
@@ -29,11 +19,7 @@ fn an_error_followed_by_a_success_shows_the_success() {
         "the error is shown"
     );
 
-    std::fs::create_dir_all(data.join("affordance")).unwrap();
-    let shipped = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/affordance");
-    for name in ["best.safetensors", "best.json"] {
-        std::fs::copy(shipped.join(name), data.join("affordance").join(name)).unwrap();
-    }
+    common::gui::copy_shipped_affordance(&data);
     common::gui::predict_and_wait(&mut h);
     let now = h.state().status_line();
     assert!(now.contains("predicted with"), "{now}");

@@ -63,3 +63,22 @@ pub fn predict_and_wait(h: &mut Harness<'static, App>) {
     }
     h.run_steps(1);
 }
+
+/// `app` in a 1400 x 900 kittest harness drawing the whole window, two frames in.
+pub fn app_harness(app: App) -> Harness<'static, App> {
+    let mut h = Harness::builder()
+        .with_size(egui::Vec2::new(1400.0, 900.0))
+        .build_ui_state(|ui, app: &mut App| app.draw(ui), app);
+    h.run_steps(2);
+    h
+}
+
+/// Copies the shipped affordance model into `<data>/affordance/`.
+pub fn copy_shipped_affordance(data: &std::path::Path) {
+    let to = data.join("affordance");
+    std::fs::create_dir_all(&to).unwrap();
+    let shipped = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/affordance");
+    for name in ["best.safetensors", "best.json"] {
+        std::fs::copy(shipped.join(name), to.join(name)).unwrap();
+    }
+}
