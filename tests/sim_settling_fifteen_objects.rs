@@ -1,5 +1,6 @@
-//! All 15 objects dropped into tote 1 for 10 seeds: no NaN, nothing under the floor, all at rest,
-//! each counted in tote 1 or reported as out.
+//! All 15 objects dropped into tote 1 for 10 seeds, and for two bins in which an object used to
+//! bounce out of the tote or fall through the floor: no NaN, nothing under the floor, all at rest,
+//! and every object in tote 1 (spawning drops again what bounced out).
 
 mod common;
 
@@ -10,7 +11,8 @@ fn ten_seeds_settle_inside_the_tote() {
     let set = common::sim::object_set();
     let all: Vec<&str> = set.names.iter().map(String::as_str).collect();
     let mut sim = common::sim::sim_with(&all);
-    for seed in 0..10u64 {
+    // 50000006: the master chef can bounced out of the tote; 40000010: it fell through the floor.
+    for seed in (0..10u64).chain([50000006, 40000010]) {
         let report = sim.reset(seed, &set.names).unwrap();
         assert!(!sim.has_nan(), "seed {seed}: NaN");
         for o in sim.objects() {
@@ -28,14 +30,8 @@ fn ten_seeds_settle_inside_the_tote() {
         }
         let counts = sim.counts();
         assert_eq!(counts.in_tote_1 + counts.in_tote_2 + counts.elsewhere, 15);
-        assert_eq!(
-            counts.in_tote_1 + report.out_of_tote.len(),
-            15,
-            "seed {seed}: out {:?}",
-            report.out_of_tote
-        );
         assert!(
-            report.out_of_tote.len() <= 1,
+            report.out_of_tote.is_empty() && counts.in_tote_1 == 15,
             "seed {seed}: {:?} left the tote",
             report.out_of_tote
         );

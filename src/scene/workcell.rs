@@ -41,15 +41,16 @@ impl Tote {
         Point3::new(c[0], c[1], c[2])
     }
 
+    /// Whether `p` lies over the tote's inner footprint, at any height.
+    pub fn is_over(self, p: &Point3<f64>) -> bool {
+        let c = self.centre();
+        (p.x - c.x).abs() <= TOTE_OUTER_SIZE_M[0] / 2.0 - TOTE_WALL_M
+            && (p.y - c.y).abs() <= TOTE_OUTER_SIZE_M[1] / 2.0 - TOTE_WALL_M
+    }
+
     /// Whether `p` lies inside the tote's inner volume (between the walls, above the floor, below the rim).
     pub fn contains(self, p: &Point3<f64>) -> bool {
-        let c = self.centre();
-        let hx = TOTE_OUTER_SIZE_M[0] / 2.0 - TOTE_WALL_M;
-        let hy = TOTE_OUTER_SIZE_M[1] / 2.0 - TOTE_WALL_M;
-        (p.x - c.x).abs() <= hx
-            && (p.y - c.y).abs() <= hy
-            && p.z >= TOTE_FLOOR_TOP_M - 0.005
-            && p.z <= TOTE_OUTER_SIZE_M[2] + 0.05
+        self.is_over(p) && p.z >= TOTE_FLOOR_TOP_M - 0.005 && p.z <= TOTE_OUTER_SIZE_M[2] + 0.05
     }
 }
 

@@ -23,7 +23,7 @@ use self::params::*;
 use crate::kinematics::chain::{JointPositions, link_poses};
 use crate::kinematics::ur5;
 use crate::scene::snapshot::BACKGROUND_MASK_ID;
-use crate::scene::workcell::Tote;
+use crate::scene::workcell::{TOTE_FLOOR_TOP_M, Tote};
 use crate::scene::{Model, SceneSnapshot, Workcell};
 
 /// Where objects are.
@@ -62,6 +62,8 @@ pub struct Sim {
     gripper: Gripper,
     flange_link: usize,
     steps: u64,
+    /// Which objects lay outside both totes when [`Sim::objects_crossing_tote_bounds`] last looked.
+    outside_totes: Vec<bool>,
 }
 
 fn new_world() -> PhysicsWorld {
@@ -93,6 +95,7 @@ impl Sim {
             gripper,
             flange_link,
             steps: 0,
+            outside_totes: Vec::new(),
         })
     }
 
@@ -156,6 +159,7 @@ impl Sim {
         let (world, arm, gripper) = Self::build_static(&self.workcell, self.flange_link);
         (self.world, self.arm, self.gripper) = (world, arm, gripper);
         self.objects.clear();
+        self.outside_totes.clear();
         self.steps = 0;
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         for (k, &model) in indices.iter().enumerate() {
@@ -169,8 +173,10 @@ impl Sim {
                 model,
             });
             self.settle(SETTLE_ONE_MAX_S);
+            self.redrop_objects_out_of_tote(&mut rng);
         }
         self.settle(SETTLE_ALL_MAX_S);
+        self.redrop_objects_out_of_tote(&mut rng);
         let never_rested: Vec<String> = self
             .objects
             .iter()
@@ -195,6 +201,29 @@ impl Sim {
             out_of_tote,
             steps: self.steps,
         })
+    }
+
+    /// Drops again, from fresh spawn poses, any object that bounced out of tote 1 while spawning, so
+    /// a bin starts with every object in the tote and "lost" counts only what the robot did.
+    fn redrop_objects_out_of_tote(&mut self, rng: &mut ChaCha8Rng) {
+        for _ in 0..MAX_SPAWN_REDROPS {
+            let out: Vec<usize> = (0..self.objects.len())
+                .filter(|&i| !Tote::One.contains(&self.object_position(&self.objects[i])))
+                .collect();
+            if out.is_empty() {
+                return;
+            }
+            for i in out {
+                let pose = spawn_pose(rng);
+                tracing::debug!(object = %self.objects[i].name, "fell out of tote 1 while spawning: dropped again");
+                if let Some(b) = self.world.bodies.get_mut(self.objects[i].body) {
+                    b.set_position(convert::pose(&pose), true);
+                    b.set_linvel(Default::default(), true);
+                    b.set_angvel(Default::default(), true);
+                }
+                self.settle(SETTLE_ONE_MAX_S);
+            }
+        }
     }
 
     /// Removes every object.
@@ -310,6 +339,31 @@ impl Sim {
 
     pub fn object_position(&self, o: &SimObject) -> Point3<f64> {
         Point3::from(self.object_pose(o).translation.vector)
+    }
+
+    /// The objects that left both totes (sideways, or down through a floor) or came back into one
+    /// since the last call, with whether they are now outside; an object seen for the first time
+    /// counts as having been inside. For debug logs of how objects get lost.
+    pub fn objects_crossing_tote_bounds(&mut self) -> Vec<(usize, bool)> {
+        let mut crossed = Vec::new();
+        for (i, o) in self.objects.iter().enumerate() {
+            let p = self.object_position(o);
+            let outside = (!Tote::One.is_over(&p) && !Tote::Two.is_over(&p))
+                || p.z < TOTE_FLOOR_TOP_M - 0.005;
+            if self.outside_totes.len() <= i {
+                self.outside_totes.push(false);
+            }
+            if self.outside_totes[i] != outside {
+                self.outside_totes[i] = outside;
+                crossed.push((i, outside));
+            }
+        }
+        crossed
+    }
+
+    /// Linear speed of an object's body (m/s).
+    pub fn object_speed_m_s(&self, o: &SimObject) -> f64 {
+        self.world.bodies[o.body].linvel().length() as f64
     }
 
     /// Raw bits of every object's pose (for determinism checks): x, y, z, qx, qy, qz, qw as f32 bits.

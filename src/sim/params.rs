@@ -24,6 +24,8 @@ pub const LINEAR_ACCELERATION_M_S2: f64 = 4.0;
 /// An object is at rest below these speeds (m/s, rad/s).
 pub const REST_LINEAR_M_S: f64 = 0.01;
 pub const REST_ANGULAR_RAD_S: f64 = 0.1;
+/// How many times spawning drops again an object that bounced out of tote 1.
+pub const MAX_SPAWN_REDROPS: usize = 3;
 /// Longest settling of one dropped object, and of the whole pile, before a warning (s).
 pub const SETTLE_ONE_MAX_S: f64 = 3.0;
 pub const SETTLE_ALL_MAX_S: f64 = 5.0;

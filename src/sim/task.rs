@@ -358,6 +358,9 @@ impl Task {
                 sim.arm_contact_report()
             );
         }
+        if tracing::enabled!(tracing::Level::DEBUG) {
+            self.log_objects_leaving(sim, phase, t);
+        }
         self.elapsed_s = t;
         if done {
             tracing::debug!(
@@ -394,6 +397,25 @@ impl Task {
             TaskStatus::Finished(self.finish(sim))
         } else {
             TaskStatus::Running(phase)
+        }
+    }
+
+    /// Logs the step, phase and speed at which an object leaves (or re-enters) both totes (sideways
+    /// or through the floor), to tell knocks on the descent from drops in the lift or the swing.
+    fn log_objects_leaving(&self, sim: &mut Sim, phase: Phase, t_s: f64) {
+        for (i, outside) in sim.objects_crossing_tote_bounds() {
+            let o = &sim.objects()[i];
+            let p = sim.object_position(o);
+            tracing::debug!(
+                object = %o.name,
+                ?phase,
+                t_s,
+                position = ?p.coords.as_slice(),
+                speed_m_s = sim.object_speed_m_s(o),
+                between_pads = sim.object_between_pads() == Some(i),
+                "{} the totes",
+                if outside { "left" } else { "came back into" }
+            );
         }
     }
 
