@@ -1,5 +1,5 @@
 //! Checkpoint files: safetensors of a model's named parameters, written atomically, read with checks
-//! (every tensor present, every shape right) so a wrong or truncated file is a clear error.
+//! (every tensor present, every shape right, every value finite) so a wrong or truncated file is a clear error.
 
 use std::collections::{BTreeMap, HashMap};
 use std::path::Path;
@@ -26,10 +26,18 @@ pub fn save(varmap: &VarMap, path: &Path) -> Result<(), ModelError> {
     };
     std::fs::create_dir_all(dir).map_err(|e| fail(e.to_string()))?;
     let tmp = path.with_extension(format!("tmp-{}", std::process::id()));
-    candle_core::safetensors::save(&tensors, &tmp).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        fail(e.to_string())
-    })?;
+    // safetensors replaces its file with an owner-only (0600) one; give it back the permissions a
+    // plain new file gets here (0644 under the common umask), like every other output.
+    let usual = std::fs::File::create(&tmp)
+        .and_then(|f| f.metadata())
+        .map(|m| m.permissions())
+        .map_err(|e| fail(e.to_string()))?;
+    candle_core::safetensors::save(&tensors, &tmp)
+        .map_err(|e| fail(e.to_string()))
+        .and_then(|()| std::fs::set_permissions(&tmp, usual).map_err(|e| fail(e.to_string())))
+        .inspect_err(|_| {
+            let _ = std::fs::remove_file(&tmp);
+        })?;
     std::fs::rename(&tmp, path).map_err(|e| {
         let _ = std::fs::remove_file(&tmp);
         fail(e.to_string())
@@ -73,7 +81,7 @@ pub fn import_torch(
     check_tensors(path, &tensors, specs)
 }
 
-/// Every tensor of `specs` present in `tensors` with its shape, converted to f32.
+/// Every tensor of `specs` present in `tensors` with its shape and finite values, converted to f32.
 fn check_tensors(
     path: &Path,
     tensors: &HashMap<String, Tensor>,
@@ -93,7 +101,18 @@ fn check_tensors(
                 expected: spec.shape.clone(),
             });
         }
-        out.insert(name.clone(), tensor.to_dtype(candle_core::DType::F32)?);
+        let tensor = tensor.to_dtype(candle_core::DType::F32)?;
+        let values = tensor.flatten_all()?.to_vec1::<f32>()?;
+        let bad = values.iter().filter(|v| !v.is_finite()).count();
+        if bad > 0 {
+            return Err(ModelError::NotFinite {
+                path: path.to_path_buf(),
+                name: name.clone(),
+                bad,
+                total: values.len(),
+            });
+        }
+        out.insert(name.clone(), tensor);
     }
     Ok(out)
 }

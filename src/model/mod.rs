@@ -170,4 +170,13 @@ pub enum ModelError {
         found: Vec<usize>,
         expected: Vec<usize>,
     },
+    #[error(
+        "checkpoint {path}: tensor '{name}' has {bad} of {total} values that are NaN or infinite (a diverged or damaged training run)"
+    )]
+    NotFinite {
+        path: std::path::PathBuf,
+        name: String,
+        bad: usize,
+        total: usize,
+    },
 }

@@ -41,6 +41,17 @@ pub enum SceneError {
     BadMesh { path: PathBuf, message: String },
     #[error("mesh {path}: unsupported format '{extension}' (expected .obj or .stl)")]
     UnsupportedMesh { path: PathBuf, extension: String },
+    #[error("URDF {path}, {owner}: <{element} {attribute}=\"{value}\">: expected {expected}")]
+    BadNumber {
+        path: PathBuf,
+        /// `link 'name'`, `joint 'name'`, or `robot` for a top-level material.
+        owner: String,
+        /// The element path inside its owner, e.g. `collision/geometry/box`.
+        element: String,
+        attribute: String,
+        value: String,
+        expected: String,
+    },
     #[error("URDF {path}: {message}")]
     BadStructure { path: PathBuf, message: String },
     #[error("object set {dir}: {message}")]

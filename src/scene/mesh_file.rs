@@ -120,6 +120,7 @@ fn load_obj(path: &Path) -> SceneResult<Vec<MeshPart>> {
         let material = mesh
             .material_id
             .and_then(|i| resolved.get(i).cloned().flatten());
+        check_triangles(path, &model.name, &positions, &mesh.indices)?;
         parts.push(MeshPart {
             mesh: TriMesh::new(positions, normals, uvs, mesh.indices.clone()),
             material,
@@ -158,9 +159,49 @@ fn load_stl(path: &Path) -> SceneResult<Vec<MeshPart>> {
             positions.push([p[0], p[1], p[2]]);
         }
     }
+    check_triangles(path, "solid", &positions, &indices)?;
     let normals = super::mesh::flat_normals(&positions);
     Ok(vec![MeshPart {
         mesh: TriMesh::new(positions, normals, Vec::new(), indices),
         material: None,
     }])
+}
+
+/// Every vertex a triangle uses must be finite, no triangle may use one vertex twice, and the part
+/// must have some area (scanned meshes keep a few zero-area slivers, which are harmless).
+fn check_triangles(
+    path: &Path,
+    part: &str,
+    positions: &[[f32; 3]],
+    indices: &[u32],
+) -> SceneResult<()> {
+    let bad = |message: String| SceneError::BadMesh {
+        path: path.to_path_buf(),
+        message: format!("'{part}': {message}"),
+    };
+    let mut area2 = 0.0f64;
+    for (t, tri) in indices.chunks_exact(3).enumerate() {
+        let [a, b, c] = [tri[0], tri[1], tri[2]];
+        if a == b || b == c || a == c {
+            return Err(bad(format!(
+                "triangle {t} uses a vertex twice ({a} {b} {c})"
+            )));
+        }
+        let v = [a, b, c].map(|i| positions[i as usize].map(f64::from));
+        if let Some(p) = v.iter().find(|p| !p.iter().all(|x| x.is_finite())) {
+            return Err(bad(format!(
+                "triangle {t} has a vertex that is not a finite number ({p:?})"
+            )));
+        }
+        let e1 = nalgebra::Vector3::from(v[1]) - nalgebra::Vector3::from(v[0]);
+        let e2 = nalgebra::Vector3::from(v[2]) - nalgebra::Vector3::from(v[0]);
+        area2 += e1.cross(&e2).norm();
+    }
+    if area2 <= 0.0 {
+        return Err(bad(format!(
+            "all {} triangles have zero area",
+            indices.len() / 3
+        )));
+    }
+    Ok(())
 }

@@ -24,13 +24,25 @@ pub fn model_aabb(model: &Model) -> Aabb {
     b
 }
 
-/// Could not fit every object on the floor without overlap.
+/// Could not stand every object on the floor.
 #[derive(Debug, thiserror::Error)]
-#[error("could not place object {index} ({name}) without overlap after {tries} tries")]
-pub struct PlacementError {
-    pub index: usize,
-    pub name: String,
-    pub tries: usize,
+pub enum PlacementError {
+    #[error("could not place object {index} ({name}) without overlap after {tries} tries")]
+    NoRoom {
+        index: usize,
+        name: String,
+        tries: usize,
+    },
+    #[error(
+        "object {index} ({name}, {}) has no usable geometry to stand on the floor: its root link's bounds are {bounds}",
+        path.display()
+    )]
+    NoGeometry {
+        index: usize,
+        name: String,
+        path: std::path::PathBuf,
+        bounds: String,
+    },
 }
 
 /// A footprint rectangle on the floor: centre, half extents, yaw.
@@ -76,6 +88,25 @@ pub fn place_upright(
     let hx = TOTE_OUTER_SIZE_M[0] / 2.0 - TOTE_WALL_M - GAP_M;
     let hy = TOTE_OUTER_SIZE_M[1] / 2.0 - TOTE_WALL_M - GAP_M;
     let bounds: Vec<Aabb> = models.iter().map(|m| model_aabb(m)).collect();
+    for (index, b) in bounds.iter().enumerate() {
+        let finite = b.min.iter().chain(b.max.iter()).all(|v| v.is_finite());
+        if b.is_empty() || !finite {
+            return Err(PlacementError::NoGeometry {
+                index,
+                name: models[index].name.clone(),
+                path: models[index].source.clone(),
+                bounds: if b.is_empty() {
+                    "empty".into()
+                } else {
+                    format!(
+                        "{:?} to {:?}",
+                        b.min.coords.as_slice(),
+                        b.max.coords.as_slice()
+                    )
+                },
+            });
+        }
+    }
     let mut order: Vec<usize> = (0..models.len()).collect();
     order.sort_by(|&a, &b| {
         let area = |i: usize| bounds[i].size().x * bounds[i].size().y;
@@ -114,7 +145,7 @@ pub fn place_upright(
             }
         }
         let Some(f) = found else {
-            return Err(PlacementError {
+            return Err(PlacementError::NoRoom {
                 index,
                 name: models[index].name.clone(),
                 tries: TRIES,

@@ -196,8 +196,170 @@ pub fn load_urdf_str(text: &str, path: &Path) -> SceneResult<Model> {
     })
 }
 
-/// Checks the XML and the geometry elements, and reads each link's `<contact>` parameters.
+/// Deepest element nesting accepted in a URDF.
+const MAX_XML_DEPTH: usize = 256;
+
+/// Deepest element nesting of XML text, counted without building a tree (comments, declarations and
+/// CDATA are skipped; a malformed tail is left to the parser).
+fn xml_nesting_depth(text: &str) -> usize {
+    let bytes = text.as_bytes();
+    let (mut depth, mut deepest, mut i) = (0usize, 0usize, 0usize);
+    while let Some(offset) = bytes[i..].iter().position(|&b| b == b'<') {
+        i += offset + 1;
+        let rest = &bytes[i..];
+        let skip_to = |end: &[u8]| {
+            rest.windows(end.len())
+                .position(|w| w == end)
+                .map_or(rest.len(), |p| p + end.len())
+        };
+        if rest.starts_with(b"!--") {
+            i += skip_to(b"-->");
+        } else if rest.starts_with(b"![CDATA[") {
+            i += skip_to(b"]]>");
+        } else if rest.starts_with(b"?") || rest.starts_with(b"!") {
+            i += skip_to(b">");
+        } else if rest.starts_with(b"/") {
+            depth = depth.saturating_sub(1);
+            i += skip_to(b">");
+        } else {
+            let end = skip_to(b">");
+            let self_closing = end >= 2 && rest[end - 2] == b'/';
+            if !self_closing {
+                depth += 1;
+                deepest = deepest.max(depth);
+            }
+            i += end;
+        }
+    }
+    deepest
+}
+
+/// What a numeric attribute must hold: how many numbers (None: any count) and a test on each.
+struct NumberRule {
+    count: Option<usize>,
+    valid: fn(f64) -> bool,
+    expected: &'static str,
+}
+
+fn finite(v: f64) -> bool {
+    v.is_finite()
+}
+fn positive(v: f64) -> bool {
+    v.is_finite() && v > 0.0
+}
+fn non_negative(v: f64) -> bool {
+    v.is_finite() && v >= 0.0
+}
+fn unit_interval(v: f64) -> bool {
+    v.is_finite() && (0.0..=1.0).contains(&v)
+}
+fn non_zero(v: f64) -> bool {
+    v.is_finite() && v != 0.0
+}
+
+/// The rule for attribute `attribute` of element `tag`, if it is a number this loader uses.
+fn number_rule(tag: &str, attribute: &str) -> Option<NumberRule> {
+    let rule = |count, valid, expected| {
+        Some(NumberRule {
+            count,
+            valid,
+            expected,
+        })
+    };
+    match (tag, attribute) {
+        ("origin", "xyz" | "rpy") | ("axis", "xyz") => {
+            rule(Some(3), finite, "three finite numbers")
+        }
+        ("mass", "value") => rule(Some(1), positive, "a mass above 0 kg"),
+        ("inertia", "ixx" | "iyy" | "izz") => rule(
+            Some(1),
+            non_negative,
+            "a finite moment of inertia at least 0",
+        ),
+        ("inertia", "ixy" | "ixz" | "iyz") => rule(Some(1), finite, "a finite product of inertia"),
+        ("box", "size") => rule(Some(3), positive, "three sizes above 0 m"),
+        ("cylinder" | "capsule", "radius" | "length") | ("sphere", "radius") => {
+            rule(Some(1), positive, "a length above 0 m")
+        }
+        ("mesh", "scale") => rule(Some(3), non_zero, "three finite, non-zero scale factors"),
+        ("limit", "lower" | "upper") => rule(Some(1), finite, "a finite limit"),
+        ("limit", "effort" | "velocity") => {
+            rule(Some(1), non_negative, "a finite limit at least 0")
+        }
+        ("color", "rgba") => rule(Some(4), unit_interval, "four numbers from 0 to 1"),
+        ("lateral_friction" | "rolling_friction" | "spinning_friction", "value") => rule(
+            Some(1),
+            non_negative,
+            "a finite friction coefficient at least 0",
+        ),
+        ("restitution", "value") => rule(Some(1), unit_interval, "a restitution from 0 to 1"),
+        _ => None,
+    }
+}
+
+/// Every number the loader uses must parse, be finite and lie in its range; the error names the
+/// file, the link (or joint or material) and the element.
+fn check_numbers(root: roxmltree::Node, path: &Path) -> SceneResult<()> {
+    for node in root.descendants().filter(|n| n.is_element()) {
+        let tag = node.tag_name().name();
+        for attribute in node.attributes() {
+            let Some(rule) = number_rule(tag, attribute.name()) else {
+                continue;
+            };
+            let raw = attribute.value();
+            let numbers: Vec<Option<f64>> = raw
+                .split_whitespace()
+                .map(|t| t.parse::<f64>().ok())
+                .collect();
+            let count_ok = rule.count.is_none_or(|c| c == numbers.len());
+            let values_ok = numbers.iter().all(|n| n.is_some_and(rule.valid));
+            if count_ok && values_ok && !numbers.is_empty() {
+                continue;
+            }
+            let owner = node
+                .ancestors()
+                .find(|a| a.is_element() && ["link", "joint"].contains(&a.tag_name().name()))
+                .map(|a| {
+                    format!(
+                        "{} '{}'",
+                        a.tag_name().name(),
+                        a.attribute("name").unwrap_or("")
+                    )
+                })
+                .unwrap_or_else(|| "robot".into());
+            let mut element: Vec<&str> = node
+                .ancestors()
+                .take_while(|a| {
+                    a.is_element() && !["link", "joint", "robot"].contains(&a.tag_name().name())
+                })
+                .map(|a| a.tag_name().name())
+                .collect();
+            element.reverse();
+            return Err(SceneError::BadNumber {
+                path: path.to_path_buf(),
+                owner,
+                element: element.join("/"),
+                attribute: attribute.name().to_string(),
+                value: raw.to_string(),
+                expected: rule.expected.to_string(),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Checks the XML, the geometry elements and every number, and reads each link's `<contact>` parameters.
 fn scan_xml(text: &str, path: &Path) -> SceneResult<HashMap<String, ContactParams>> {
+    // The XML readers recurse per level; a file nested thousands deep would overflow the stack.
+    let depth = xml_nesting_depth(text);
+    if depth > MAX_XML_DEPTH {
+        return Err(SceneError::MalformedUrdf {
+            path: path.to_path_buf(),
+            message: format!(
+                "elements nest {depth} levels deep (at most {MAX_XML_DEPTH}; a URDF needs about 6)"
+            ),
+        });
+    }
     let doc = roxmltree::Document::parse(text).map_err(|e| SceneError::MalformedUrdf {
         path: path.to_path_buf(),
         message: e.to_string(),
@@ -212,6 +374,7 @@ fn scan_xml(text: &str, path: &Path) -> SceneResult<HashMap<String, ContactParam
             ),
         });
     }
+    check_numbers(root, path)?;
     let mut contacts = HashMap::new();
     for link in root.children().filter(|n| n.has_tag_name("link")) {
         let name = link.attribute("name").unwrap_or("").to_string();
@@ -322,6 +485,15 @@ fn load_shape(
         },
         urdf_rs::Geometry::Mesh { filename, scale } => {
             let mesh_path = resolve_path(filename, base_dir);
+            if mesh_path.exists() && !mesh_path.is_file() {
+                return Err(SceneError::BadMesh {
+                    path: mesh_path,
+                    message: format!(
+                        "named by link '{link}' of {}, is not a regular file",
+                        urdf.display()
+                    ),
+                });
+            }
             if !mesh_path.is_file() {
                 return Err(SceneError::MissingMesh {
                     urdf: urdf.to_path_buf(),
@@ -439,5 +611,24 @@ pub(crate) fn render_parts(shape: &Shape, material: Option<&Material>) -> Vec<Me
                 }
             })
             .collect(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nesting_depth_counts_open_elements_only() {
+        assert_eq!(xml_nesting_depth("<robot/>"), 0);
+        assert_eq!(
+            xml_nesting_depth(
+                "<?xml version=\"1.0\"?><!-- <a><b> --><robot><link name=\"a\"><visual/></link></robot>"
+            ),
+            2
+        );
+        let deep = "<a>".repeat(300) + &"</a>".repeat(300);
+        assert_eq!(xml_nesting_depth(&deep), 300);
+        assert_eq!(xml_nesting_depth("<a><![CDATA[<b><c>]]></a>"), 1);
     }
 }
