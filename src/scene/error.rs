@@ -41,21 +41,37 @@ pub enum SceneError {
     BadMesh { path: PathBuf, message: String },
     #[error("mesh {path}: unsupported format '{extension}' (expected .obj or .stl)")]
     UnsupportedMesh { path: PathBuf, extension: String },
-    #[error("URDF {path}, {owner}: <{element} {attribute}=\"{value}\">: expected {expected}")]
+    #[error("URDF {path}, {number}")]
     BadNumber {
         path: PathBuf,
-        /// `link 'name'`, `joint 'name'`, or `robot` for a top-level material.
-        owner: String,
-        /// The element path inside its owner, e.g. `collision/geometry/box`.
-        element: String,
-        attribute: String,
-        value: String,
-        expected: String,
+        number: Box<BadNumber>,
     },
     #[error("URDF {path}: {message}")]
     BadStructure { path: PathBuf, message: String },
     #[error("object set {dir}: {message}")]
     ObjectSet { dir: PathBuf, message: String },
+}
+
+/// A number in a URDF that does not parse, is not finite or is out of range.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BadNumber {
+    /// `link 'name'`, `joint 'name'`, or `robot` for a top-level material.
+    pub owner: String,
+    /// The element path inside its owner, e.g. `collision/geometry/box`.
+    pub element: String,
+    pub attribute: String,
+    pub value: String,
+    pub expected: String,
+}
+
+impl std::fmt::Display for BadNumber {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{}: <{} {}=\"{}\">: expected {}",
+            self.owner, self.element, self.attribute, self.value, self.expected
+        )
+    }
 }
 
 pub type SceneResult<T> = Result<T, SceneError>;

@@ -7,7 +7,7 @@ use std::sync::Arc;
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 
 use super::description::*;
-use super::error::{SceneError, SceneResult};
+use super::error::{BadNumber, SceneError, SceneResult};
 use super::mesh::TriMesh;
 use super::mesh_file::load_mesh_file;
 use super::texture::Texture;
@@ -337,11 +337,13 @@ fn check_numbers(root: roxmltree::Node, path: &Path) -> SceneResult<()> {
             element.reverse();
             return Err(SceneError::BadNumber {
                 path: path.to_path_buf(),
-                owner,
-                element: element.join("/"),
-                attribute: attribute.name().to_string(),
-                value: raw.to_string(),
-                expected: rule.expected.to_string(),
+                number: Box::new(BadNumber {
+                    owner,
+                    element: element.join("/"),
+                    attribute: attribute.name().to_string(),
+                    value: raw.to_string(),
+                    expected: rule.expected.to_string(),
+                }),
             });
         }
     }
