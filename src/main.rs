@@ -104,7 +104,7 @@ struct TrainArgs {
     #[arg(long)]
     augmentation: bool,
     /// Epochs (default: the homework's, 101 for affordance and 201 for action_regression).
-    #[arg(long)]
+    #[arg(long, value_parser = at_least_one)]
     epochs: Option<usize>,
     #[arg(long, default_value = "data/labels")]
     labels: PathBuf,
@@ -114,7 +114,7 @@ struct TrainArgs {
     #[arg(long, default_value_t = 0)]
     seed: u64,
     /// Adam's learning rate (the homework's is 1e-3).
-    #[arg(long = "learning-rate", alias = "lr", default_value_t = 1e-3)]
+    #[arg(long = "learning-rate", alias = "lr", default_value_t = 1e-3, value_parser = positive_rate)]
     learning_rate: f64,
     /// Start from this checkpoint (same model kind) instead of a fresh seeded network.
     #[arg(long, value_name = "CHECKPOINT")]
@@ -193,10 +193,10 @@ struct EvalArgs {
     #[arg(long)]
     out: Option<PathBuf>,
     /// Attempts per object in the pick tasks.
-    #[arg(long, default_value_t = pickmap::eval::PICK_ATTEMPTS_PER_OBJECT)]
+    #[arg(long, default_value_t = pickmap::eval::PICK_ATTEMPTS_PER_OBJECT, value_parser = at_least_one)]
     attempts_per_object: usize,
     /// Attempts in empty_bin.
-    #[arg(long, default_value_t = pickmap::eval::EMPTY_BIN_ATTEMPTS)]
+    #[arg(long, default_value_t = pickmap::eval::EMPTY_BIN_ATTEMPTS, value_parser = at_least_one)]
     attempts: usize,
     #[command(flatten)]
     set: ObjectSetArg,
@@ -212,6 +212,24 @@ fn parse_seeds(s: &str) -> Result<Seeds, String> {
         .map_err(|e| e.to_string())
 }
 
+/// A count that must be at least 1 (0 epochs, attempts or labels would report on nothing).
+fn at_least_one(s: &str) -> Result<usize, String> {
+    match s.trim().parse::<usize>() {
+        Ok(0) => Err("must be at least 1".into()),
+        Ok(n) => Ok(n),
+        Err(_) => Err(format!("'{s}' is not a whole number")),
+    }
+}
+
+/// A rate that must be a finite number above 0.
+fn positive_rate(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        Ok(v) => Err(format!("must be a finite number above 0, not {v}")),
+        Err(_) => Err(format!("'{s}' is not a number")),
+    }
+}
+
 #[derive(Args)]
 struct LabelArgs {
     /// Objects to label (default: the set's training split).
@@ -220,13 +238,13 @@ struct LabelArgs {
     #[command(flatten)]
     set: ObjectSetArg,
     /// Labels per object.
-    #[arg(long, default_value_t = 12)]
+    #[arg(long, default_value_t = 12, value_parser = at_least_one)]
     per_object: usize,
     /// Output folder (labels.json and <Name>_<i>_rgb.png).
     #[arg(long, default_value = "data/labels")]
     out: PathBuf,
     /// Oracle candidates tried on one scene before it is skipped.
-    #[arg(long, default_value_t = 12)]
+    #[arg(long, default_value_t = 12, value_parser = at_least_one)]
     max_tries: usize,
 }
 
@@ -238,13 +256,13 @@ struct CollectArgs {
     #[command(flatten)]
     set: ObjectSetArg,
     /// Bins to empty; scene k has seed first-seed + k.
-    #[arg(long, default_value_t = 60)]
+    #[arg(long, default_value_t = 60, value_parser = at_least_one)]
     scenes: usize,
     /// Seed of the first bin (away from the labeling and evaluation seeds).
     #[arg(long, default_value_t = 30_000_000)]
     first_seed: u64,
     /// Oracle attempts per bin.
-    #[arg(long, default_value_t = 10)]
+    #[arg(long, default_value_t = 10, value_parser = at_least_one)]
     attempts: usize,
     /// Labels copied into the output first.
     #[arg(long, default_value = "data/labels")]
@@ -333,7 +351,7 @@ enum BenchCommand {
     },
     /// Physics steps per second with 15 resting objects, and the median wall time of a pick-and-place.
     Sim {
-        #[arg(long, default_value_t = 10)]
+        #[arg(long, default_value_t = 10, value_parser = at_least_one)]
         attempts: usize,
         #[arg(long, default_value_t = 10000000)]
         seed: u64,
@@ -342,7 +360,7 @@ enum BenchCommand {
     },
     /// Median time of one 128x128 observation render + readback (RGB, depth, mask).
     Render {
-        #[arg(long, default_value_t = 200)]
+        #[arg(long, default_value_t = 200, value_parser = at_least_one)]
         iterations: usize,
         #[arg(long, default_value_t = 0)]
         seed: u64,
@@ -369,7 +387,7 @@ struct ClutterArgs {
     #[arg(long, conflicts_with_all = ["bins", "first_seed"], value_parser = parse_seeds)]
     seeds: Option<Seeds>,
     /// Attempt budget per bin.
-    #[arg(long, default_value_t = pickmap::eval::EMPTY_BIN_ATTEMPTS)]
+    #[arg(long, default_value_t = pickmap::eval::EMPTY_BIN_ATTEMPTS, value_parser = at_least_one)]
     attempts: usize,
     /// Failure suppression of the learned policies: the last K attempts of the bin (0: off).
     #[arg(long = "n-past-actions", alias = "n_past_actions", default_value_t = 0)]

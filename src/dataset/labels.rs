@@ -39,6 +39,38 @@ pub enum LabelsError {
     Image { path: PathBuf, message: String },
 }
 
+/// A JSON object of label lists whose keys must be unique (serde would keep the last of two
+/// equal keys and drop the other's labels without a word).
+struct UniqueKeys(BTreeMap<String, Vec<[f64; 3]>>);
+
+impl<'de> serde::Deserialize<'de> for UniqueKeys {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct Visitor;
+        impl<'de> serde::de::Visitor<'de> for Visitor {
+            type Value = UniqueKeys;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("an object of label lists")
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                mut map: A,
+            ) -> Result<Self::Value, A::Error> {
+                let mut out = BTreeMap::new();
+                while let Some((key, value)) = map.next_entry::<String, Vec<[f64; 3]>>()? {
+                    if out.contains_key(&key) {
+                        return Err(serde::de::Error::custom(format!(
+                            "the key \"{key}\" appears twice (one of the two lists would be lost)"
+                        )));
+                    }
+                    out.insert(key, value);
+                }
+                Ok(UniqueKeys(out))
+            }
+        }
+        deserializer.deserialize_map(Visitor)
+    }
+}
+
 /// Name of the image of failure `index` of kind `reason` (in [`FAILURES_FILE`]).
 pub fn failure_image_name(reason: &str, index: usize) -> String {
     format!("failed_{reason}_{index}_rgb.png")
@@ -70,11 +102,19 @@ impl Labels {
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Self::default()),
             Err(source) => return Err(LabelsError::Read { path, source }),
         };
-        let raw: BTreeMap<String, Vec<[f64; 3]>> =
-            serde_json::from_str(&text).map_err(|e| LabelsError::Malformed {
-                path: path.clone(),
-                message: e.to_string(),
-            })?;
+        if text.starts_with('\u{feff}') {
+            return Err(LabelsError::Malformed {
+                path,
+                message:
+                    "it starts with a UTF-8 byte order mark (BOM); save it as UTF-8 without BOM"
+                        .into(),
+            });
+        }
+        let raw: UniqueKeys = serde_json::from_str(&text).map_err(|e| LabelsError::Malformed {
+            path: path.clone(),
+            message: e.to_string(),
+        })?;
+        let raw = raw.0;
         let mut by_object = BTreeMap::new();
         for (object, list) in raw {
             let mut grasps = Vec::with_capacity(list.len());
