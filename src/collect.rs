@@ -120,6 +120,7 @@ pub fn collect_labels(
     policy: &mut dyn Policy,
     mut progress: impl FnMut(&CollectProgress),
 ) -> Result<CollectReport, CollectError> {
+    crate::dataset::labels::remove_stale_temporaries(&config.out_dir);
     let out_json = config.out_dir.join(LABELS_FILE);
     if out_json.exists() {
         return Err(CollectError::OutputExists { path: out_json });

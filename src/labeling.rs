@@ -11,7 +11,9 @@ use serde::Serialize;
 
 use crate::attempt::{AttemptError, AttemptRecord, AttemptSpec, run_attempt};
 use crate::camera::Camera;
-use crate::dataset::labels::{Labels, LabelsError, image_name, save_png_atomic};
+use crate::dataset::labels::{
+    LABELS_FILE, Labels, LabelsError, image_name, remove_stale_temporaries, save_png_atomic,
+};
 use crate::policy::{Explanation, OraclePolicy};
 use crate::render::{RenderError, Renderer};
 use crate::sim::task::FailureReason;
@@ -62,6 +64,15 @@ pub enum LabelingError {
     Render(#[from] RenderError),
     #[error(transparent)]
     Attempt(#[from] AttemptError),
+    #[error(
+        "{labels} lists label {index} of {object}, but its image {path} is missing: restore the image, or remove that object's labels from labels.json (or use a fresh folder) to label it again"
+    )]
+    MissingImage {
+        labels: std::path::PathBuf,
+        object: String,
+        index: usize,
+        path: std::path::PathBuf,
+    },
 }
 
 /// One labeled or failed scene, for progress reports.
@@ -82,7 +93,23 @@ pub fn label_with_oracle(
     mut progress: impl FnMut(&SceneReport),
 ) -> Result<Vec<ObjectLabelStats>, LabelingError> {
     let camera = Camera::homework_top_down();
+    remove_stale_temporaries(&config.out_dir);
     let mut labels = Labels::load(&config.out_dir)?;
+    // Resuming pairs each listed label with its image: one missing would leave a label without a
+    // picture (or, relabeled, with another scene's picture).
+    for name in &config.objects {
+        for index in 0..labels.count(name) {
+            let path = config.out_dir.join(image_name(name, index));
+            if !path.is_file() {
+                return Err(LabelingError::MissingImage {
+                    labels: config.out_dir.join(LABELS_FILE),
+                    object: name.clone(),
+                    index,
+                    path,
+                });
+            }
+        }
+    }
     let mut all_stats = Vec::new();
     for (n, name) in config.objects.iter().enumerate() {
         let mut stats = ObjectLabelStats {

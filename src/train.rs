@@ -251,6 +251,7 @@ pub fn train_with_preview(
     preview: Option<&AtomicUsize>,
 ) -> Result<f64, TrainError> {
     let device = Device::Cpu;
+    crate::dataset::labels::remove_stale_temporaries(&config.out_dir);
     let samples = load_samples(&config.labels_dir)?;
     if samples.len() < 2 {
         return Err(TrainError::TooFew(samples.len()));

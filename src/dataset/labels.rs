@@ -193,6 +193,52 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), LabelsError> {
     })
 }
 
+/// Removes the temporary files that an interrupted atomic write left in `dir`: `<name>.tmp-<pid>`
+/// of a process that no longer runs, and safetensors' `.tmpXXXXXX` files untouched for a minute.
+/// Returns the files removed. Called when a command that writes into `dir` starts again.
+pub fn remove_stale_temporaries(dir: &Path) -> Vec<PathBuf> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Vec::new();
+    };
+    let mut removed = Vec::new();
+    for entry in entries.flatten() {
+        let path = entry.path();
+        let Some(name) = path.file_name().and_then(|n| n.to_str()) else {
+            continue;
+        };
+        let ours_dead = name
+            .rsplit_once(".tmp-")
+            .and_then(|(_, pid)| pid.parse::<u32>().ok())
+            .is_some_and(|pid| pid != std::process::id() && !process_alive(pid));
+        let safetensors_stale = name.len() == 10
+            && name.starts_with(".tmp")
+            && name[4..].chars().all(|c| c.is_ascii_alphanumeric())
+            && entry
+                .metadata()
+                .and_then(|m| m.modified())
+                .ok()
+                .and_then(|t| t.elapsed().ok())
+                .is_some_and(|age| age.as_secs() >= 60);
+        if (ours_dead || safetensors_stale)
+            && entry.file_type().is_ok_and(|t| t.is_file())
+            && std::fs::remove_file(&path).is_ok()
+        {
+            tracing::info!(file = %path.display(), "removed a temporary file an interrupted run left");
+            removed.push(path);
+        }
+    }
+    removed
+}
+
+/// Whether process `pid` runs (Linux's /proc; elsewhere assume it does, so nothing is removed).
+fn process_alive(pid: u32) -> bool {
+    if Path::new("/proc/self").exists() {
+        Path::new("/proc").join(pid.to_string()).exists()
+    } else {
+        true
+    }
+}
+
 /// Writes an RGB image atomically as PNG.
 pub fn save_png_atomic(path: &Path, image: &image::RgbImage) -> Result<(), LabelsError> {
     let mut bytes = Vec::new();

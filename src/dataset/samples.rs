@@ -100,12 +100,22 @@ fn load_list(
                     index,
                 });
             }
-            let image = image::open(&path)
-                .map_err(|e| DatasetError::BadImage {
+            let decoded = image::open(&path).map_err(|e| DatasetError::BadImage {
+                path: path.clone(),
+                message: e.to_string(),
+            })?;
+            // A grey or 16-bit picture under an _rgb.png name is not a camera image of ours.
+            use image::ColorType::{Rgb8, Rgba8};
+            if !matches!(decoded.color(), Rgb8 | Rgba8) {
+                return Err(DatasetError::BadImage {
                     path: path.clone(),
-                    message: e.to_string(),
-                })?
-                .to_rgb8();
+                    message: format!(
+                        "its pixels are {:?}; expected 8-bit RGB or RGBA, as the camera writes",
+                        decoded.color()
+                    ),
+                });
+            }
+            let image = decoded.to_rgb8();
             if image.dimensions() != (IMAGE_SIZE, IMAGE_SIZE) {
                 let (width, height) = image.dimensions();
                 return Err(DatasetError::WrongSize {

@@ -1,0 +1,51 @@
+//! `label` run again on its folder removes the temporary files an interrupted run left, and refuses
+//! to resume when an image that labels.json lists is missing, instead of reporting the folder done.
+
+mod common;
+
+use std::process::Command;
+
+fn label(out: &std::path::Path) -> (bool, String) {
+    let output = Command::new(env!("CARGO_BIN_EXE_pickmap"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args([
+            "label",
+            "--headless",
+            "--objects",
+            "YcbTomatoSoupCan",
+            "--per-object",
+            "1",
+            "--out",
+        ])
+        .arg(out)
+        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+        .output()
+        .unwrap();
+    (
+        output.status.success(),
+        String::from_utf8_lossy(&output.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn stale_temporaries_go_and_a_missing_image_stops_the_resume() {
+    let dir = common::temp_dir("label-resume");
+    let out = dir.path().join("labels");
+    std::fs::create_dir_all(&out).unwrap();
+    // What a run killed during an atomic write leaves (a pid past Linux's pid range, so not alive).
+    let ours = out.join("labels.tmp-4194305");
+    std::fs::write(&ours, b"{").unwrap();
+    let (ok, stderr) = label(&out);
+    assert!(ok, "{stderr}");
+    assert!(!ours.exists(), "the stale temporary is still there");
+    let image = out.join("YcbTomatoSoupCan_0_rgb.png");
+    assert!(image.is_file());
+
+    std::fs::remove_file(&image).unwrap();
+    let (ok, stderr) = label(&out);
+    assert!(!ok, "resumed a folder whose image is missing");
+    assert!(
+        stderr.contains("YcbTomatoSoupCan_0_rgb.png") && stderr.contains("missing"),
+        "{stderr}"
+    );
+}
