@@ -557,7 +557,7 @@ fn run(cli: Cli) -> Result<()> {
 /// The requested objects (checked against the set), or the set's training split when none are named.
 fn requested_or_training(set: &ObjectSet, requested: &[String]) -> Result<Vec<String>> {
     if requested.is_empty() {
-        Ok(set.names_in(pickmap::scene::object_set::Split::Train))
+        Ok(set.names_in(pickmap::scene::object_set::Split::Train)?)
     } else {
         object_names(set, requested)
     }
@@ -1256,8 +1256,8 @@ fn eval(args: EvalArgs) -> Result<()> {
     // Fails here, before the simulator and the GPU start, on a missing or bad checkpoint.
     let mut policy = build(args.seed)?;
     let objects = match args.task {
-        EvalTask::PickTraining => set.names_in(Split::Train),
-        EvalTask::PickTesting => set.names_in(Split::Test),
+        EvalTask::PickTraining => set.names_in(Split::Train)?,
+        EvalTask::PickTesting => set.names_in(Split::Test)?,
         EvalTask::EmptyBin => set.names.clone(),
     };
     let config = EvalConfig {

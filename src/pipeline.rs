@@ -137,8 +137,8 @@ pub fn run_pipeline(
         .map(|n| set.load(n))
         .collect::<Result<_, _>>()?;
     let mut sim = Sim::new(Workcell::load(assets)?, models)?;
-    let training = set.names_in(Split::Train);
-    let testing = set.names_in(Split::Test);
+    let training = set.names_in(Split::Train)?;
+    let testing = set.names_in(Split::Test)?;
 
     let start = Instant::now();
     let labels_dir = out.join("labels");

@@ -37,10 +37,10 @@ fn names_and_split_follow_the_homework() {
     all.sort();
     assert_eq!(set.names, all);
     assert_eq!(
-        set.names_in(Split::Train),
+        set.names_in(Split::Train).unwrap(),
         TRAIN_OBJECTS.map(String::from).to_vec()
     );
-    let mut test = set.names_in(Split::Test);
+    let mut test = set.names_in(Split::Test).unwrap();
     test.sort();
     assert_eq!(test, TEST_OBJECTS.map(String::from).to_vec());
 }

@@ -196,8 +196,9 @@ impl EvalPanel {
                 let objects = match task {
                     EvalTask::PickTraining => set.names_in(Split::Train),
                     EvalTask::PickTesting => set.names_in(Split::Test),
-                    EvalTask::EmptyBin => set.names.clone(),
-                };
+                    EvalTask::EmptyBin => Ok(set.names.clone()),
+                }
+                .map_err(|e| e.to_string())?;
                 let (mut policy, checkpoint): (Box<dyn Policy>, _) = if model == "random" {
                     (Box::new(RandomPolicy::new(seed)), None)
                 } else {

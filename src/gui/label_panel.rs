@@ -452,7 +452,7 @@ fn open_session(
 ) -> Result<LabelSession, String> {
     let dir = object_set.unwrap_or_else(ObjectSet::default_dir);
     let set = ObjectSet::open(&dir).map_err(|e| e.to_string())?;
-    let names = set.names_in(Split::Train);
+    let names = set.names_in(Split::Train).map_err(|e| e.to_string())?;
     let models = names
         .iter()
         .map(|n| set.load(n))

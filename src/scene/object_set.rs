@@ -68,18 +68,23 @@ impl ObjectSet {
             source,
         })?;
         let mut names = Vec::new();
+        let mut without_urdf = Vec::new();
         for entry in entries {
             let entry = entry.map_err(|source| SceneError::Io {
                 path: dir.to_path_buf(),
                 source,
             })?;
-            if entry.path().join("model.urdf").is_file()
-                && let Some(name) = entry.file_name().to_str()
-            {
-                names.push(name.to_string());
+            let Some(name) = entry.file_name().to_str().map(str::to_string) else {
+                continue;
+            };
+            if entry.path().join("model.urdf").is_file() {
+                names.push(name);
+            } else if entry.path().is_dir() && !name.starts_with('.') {
+                without_urdf.push(name);
             }
         }
         names.sort();
+        without_urdf.sort();
         if names.is_empty() {
             return Err(SceneError::ObjectSet {
                 dir: dir.to_path_buf(),
@@ -94,10 +99,23 @@ impl ObjectSet {
         ]
         .into_iter()
         .find(|p| p.is_file());
-        let split = match split_path {
-            Some(p) => parse_split(&p)?,
+        let split = match &split_path {
+            Some(p) => parse_split(p)?,
             None => Vec::new(),
         };
+        // Mask ids follow the folder order: a folder that silently dropped out would shift them.
+        if let Some((name, _)) = split.iter().find(|(n, _)| without_urdf.contains(n)) {
+            return Err(SceneError::ObjectSet {
+                dir: dir.to_path_buf(),
+                message: format!(
+                    "folder '{name}' is listed in {} but has no model.urdf",
+                    split_path.as_deref().unwrap_or(dir).display()
+                ),
+            });
+        }
+        for name in &without_urdf {
+            tracing::warn!(set = %dir.display(), folder = %name, "folder without model.urdf: not an object of this set");
+        }
         Ok(Self {
             dir: dir.to_path_buf(),
             names,
@@ -123,20 +141,42 @@ impl ObjectSet {
         Ok(model)
     }
 
-    /// Names in a split: from `split.csv` if present, else the homework's lists.
-    pub fn names_in(&self, split: Split) -> Vec<String> {
-        if self.split.is_empty() {
+    /// Names in a split: from `split.csv` if present, else the homework's lists. Every name must be
+    /// an object of the set: a split that names a missing object is an error naming it.
+    pub fn names_in(&self, split: Split) -> SceneResult<Vec<String>> {
+        let names: Vec<String> = if self.split.is_empty() {
             let list: &[&str] = match split {
                 Split::Train => &TRAIN_OBJECTS,
                 Split::Test => &TEST_OBJECTS,
             };
-            return list.iter().map(|s| s.to_string()).collect();
+            list.iter().map(|s| s.to_string()).collect()
+        } else {
+            self.split
+                .iter()
+                .filter(|(_, s)| *s == split)
+                .map(|(n, _)| n.clone())
+                .collect()
+        };
+        let missing: Vec<&str> = (names.iter())
+            .filter(|n| !self.names.contains(n))
+            .map(String::as_str)
+            .collect();
+        if !missing.is_empty() {
+            let source = if self.split.is_empty() {
+                "the homework's split (the set has no split.csv)"
+            } else {
+                "its split.csv"
+            };
+            return Err(SceneError::ObjectSet {
+                dir: self.dir.clone(),
+                message: format!(
+                    "{source} names {}, which the set does not hold (it has: {}); add a split.csv of name,train|test lines",
+                    missing.join(", "),
+                    self.names.join(", ")
+                ),
+            });
         }
-        self.split
-            .iter()
-            .filter(|(_, s)| *s == split)
-            .map(|(n, _)| n.clone())
-            .collect()
+        Ok(names)
     }
 }
 

@@ -337,11 +337,15 @@ mod tests {
         assert_eq!(names, ["Proc000", "Proc001", "Proc002"]);
         let set = crate::scene::ObjectSet::open(&out).unwrap();
         assert_eq!(set.names.len(), shipped.names.len() + 3);
-        let train = set.names_in(crate::scene::object_set::Split::Train);
+        let train = set
+            .names_in(crate::scene::object_set::Split::Train)
+            .unwrap();
         assert!(train.iter().any(|n| n == "YcbHammer") && train.iter().any(|n| n == "Proc002"));
         assert_eq!(
-            set.names_in(crate::scene::object_set::Split::Test),
-            shipped.names_in(crate::scene::object_set::Split::Test)
+            set.names_in(crate::scene::object_set::Split::Test).unwrap(),
+            shipped
+                .names_in(crate::scene::object_set::Split::Test)
+                .unwrap()
         );
         assert!(set.load("Proc001").is_ok());
         assert!(
