@@ -1,6 +1,6 @@
 //! The `pickmap` command line: subcommands for every job, `--headless` for CI and batch work.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
@@ -466,9 +466,52 @@ fn main() {
         .init();
     tracing::debug!(tuned, "malloc keeps freed buffers");
     if let Err(e) = run(Cli::parse()) {
-        eprintln!("error: {e:#}");
+        eprintln!("error: {}", user_message(&e));
         std::process::exit(1);
     }
+}
+
+/// The error and its causes on one line, each cause once: a message that already quotes its cause
+/// (`cannot read X: <os error>`) does not repeat it, and a captured backtrace (candle adds one when
+/// RUST_BACKTRACE is set) is left out.
+fn user_message(e: &anyhow::Error) -> String {
+    let without_backtrace = |text: String| -> String {
+        let mut kept = Vec::new();
+        for line in text.lines() {
+            let t = line.trim_start();
+            let frame = t
+                .split_once(": ")
+                .is_some_and(|(n, _)| !n.is_empty() && n.chars().all(|c| c.is_ascii_digit()));
+            if frame && !kept.is_empty() {
+                break;
+            }
+            kept.push(line);
+        }
+        kept.join("\n").trim_end().to_string()
+    };
+    let mut out = String::new();
+    for cause in e.chain() {
+        let text = without_backtrace(cause.to_string());
+        if text.is_empty() || out.contains(&text) {
+            continue;
+        }
+        if !out.is_empty() {
+            out.push_str(": ");
+        }
+        out.push_str(&text);
+    }
+    out
+}
+
+/// An output folder that exists as a file cannot be written into: say so before anything runs.
+fn check_out_dir(out: &Path) -> Result<()> {
+    if out.exists() && !out.is_dir() {
+        anyhow::bail!(
+            "the output folder {} exists and is a file, not a folder; name a folder",
+            out.display()
+        );
+    }
+    Ok(())
 }
 
 fn run(cli: Cli) -> Result<()> {
@@ -780,6 +823,7 @@ fn grasp(args: GraspArgs) -> Result<()> {
 fn collect(args: CollectArgs) -> Result<()> {
     use pickmap::collect::{CollectConfig, collect_labels};
     use pickmap::scene::procedural::PROCEDURAL_PREFIX;
+    check_out_dir(&args.out)?;
     let set = args.set.open()?;
     let is_procedural = |n: &String| n.starts_with(PROCEDURAL_PREFIX);
     let mut objects = requested_or_training(&set, &args.objects)?;
@@ -875,6 +919,7 @@ fn collect(args: CollectArgs) -> Result<()> {
 
 fn label(args: LabelArgs) -> Result<()> {
     use pickmap::labeling::{LabelingConfig, label_with_oracle};
+    check_out_dir(&args.out)?;
     let set = args.set.open()?;
     let objects = requested_or_training(&set, &args.objects)?;
     let mut sim = load_sim(&set, &objects)?;
@@ -1024,6 +1069,7 @@ fn bench_sim(attempts: usize, seed: u64, set: &ObjectSetArg) -> Result<()> {
 fn bench_clutter(args: ClutterArgs) -> Result<()> {
     use pickmap::clutter::{ClutterConfig, run_clutter};
     use pickmap::policy::PolicySpec;
+    check_out_dir(&args.out)?;
     let set = args.set.open()?;
     let objects = object_names(&set, &args.objects)?;
     let policies = (args.policies.iter())
@@ -1203,6 +1249,7 @@ fn import_torch(file: &std::path::Path, out: &std::path::Path) -> Result<()> {
 
 fn pipeline(args: PipelineArgs) -> Result<()> {
     use pickmap::pipeline::{PipelineConfig, run_pipeline};
+    check_out_dir(&args.out)?;
     let set = args.set.open()?;
     let mut renderer = Renderer::new(Gpu::headless()?);
     let start = Instant::now();
@@ -1225,6 +1272,9 @@ fn eval(args: EvalArgs) -> Result<()> {
     use pickmap::eval::{EvalConfig, EvalTask, run_eval};
     use pickmap::policy::PolicySpec;
     use pickmap::scene::object_set::Split;
+    if let Some(out) = &args.out {
+        check_out_dir(out)?;
+    }
     let set = args.set.open()?;
     let spec = match (
         PolicySpec::parse(&args.model, std::path::Path::new("data"))?,
@@ -1550,6 +1600,7 @@ fn train(args: TrainArgs) -> Result<()> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("data").join(args.model.name()));
+    check_out_dir(&out)?;
     let homework = TrainConfig::homework(args.model, args.labels.clone(), out.clone());
     let config = TrainConfig {
         epochs: args.epochs.unwrap_or(homework.epochs),

@@ -50,7 +50,7 @@ fn load_obj(path: &Path) -> SceneResult<Vec<MeshPart>> {
     };
     let (models, materials) = tobj::load_obj(path, &options).map_err(|e| SceneError::BadMesh {
         path: path.to_path_buf(),
-        message: e.to_string(),
+        message: format!("not a readable OBJ text file (tobj: {e})"),
     })?;
     let materials = match materials {
         Ok(m) => m,
@@ -129,7 +129,7 @@ fn load_obj(path: &Path) -> SceneResult<Vec<MeshPart>> {
     if parts.is_empty() {
         return Err(SceneError::BadMesh {
             path: path.to_path_buf(),
-            message: "no triangles".into(),
+            message: "no triangles: no face (f) lines with three or more vertices".into(),
         });
     }
     Ok(parts)
@@ -142,7 +142,7 @@ fn load_stl(path: &Path) -> SceneResult<Vec<MeshPart>> {
     })?;
     let stl = stl_io::read_stl(&mut file).map_err(|e| SceneError::BadMesh {
         path: path.to_path_buf(),
-        message: e.to_string(),
+        message: format!("not a readable STL file, ASCII or binary ({e})"),
     })?;
     // Flat shading: STL carries one normal per face.
     let mut positions = Vec::with_capacity(stl.faces.len() * 3);
