@@ -17,3 +17,45 @@ fn garbage_and_missing_files_name_the_file() {
     let err = import_torch(&missing, &ModelKind::Affordance.param_specs()).unwrap_err();
     assert!(err.to_string().contains("missing.ckpt"), "{err}");
 }
+
+/// A zip in PyTorch's layout whose pickle is `depth` empty lists, each appended to the one before.
+fn nested_list_checkpoint(path: &std::path::Path, depth: u32) {
+    let mut pickle = vec![0x80, 2];
+    for k in 0..depth {
+        pickle.push(b']');
+        pickle.push(b'r');
+        pickle.extend(k.to_le_bytes());
+    }
+    pickle.extend(std::iter::repeat_n(b'a', depth.saturating_sub(1) as usize));
+    pickle.push(b'.');
+    let mut zip = zip::ZipWriter::new(std::fs::File::create(path).unwrap());
+    let options =
+        zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Stored);
+    zip.start_file("archive/data.pkl", options).unwrap();
+    std::io::Write::write_all(&mut zip, &pickle).unwrap();
+    zip.finish().unwrap();
+}
+
+#[test]
+fn a_pickle_nested_two_hundred_thousand_deep_is_an_error_not_an_abort() {
+    let dir = common::temp_dir("import-torch-deep");
+    let deep = dir.path().join("deep.pth");
+    nested_list_checkpoint(&deep, 200_000);
+    let err = import_torch(&deep, &ModelKind::Affordance.param_specs())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("deep.pth") && err.contains("nests 200000"),
+        "{err}"
+    );
+    // A shallow one gets as far as candle's own checks.
+    let shallow = dir.path().join("shallow.pth");
+    nested_list_checkpoint(&shallow, 3);
+    let err = import_torch(&shallow, &ModelKind::Affordance.param_specs())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("shallow.pth") && !err.contains("nests"),
+        "{err}"
+    );
+}

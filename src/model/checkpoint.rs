@@ -69,6 +69,17 @@ pub fn import_torch(
     path: &Path,
     specs: &BTreeMap<String, ParamSpec>,
 ) -> Result<BTreeMap<String, Tensor>, ModelError> {
+    if let Some(height) = super::pickle_depth::tallest_pickle_stack(path)
+        && height > super::pickle_depth::MAX_PICKLE_STACK
+    {
+        return Err(ModelError::Checkpoint {
+            path: path.to_path_buf(),
+            message: format!(
+                "its pickle nests {height} entries deep (at most {}; a state_dict needs a few hundred)",
+                super::pickle_depth::MAX_PICKLE_STACK
+            ),
+        });
+    }
     let read = |key| candle_core::pickle::read_all_with_key(path, key);
     let pairs = match read(Some("model_state_dict")) {
         Ok(p) if !p.is_empty() => p,

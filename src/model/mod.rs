@@ -10,6 +10,7 @@ pub mod init;
 pub mod loss;
 pub mod mini_unet;
 pub mod op_profile;
+pub mod pickle_depth;
 pub mod predict;
 pub mod winograd;
 
