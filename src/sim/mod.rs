@@ -483,6 +483,32 @@ impl Sim {
         out
     }
 
+    /// How hard the arm, the palm and the fingers press objects along the vertical (N): what a
+    /// force-limited descent watches. Side contacts (a pad sliding down beside an object) push
+    /// sideways and add little.
+    pub fn vertical_push_on_objects_n(&self) -> f64 {
+        let objects: std::collections::HashSet<ColliderHandle> = (self.objects.iter())
+            .flat_map(|o| o.colliders.iter().copied())
+            .collect();
+        let robot = (self.arm.colliders.iter())
+            .chain(&self.gripper.palm_colliders)
+            .chain(self.gripper.finger_colliders.iter().flatten());
+        let mut impulse_z = 0.0f64;
+        for &c in robot {
+            for pair in self.world.narrow_phase.contact_pairs_with(c) {
+                let other = if pair.collider1 == c {
+                    pair.collider2
+                } else {
+                    pair.collider1
+                };
+                if objects.contains(&other) {
+                    impulse_z += convert::to_vector3(pair.total_impulse()).z.abs();
+                }
+            }
+        }
+        impulse_z / DT_S
+    }
+
     /// Whether the palm or an arm link touches an object (a collision during a move).
     pub fn arm_touches_object(&self) -> bool {
         // Arm and palm colliders only interact with objects (see `groups`), so any active contact of

@@ -21,6 +21,9 @@ pub const JOINT_ACCELERATION_RAD_S2: f64 = 10.0;
 /// Straight-line tool moves (descend, lift): speed (m/s) and acceleration (m/s^2).
 pub const LINEAR_SPEED_M_S: f64 = 1.0;
 pub const LINEAR_ACCELERATION_M_S2: f64 = 4.0;
+/// The descent stops where the hand presses objects down harder than this (N), as the UR5's force
+/// limit stops the arm: a kinematic arm would otherwise drive an object into the floor.
+pub const DESCENT_FORCE_LIMIT_N: f64 = 150.0;
 /// An object is at rest below these speeds (m/s, rad/s).
 pub const REST_LINEAR_M_S: f64 = 0.01;
 pub const REST_ANGULAR_RAD_S: f64 = 0.1;

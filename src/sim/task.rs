@@ -350,6 +350,13 @@ impl Task {
             }
         };
         sim.step();
+        if phase == Phase::Descend
+            && !done
+            && sim.vertical_push_on_objects_n() > DESCENT_FORCE_LIMIT_N
+        {
+            self.stop_descent_here(sim, t);
+            return TaskStatus::Running(phase);
+        }
         if phase == Phase::Descend && !self.touched_on_descent && sim.arm_touches_object() {
             self.touched_on_descent = true;
             tracing::debug!(
@@ -397,6 +404,29 @@ impl Task {
             TaskStatus::Finished(self.finish(sim))
         } else {
             TaskStatus::Running(phase)
+        }
+    }
+
+    /// Ends the descent where the hand now is (it pressed an object down harder than the arm's force
+    /// limit) and starts the lift from here, as a UR5's protective stop would before the object is
+    /// driven into the floor.
+    fn stop_descent_here(&mut self, sim: &Sim, t_s: f64) {
+        let here = ur5::world_from_flange(&sim.arm_joints());
+        tracing::debug!(
+            t_s,
+            push_n = sim.vertical_push_on_objects_n(),
+            flange_z_m = here.translation.z,
+            "the descent pressed an object down: stopping it here"
+        );
+        self.touched_on_descent |= sim.arm_touches_object();
+        self.segments.pop_front();
+        self.elapsed_s = 0.0;
+        for (phase, segment) in self.segments.iter_mut() {
+            if *phase == Phase::Lift
+                && let Segment::Line { to, .. } = segment
+            {
+                *segment = Segment::line(here, *to);
+            }
         }
     }
 
