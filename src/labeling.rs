@@ -118,7 +118,7 @@ pub fn label_with_oracle(
         };
         let mut scene_index = labels.count(name);
         while labels.count(name) < config.per_object
-            && stats.skipped_scenes.len() <= config.max_skips
+            && stats.skipped_scenes.len() < config.max_skips
         {
             let label_index = labels.count(name);
             let seed = (n * 100 + scene_index) as u64;

@@ -231,7 +231,8 @@ pub fn run_pipeline(
                     let net = Net::load(kind, path, &candle_core::Device::Cpu)?.0;
                     Box::new(LearnedPolicy::new(net, name.clone(), 0, Some(path.clone())))
                 }
-                None => Box::new(RandomPolicy::new(config.seed)),
+                // Seeded by the run's own seed, as `eval --seeds` seeds it for each bin.
+                None => Box::new(RandomPolicy::new(seed)),
             };
             let eval_config = EvalConfig {
                 task,
