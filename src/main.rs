@@ -1691,3 +1691,26 @@ fn train(args: TrainArgs) -> Result<()> {
         .map_err(|_| anyhow::anyhow!("the training thread panicked"))??;
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::user_message;
+
+    #[test]
+    fn user_message_names_each_cause_once_and_drops_backtraces() {
+        let os = std::io::Error::new(std::io::ErrorKind::NotFound, "No such file (os error 2)");
+        let quoted = anyhow::Error::new(pickmap::scene::SceneError::Io {
+            path: "set".into(),
+            source: os,
+        });
+        let text = user_message(&quoted);
+        assert_eq!(text.matches("os error 2").count(), 1, "{text}");
+
+        let candle = candle_core::Error::WithBacktrace {
+            inner: Box::new(candle_core::Error::Msg("shape mismatch".into())),
+            backtrace: Box::new(std::backtrace::Backtrace::force_capture()),
+        };
+        let text = user_message(&anyhow::Error::new(candle).context("loading the model"));
+        assert_eq!(text, "loading the model: shape mismatch");
+    }
+}
