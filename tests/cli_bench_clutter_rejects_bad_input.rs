@@ -44,7 +44,7 @@ fn bad_input_is_refused_before_any_bin() {
     assert_refused(
         &["--policy", "oracle", "--attempts", "0"],
         &out,
-        "attempt budget is 0",
+        "'--attempts <ATTEMPTS>': must be at least 1",
     );
     assert_refused(&["--policy", "oracle", "--jobs", "0"], &out, "--jobs");
     assert_refused(

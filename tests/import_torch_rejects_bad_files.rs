@@ -59,3 +59,39 @@ fn a_pickle_nested_two_hundred_thousand_deep_is_an_error_not_an_abort() {
         "{err}"
     );
 }
+
+#[test]
+fn a_damaged_storage_record_is_named_as_damaged() {
+    use std::io::{Read, Write};
+    let dir = common::temp_dir("import-torch-damaged");
+    let fixture = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures/torch/mini_unet.ckpt");
+    let damaged = dir.path().join("damaged.ckpt");
+    let mut zip = zip::ZipArchive::new(std::fs::File::open(&fixture).unwrap()).unwrap();
+    let mut out = zip::ZipWriter::new(std::fs::File::create(&damaged).unwrap());
+    let options =
+        zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Stored);
+    let mut cut = String::new();
+    for i in 0..zip.len() {
+        let mut entry = zip.by_index(i).unwrap();
+        let name = entry.name().unwrap().into_owned();
+        let mut bytes = Vec::new();
+        entry.read_to_end(&mut bytes).unwrap();
+        if name.ends_with("/data/5") {
+            bytes.truncate(bytes.len() / 2);
+            cut = name.clone();
+        }
+        out.start_file(name, options).unwrap();
+        out.write_all(&bytes).unwrap();
+    }
+    out.finish().unwrap();
+    assert!(!cut.is_empty(), "the fixture has no storage record data/5");
+    let err = import_torch(&damaged, &ModelKind::Affordance.param_specs())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("damaged.ckpt") && err.contains("storage record") && err.contains("damaged"),
+        "{err}"
+    );
+    assert!(!err.contains("another model"), "{err}");
+}

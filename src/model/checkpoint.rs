@@ -80,15 +80,36 @@ pub fn import_torch(
             ),
         });
     }
-    let read = |key| candle_core::pickle::read_all_with_key(path, key);
-    let pairs = match read(Some("model_state_dict")) {
-        Ok(p) if !p.is_empty() => p,
-        _ => read(None).map_err(|e| ModelError::Checkpoint {
+    use candle_core::pickle::PthTensors;
+    let pth = match PthTensors::new(path, Some("model_state_dict")) {
+        Ok(p) if !p.tensor_infos().is_empty() => p,
+        _ => PthTensors::new(path, None).map_err(|e| ModelError::Checkpoint {
             path: path.to_path_buf(),
             message: format!("not a readable PyTorch checkpoint ({e})"),
         })?,
     };
-    let tensors: HashMap<String, Tensor> = pairs.into_iter().collect();
+    // Only this model's tensors are read; a damaged one is named with its storage record.
+    let mut tensors: HashMap<String, Tensor> = HashMap::new();
+    for name in specs.keys() {
+        let Some(info) = pth.tensor_infos().get(name) else {
+            continue;
+        };
+        match pth.get(name) {
+            Ok(Some(tensor)) => {
+                tensors.insert(name.clone(), tensor);
+            }
+            Ok(None) => {}
+            Err(e) => {
+                return Err(ModelError::Checkpoint {
+                    path: path.to_path_buf(),
+                    message: format!(
+                        "tensor '{name}': its storage record {} cannot be read, damaged or truncated ({e})",
+                        info.path
+                    ),
+                });
+            }
+        }
+    }
     check_tensors(path, &tensors, specs)
 }
 
