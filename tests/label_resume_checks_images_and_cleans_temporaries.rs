@@ -35,9 +35,29 @@ fn stale_temporaries_go_and_a_missing_image_stops_the_resume() {
     // What a run killed during an atomic write leaves (a pid past Linux's pid range, so not alive).
     let ours = out.join("labels.tmp-4194305");
     std::fs::write(&ours, b"{").unwrap();
+    // ... and safetensors' own temporary, untouched for two minutes; a fresh one may be in use.
+    let old_tmp = out.join(".tmpAb12Cd");
+    let fresh_tmp = out.join(".tmpEf34Gh");
+    for p in [&old_tmp, &fresh_tmp] {
+        std::fs::write(p, b"partial").unwrap();
+    }
+    std::fs::File::options()
+        .write(true)
+        .open(&old_tmp)
+        .unwrap()
+        .set_modified(std::time::SystemTime::now() - std::time::Duration::from_secs(120))
+        .unwrap();
     let (ok, stderr) = label(&out);
     assert!(ok, "{stderr}");
     assert!(!ours.exists(), "the stale temporary is still there");
+    assert!(
+        !old_tmp.exists(),
+        "the old safetensors temporary is still there"
+    );
+    assert!(
+        fresh_tmp.exists(),
+        "a fresh temporary (maybe in use) was removed"
+    );
     let image = out.join("YcbTomatoSoupCan_0_rgb.png");
     assert!(image.is_file());
 
