@@ -199,37 +199,16 @@ pub fn load_urdf_str(text: &str, path: &Path) -> SceneResult<Model> {
 /// Deepest element nesting accepted in a URDF.
 const MAX_XML_DEPTH: usize = 256;
 
-/// Deepest element nesting of XML text, counted without building a tree (comments, declarations and
-/// CDATA are skipped; a malformed tail is left to the parser).
-fn xml_nesting_depth(text: &str) -> usize {
-    let bytes = text.as_bytes();
-    let (mut depth, mut deepest, mut i) = (0usize, 0usize, 0usize);
-    while let Some(offset) = bytes[i..].iter().position(|&b| b == b'<') {
-        i += offset + 1;
-        let rest = &bytes[i..];
-        let skip_to = |end: &[u8]| {
-            rest.windows(end.len())
-                .position(|w| w == end)
-                .map_or(rest.len(), |p| p + end.len())
-        };
-        if rest.starts_with(b"!--") {
-            i += skip_to(b"-->");
-        } else if rest.starts_with(b"![CDATA[") {
-            i += skip_to(b"]]>");
-        } else if rest.starts_with(b"?") || rest.starts_with(b"!") {
-            i += skip_to(b">");
-        } else if rest.starts_with(b"/") {
-            depth = depth.saturating_sub(1);
-            i += skip_to(b">");
-        } else {
-            let end = skip_to(b">");
-            let self_closing = end >= 2 && rest[end - 2] == b'/';
-            if !self_closing {
-                depth += 1;
-                deepest = deepest.max(depth);
-            }
-            i += end;
-        }
+/// Deepest element nesting of a parsed document. roxmltree parses any depth without recursing;
+/// urdf-rs recurses per level, so its input is bounded by this first.
+fn nesting_depth(doc: &roxmltree::Document) -> usize {
+    // Nodes come in document order, a parent before its children; ids index them.
+    let mut depth = vec![0usize; doc.descendants().count()];
+    let mut deepest = 0;
+    for node in doc.descendants().filter(|n| n.is_element()) {
+        let d = node.parent().map_or(0, |p| depth[p.id().get() as usize]) + 1;
+        depth[node.id().get() as usize] = d;
+        deepest = deepest.max(d);
     }
     deepest
 }
@@ -352,8 +331,12 @@ fn check_numbers(root: roxmltree::Node, path: &Path) -> SceneResult<()> {
 
 /// Checks the XML, the geometry elements and every number, and reads each link's `<contact>` parameters.
 fn scan_xml(text: &str, path: &Path) -> SceneResult<HashMap<String, ContactParams>> {
-    // The XML readers recurse per level; a file nested thousands deep would overflow the stack.
-    let depth = xml_nesting_depth(text);
+    let doc = roxmltree::Document::parse(text).map_err(|e| SceneError::MalformedUrdf {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })?;
+    // urdf-rs reads the same text next and would overflow the stack on a file nested thousands deep.
+    let depth = nesting_depth(&doc);
     if depth > MAX_XML_DEPTH {
         return Err(SceneError::MalformedUrdf {
             path: path.to_path_buf(),
@@ -362,10 +345,6 @@ fn scan_xml(text: &str, path: &Path) -> SceneResult<HashMap<String, ContactParam
             ),
         });
     }
-    let doc = roxmltree::Document::parse(text).map_err(|e| SceneError::MalformedUrdf {
-        path: path.to_path_buf(),
-        message: e.to_string(),
-    })?;
     let root = doc.root_element();
     if root.tag_name().name() != "robot" {
         return Err(SceneError::MalformedUrdf {
@@ -621,16 +600,17 @@ mod tests {
     use super::*;
 
     #[test]
-    fn nesting_depth_counts_open_elements_only() {
-        assert_eq!(xml_nesting_depth("<robot/>"), 0);
+    fn nesting_depth_counts_elements_only() {
+        let depth = |text: &str| nesting_depth(&roxmltree::Document::parse(text).unwrap());
+        assert_eq!(depth("<robot/>"), 1);
         assert_eq!(
-            xml_nesting_depth(
+            depth(
                 "<?xml version=\"1.0\"?><!-- <a><b> --><robot><link name=\"a\"><visual/></link></robot>"
             ),
-            2
+            3
         );
         let deep = "<a>".repeat(300) + &"</a>".repeat(300);
-        assert_eq!(xml_nesting_depth(&deep), 300);
-        assert_eq!(xml_nesting_depth("<a><![CDATA[<b><c>]]></a>"), 1);
+        assert_eq!(depth(&deep), 300);
+        assert_eq!(depth("<a><![CDATA[<b><c>]]> text</a>"), 1);
     }
 }
