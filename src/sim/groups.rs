@@ -25,3 +25,8 @@ pub fn arm() -> InteractionGroups {
 pub fn finger() -> InteractionGroups {
     InteractionGroups::new(FINGER, STATIC.union(OBJECT), InteractionTestMode::And)
 }
+
+/// Whether a collider with `groups` is part of an object.
+pub fn is_object(groups: InteractionGroups) -> bool {
+    groups.memberships.contains(OBJECT)
+}

@@ -487,9 +487,6 @@ impl Sim {
     /// force-limited descent watches. Side contacts (a pad sliding down beside an object) push
     /// sideways and add little.
     pub fn vertical_push_on_objects_n(&self) -> f64 {
-        let objects: std::collections::HashSet<ColliderHandle> = (self.objects.iter())
-            .flat_map(|o| o.colliders.iter().copied())
-            .collect();
         let robot = (self.arm.colliders.iter())
             .chain(&self.gripper.palm_colliders)
             .chain(self.gripper.finger_colliders.iter().flatten());
@@ -501,7 +498,10 @@ impl Sim {
                 } else {
                     pair.collider1
                 };
-                if objects.contains(&other) {
+                // The robot touches only objects and the fixed totes and ground (see `groups`).
+                let is_object = (self.world.colliders.get(other))
+                    .is_some_and(|c| groups::is_object(c.collision_groups()));
+                if is_object {
                     impulse_z += convert::to_vector3(pair.total_impulse()).z.abs();
                 }
             }
