@@ -2,7 +2,7 @@
 //! function every tool uses. After every physics step no pose is NaN, no object has passed through
 //! the floor (its centre below the ground) and none is beyond the workcell; after every attempt
 //! tote 1 + tote 2 + lost equals what was spawned. It prints how deep any object was pressed into
-//! the floor (rapier's contacts are soft; the descent's force limit keeps it to millimetres).
+//! the floor (rapier's contacts are soft: a light object wedged by a pad sinks centimetres in).
 
 mod common;
 
