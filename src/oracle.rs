@@ -4,6 +4,7 @@
 use crate::camera::Camera;
 use crate::grasp::{BIN_DEG, ImageGrasp, ROTATION_BINS, bin_angle_deg};
 use crate::observation::Observation;
+use crate::scene::workcell::Tote;
 use crate::sim::task::{PAD_HALF_HEIGHT_M, tool_tip_z};
 
 /// Widest object section the oracle will try to close on (m); the jaw opens 0.085 m, and wider objects
@@ -22,6 +23,12 @@ pub const RAIL_WIDTH_M: f64 = 0.03;
 pub const FINGER_INNER_M: f64 = 0.0425;
 pub const FINGER_OUTER_M: f64 = 0.0565;
 pub const FINGER_WIDTH_M: f64 = 0.022;
+
+/// Depth of the band of an object's highest points whose centroid centres the grasp (m).
+pub const TOP_CENTROID_BAND_M: f64 = 0.006;
+/// Least room the oracle leaves between each open pad and what it closes round (m): the points it
+/// measures from are a pixel (5 to 9 mm) apart, so their extremes may fall short of the outline.
+pub const PAD_ROOM_M: f64 = 0.001;
 
 /// Steepest outline the pads may meet (degrees from square to the closing direction): inside the
 /// friction cone of the softest pair (atan 0.8 is 39 degrees), with room for pixel steps. Beyond it a
@@ -110,6 +117,17 @@ fn width_px(pixels: &[(f64, f64)], point: (f64, f64), angle_deg: f64) -> f64 {
     chord_px(pixels, point, angle_deg, 0.0, 2.0).map_or(0.0, |(lo, hi)| hi - lo + 1.0)
 }
 
+/// Middle of the section along `angle_deg` through `point` (pixels along that direction from
+/// `point`): the mean of the middles of the lines one pixel apart across a 2-px slab either side, so
+/// the pixel steps of a slanted outline average out.
+fn section_mid_px(pixels: &[(f64, f64)], point: (f64, f64), angle_deg: f64) -> Option<f64> {
+    let mids: Vec<f64> = (-2..=2)
+        .filter_map(|k| chord_px(pixels, point, angle_deg, k as f64, 0.5))
+        .map(|(lo, hi)| 0.5 * (lo + hi))
+        .collect();
+    (!mids.is_empty()).then(|| mids.iter().sum::<f64>() / mids.len() as f64)
+}
+
 /// The steepest angle (degrees) between the closing direction and the object's outline where either
 /// pad meets it, from the outline's slope between lines [`OUTLINE_PROBE_PX`] to either side: 0 for
 /// faces square to the closing direction, near 90 for a pad that would land on a corner or on the
@@ -180,6 +198,7 @@ pub fn candidates_with(
         propose(
             obs,
             camera,
+            mask_id,
             &top,
             &whole,
             check_clearance,
@@ -205,6 +224,7 @@ pub fn candidates_with(
         propose(
             obs,
             camera,
+            mask_id,
             &whole,
             &whole,
             check_clearance,
@@ -223,6 +243,7 @@ pub fn candidates_with(
 fn propose(
     obs: &Observation,
     camera: &Camera,
+    mask_id: u32,
     axis_pixels: &[(f64, f64)],
     whole: &[(f64, f64)],
     check_clearance: bool,
@@ -296,16 +317,18 @@ fn propose(
                     continue;
                 };
                 let (s, c) = angle.to_radians().sin_cos();
-                let mid = 0.5 * (lo + hi);
-                let (px, py) = ((px + mid * c).round(), (py + mid * s).round());
+                // Sub-pixel: a pixel is about 8 mm at the tote's depth, and a lying chips can leaves
+                // the open pads 5 mm either side, so rounding the centre would put a pad on it.
+                let mid = section_mid_px(&pixels, (px, py), angle).unwrap_or(0.5 * (lo + hi));
+                let (cx, cy) = (px + mid * c, py + mid * s);
+                let (px, py) = (cx.round(), cy.round());
                 // The centre of a hollow section (a clamp's jaws) can be off the object.
                 if !pixels.contains(&(px, py)) {
                     continue;
                 }
-                if out
-                    .iter()
-                    .any(|c| c.grasp.x == px && c.grasp.y == py && c.grasp.angle_deg == angle)
-                {
+                if out.iter().any(|c| {
+                    c.grasp.x.round() == px && c.grasp.y.round() == py && c.grasp.angle_deg == angle
+                }) {
                     continue;
                 }
                 let width_m = width_px(&pixels, (px, py), angle) * metres_per_px;
@@ -330,7 +353,23 @@ fn propose(
                 {
                     continue;
                 }
-                if check_clearance && !clear_of_gripper(obs, camera, (px, py), angle, depth as f64)
+                // Centre the pads on the object as it stands in the world, and leave both room to
+                // come down beside it.
+                let Some(((cx, cy), round_m)) =
+                    centred_in_world(obs, camera, mask_id, (cx, cy), angle, depth as f64)
+                else {
+                    continue;
+                };
+                if round_m > 2.0 * (FINGER_INNER_M - PAD_ROOM_M) {
+                    continue;
+                }
+                let Ok(depth) = obs.depth_at(cx.round() as i64, cy.round() as i64) else {
+                    continue;
+                };
+                if obs.mask_at(cx.round() as i64, cy.round() as i64).ok() != Some(mask_id) {
+                    continue;
+                }
+                if check_clearance && !clear_of_gripper(obs, camera, (cx, cy), angle, depth as f64)
                 {
                     continue;
                 }
@@ -341,7 +380,7 @@ fn propose(
                     + misalignment / 10.0
                     + width_m * 20.0;
                 out.push(Candidate {
-                    grasp: ImageGrasp::new(px, py, angle),
+                    grasp: ImageGrasp::new(cx, cy, angle),
                     width_m,
                     cost,
                 });
@@ -385,7 +424,10 @@ pub fn next_pick_with(
         obs.mask.iter().copied().filter(|&m| m != 0).collect();
     let mut best: Option<((bool, usize), f32, OraclePick)> = None;
     for id in ids {
-        let list = candidates_with(obs, camera, id, check_clearance);
+        let mut list = candidates_with(obs, camera, id, check_clearance);
+        // An object outside tote 1 (dropped on the floor between the totes, seen at the image's
+        // edge) is lost, not part of the bin: the robot would only push it further.
+        list.retain(|c| grasp_is_over_tote_1(obs, camera, &c.grasp));
         if list.is_empty() {
             continue;
         }
@@ -417,6 +459,14 @@ pub fn next_pick_with(
     best.map(|(_, _, pick)| pick)
 }
 
+/// Whether the grasp's surface point lies over tote 1's floor, between its walls.
+fn grasp_is_over_tote_1(obs: &Observation, camera: &Camera, grasp: &ImageGrasp) -> bool {
+    obs.depth_at(grasp.x as i64, grasp.y as i64)
+        .ok()
+        .and_then(|d| camera.pixel_to_world(grasp.x, grasp.y, d as f64).ok())
+        .is_some_and(|p| Tote::One.is_over(&p))
+}
+
 /// How far the surface at the grasp pixel stands above the pads' lower edge once the tool tip is
 /// where the grasp sequence puts it (m).
 fn pad_contact_height_m(
@@ -431,6 +481,117 @@ fn pad_contact_height_m(
     Some(surface.z - (tool_tip_z(world.position_m.z) - PAD_HALF_HEIGHT_M))
 }
 
+/// Where the grasp sequence puts the tool tip for a grasp at `pixel` (surface at `depth_m`): the
+/// surface point under it (world), the closing direction and its normal in the floor plane, and the
+/// tool tip's height (the homework height rule, then the floor guard).
+fn grasp_frame(
+    camera: &Camera,
+    pixel: (f64, f64),
+    angle_deg: f64,
+    depth_m: f64,
+) -> Option<(
+    nalgebra::Point3<f64>,
+    nalgebra::Vector2<f64>,
+    nalgebra::Vector2<f64>,
+    f64,
+)> {
+    let surface = camera.pixel_to_world(pixel.0, pixel.1, depth_m).ok()?;
+    let grasp = ImageGrasp::new(pixel.0, pixel.1, angle_deg);
+    let world = camera.image_grasp_to_world(&grasp, depth_m).ok()?;
+    let (s, c) = world.yaw_rad.sin_cos();
+    let closing = nalgebra::Vector2::new(c, s);
+    let normal = nalgebra::Vector2::new(-s, c);
+    Some((surface, closing, normal, tool_tip_z(world.position_m.z)))
+}
+
+/// Every pixel within `reach_m` (in the floor plane) of the grasp, as world points, with how far
+/// each lies along and across the closing direction from the surface point under the grasp (m).
+/// Work in the world, not the image: the side of a tall object seen in perspective lies pixels
+/// away from its top in the image but under it in the world.
+fn world_points_near(
+    obs: &Observation,
+    camera: &Camera,
+    pixel: (f64, f64),
+    depth_m: f64,
+    frame: &(
+        nalgebra::Point3<f64>,
+        nalgebra::Vector2<f64>,
+        nalgebra::Vector2<f64>,
+        f64,
+    ),
+    reach_m: f64,
+) -> Vec<(u32, nalgebra::Point3<f64>, f64, f64)> {
+    let (surface, closing, normal, _) = frame;
+    // The nearest surface the camera could see is well above the grasp's: pixels are smallest there.
+    let m_per_px = (0.5 * depth_m) / camera.intrinsics.fx_px;
+    let reach_px = (reach_m / m_per_px).ceil() as i64 + 1;
+    let (x0, y0) = (pixel.0.round() as i64, pixel.1.round() as i64);
+    let mut out = Vec::new();
+    for y in y0 - reach_px..=y0 + reach_px {
+        for x in x0 - reach_px..=x0 + reach_px {
+            let (Ok(d), Ok(id)) = (obs.depth_at(x, y), obs.mask_at(x, y)) else {
+                continue;
+            };
+            let Ok(p) = camera.pixel_to_world(x as f64, y as f64, d as f64) else {
+                continue;
+            };
+            let offset = nalgebra::Vector2::new(p.x - surface.x, p.y - surface.y);
+            if offset.norm() <= reach_m {
+                out.push((id, p, offset.dot(closing), offset.dot(normal)));
+            }
+        }
+    }
+    out
+}
+
+/// The grasp on object `mask_id` moved along its closing direction to the middle of what the open
+/// pads would close round, measured in the world from the object's visible points above the pads'
+/// lower edge within a pad's width of the closing line; with the width the pads must clear (m).
+///
+/// The middle is the centroid of the object's highest points there (its top within
+/// [`TOP_CENTROID_BAND_M`]): a lid, a lying can's crown or a box's face lies symmetric about the
+/// middle and is never hidden, while the side of a can facing away from the camera is, so the
+/// extremes of what is visible would put the far pad on it. The width is twice the farther
+/// visible extreme from that middle, plus half the spacing of the points (a pixel, 5 to 9 mm).
+/// `None` when the grasp has no usable pixel.
+pub fn centred_in_world(
+    obs: &Observation,
+    camera: &Camera,
+    mask_id: u32,
+    pixel: (f64, f64),
+    angle_deg: f64,
+    depth_m: f64,
+) -> Option<((f64, f64), f64)> {
+    let frame = grasp_frame(camera, pixel, angle_deg, depth_m)?;
+    let pad_bottom = frame.3 - PAD_HALF_HEIGHT_M;
+    let points: Vec<(f64, f64, f64)> =
+        world_points_near(obs, camera, pixel, depth_m, &frame, FINGER_OUTER_M)
+            .into_iter()
+            .filter(|&(id, p, _, across)| {
+                id == mask_id && p.z > pad_bottom && across.abs() <= FINGER_WIDTH_M / 2.0
+            })
+            .map(|(_, p, along, _)| (p.z, along, (camera.camera_from_world() * p).z))
+            .collect();
+    let top_z = points.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max);
+    let crown: Vec<f64> = (points.iter())
+        .filter(|p| p.0 >= top_z - TOP_CENTROID_BAND_M)
+        .map(|p| p.1)
+        .collect();
+    if crown.is_empty() {
+        return None;
+    }
+    let mid = crown.iter().sum::<f64>() / crown.len() as f64;
+    let half_m = (points.iter()).fold(0.0f64, |h, p| h.max((p.1 - mid).abs()));
+    let spacing_m = (points.iter()).fold(0.0f64, |s, p| s.max(p.2 / camera.intrinsics.fx_px));
+    let centre = nalgebra::Point3::new(
+        frame.0.x + mid * frame.1.x,
+        frame.0.y + mid * frame.1.y,
+        frame.0.z,
+    );
+    let moved = camera.world_to_pixel(&centre).ok()?;
+    Some(((moved.x, moved.y), 2.0 * half_m + 0.5 * spacing_m))
+}
+
 /// Whether the descending gripper clears everything the depth image shows: nothing under the palm rail
 /// reaches it, and nothing where the open fingers come down stands above the pads' lower edge.
 pub fn clear_of_gripper(
@@ -440,44 +601,20 @@ pub fn clear_of_gripper(
     angle_deg: f64,
     depth_m: f64,
 ) -> bool {
-    // The tool tip where the grasp sequence will put it: the homework height rule, then the floor guard.
-    let grasp = ImageGrasp::new(pixel.0, pixel.1, angle_deg);
-    let Ok(world) = camera.image_grasp_to_world(&grasp, depth_m) else {
+    let Some(frame) = grasp_frame(camera, pixel, angle_deg, depth_m) else {
         return false;
     };
-    let tip_z = tool_tip_z(world.position_m.z);
+    let tip_z = frame.3;
     let palm_bottom = tip_z + PALM_ABOVE_TIP_M - 0.005;
     let finger_bottom = tip_z - PAD_HALF_HEIGHT_M + 0.01;
-    let (s, c) = angle_deg.to_radians().sin_cos();
-    // Closing axis in the world is the image direction mapped by the camera: work in the image plane,
-    // with metres per pixel at the grasp depth.
-    let m_per_px = depth_m / camera.intrinsics.fx_px;
-    let reach_px = (RAIL_LENGTH_M / 2.0 / m_per_px).ceil() as i64 + 1;
-    let (x0, y0) = (pixel.0.round() as i64, pixel.1.round() as i64);
-    for dy in -reach_px..=reach_px {
-        for dx in -reach_px..=reach_px {
-            let (x, y) = (x0 + dx, y0 + dy);
-            let (Ok(d), Ok(_)) = (obs.depth_at(x, y), obs.mask_at(x, y)) else {
-                continue;
-            };
-            let along = (dx as f64 * c + dy as f64 * s) * m_per_px;
-            let across = (-dx as f64 * s + dy as f64 * c) * m_per_px;
-            let Ok(p) = camera.pixel_to_world(x as f64, y as f64, d as f64) else {
-                continue;
-            };
-            let under_rail =
-                along.abs() <= RAIL_LENGTH_M / 2.0 && across.abs() <= RAIL_WIDTH_M / 2.0;
-            if under_rail && p.z > palm_bottom {
-                return false;
-            }
-            let under_finger = (FINGER_INNER_M..=FINGER_OUTER_M).contains(&along.abs())
-                && across.abs() <= FINGER_WIDTH_M / 2.0;
-            if under_finger && p.z > finger_bottom {
-                return false;
-            }
-        }
-    }
-    true
+    let reach_m = (RAIL_LENGTH_M / 2.0).hypot(RAIL_WIDTH_M / 2.0);
+    let points = world_points_near(obs, camera, pixel, depth_m, &frame, reach_m);
+    points.into_iter().all(|(_, p, along, across)| {
+        let under_rail = along.abs() <= RAIL_LENGTH_M / 2.0 && across.abs() <= RAIL_WIDTH_M / 2.0;
+        let under_finger = (FINGER_INNER_M..=FINGER_OUTER_M).contains(&along.abs())
+            && across.abs() <= FINGER_WIDTH_M / 2.0;
+        !(under_rail && p.z > palm_bottom || under_finger && p.z > finger_bottom)
+    })
 }
 
 #[cfg(test)]
@@ -641,6 +778,23 @@ mod tests {
         );
         let c = candidates_with(&clamp, &camera, 1, false);
         assert!(c.iter().any(|k| k.cost < NOT_SQUARE_COST), "{c:?}");
+    }
+
+    #[test]
+    fn objects_outside_tote_1_are_not_picked() {
+        // The homework camera sees about 0.58 m either side of tote 1's centre at floor depth; the
+        // tote's inner walls are 0.3175 m and 0.425 m from it. A block in the image's corner lies on
+        // the floor outside the tote.
+        let camera = Camera::homework_top_down();
+        let block = |cx: f64, cy: f64| {
+            object(
+                move |x, y| (x - cx).abs() <= 2.0 && (y - cy).abs() <= 2.0,
+                0.645,
+            )
+        };
+        assert!(next_pick(&block(64.0, 64.0), &camera, &[]).is_some());
+        assert!(next_pick(&block(3.0, 3.0), &camera, &[]).is_none());
+        assert!(next_pick(&block(64.0, 2.0), &camera, &[]).is_none());
     }
 
     #[test]

@@ -2,6 +2,7 @@
 //! per object from the bin's history, so the next attempt tries another candidate or another object.
 
 use super::{Choice, Explanation, Policy, PolicyError, PolicyView};
+use crate::grasp::ImageGrasp;
 use crate::oracle;
 
 /// The oracle. It keeps no state of its own: what failed comes from the history it is shown.
@@ -10,6 +11,8 @@ pub struct OraclePolicy {
     /// When no candidate clears the gripper, try candidates that do not (a last resort in clutter,
     /// where the fingers may shove neighbours aside).
     without_clearance_last: bool,
+    /// Round the grasp to whole pixels, as a person's clicks are (the homework's labels.json).
+    whole_pixels: bool,
 }
 
 impl Default for OraclePolicy {
@@ -23,13 +26,15 @@ impl OraclePolicy {
     pub fn bin_picker() -> Self {
         Self {
             without_clearance_last: true,
+            whole_pixels: false,
         }
     }
 
-    /// Only candidates that clear the gripper (the homework labeling's oracle).
+    /// Only candidates that clear the gripper, at whole pixels (the homework labeling's oracle).
     pub fn clear_candidates_only() -> Self {
         Self {
             without_clearance_last: false,
+            whole_pixels: true,
         }
     }
 
@@ -71,8 +76,16 @@ impl Policy for OraclePolicy {
             return Ok(None);
         };
         let candidate = pick.candidate();
+        let grasp = match self.whole_pixels {
+            true => ImageGrasp::new(
+                candidate.grasp.x.round(),
+                candidate.grasp.y.round(),
+                candidate.grasp.angle_deg,
+            ),
+            false => candidate.grasp,
+        };
         Ok(Some(Choice {
-            grasp: candidate.grasp,
+            grasp,
             score: None,
             target_mask: Some(pick.mask_id),
             skipped_picks: 0,

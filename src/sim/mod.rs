@@ -525,6 +525,49 @@ impl Sim {
             })
     }
 
+    /// What presses which object down, and where: one line per robot part and object, with the
+    /// vertical force (N) and the highest solver contact point (world z, m). For debugging descents
+    /// stopped by [`params::DESCENT_FORCE_LIMIT_N`].
+    pub fn vertical_push_report(&self) -> String {
+        let parts = (self.arm.colliders.iter().map(|&c| ("arm".to_string(), c)))
+            .chain(
+                self.gripper
+                    .palm_colliders
+                    .iter()
+                    .map(|&c| ("palm".to_string(), c)),
+            )
+            .chain(
+                (self.gripper.finger_colliders.iter().enumerate())
+                    .flat_map(|(k, cs)| cs.iter().map(move |&c| (format!("finger {k}"), c))),
+            );
+        let mut out = String::new();
+        for (what, c) in parts {
+            for pair in self.world.narrow_phase.contact_pairs_with(c) {
+                let other = if pair.collider1 == c {
+                    pair.collider2
+                } else {
+                    pair.collider1
+                };
+                let Some(o) = self.objects.iter().find(|o| o.colliders.contains(&other)) else {
+                    continue;
+                };
+                let push_n = convert::to_vector3(pair.total_impulse()).z.abs() / DT_S;
+                if push_n < 1.0 {
+                    continue;
+                }
+                let top_z = (pair.manifolds().iter())
+                    .flat_map(|m| m.data.solver_contacts.iter())
+                    .map(|sc| sc.anchor1.z)
+                    .fold(f32::NEG_INFINITY, f32::max);
+                out += &format!(
+                    "{what} presses {} down {push_n:.0} N, contact at z {top_z:.3} m\n",
+                    o.name
+                );
+            }
+        }
+        out
+    }
+
     /// Which arm or palm collider touches which object, with the collider's height: for debugging
     /// descents that end in a collision.
     pub fn arm_contact_report(&self) -> String {

@@ -416,7 +416,8 @@ impl Task {
             t_s,
             push_n = sim.vertical_push_on_objects_n(),
             flange_z_m = here.translation.z,
-            "the descent pressed an object down: stopping it here"
+            "the descent pressed an object down: stopping it here\n{}",
+            sim.vertical_push_report()
         );
         self.touched_on_descent |= sim.arm_touches_object();
         self.segments.pop_front();
