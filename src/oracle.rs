@@ -47,6 +47,17 @@ pub const SOLID_FILL: f64 = 0.7;
 /// for misalignment and 1.6 for width), so these come last.
 pub const NOT_SQUARE_COST: f64 = 100.0;
 
+/// How the oracle searches for grasps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Search {
+    /// Keep only grasps whose descending gripper clears everything the depth image shows.
+    pub check_clearance: bool,
+    /// Besides the 8 rotation bins, close exactly across the object's long axis (the robot turns its
+    /// wrist to any angle; a 0.077 m foam brick fits the 0.085 m jaw only within a few degrees of
+    /// square, and the nearest bin can be 11 degrees off). Labels stay on the bins.
+    pub free_angle: bool,
+}
+
 /// A proposed grasp with the width it would close across.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Candidate {
@@ -177,7 +188,11 @@ fn top_fits_jaw(obs: &Observation, camera: &Camera, top: &[(f64, f64)]) -> bool 
 /// Candidate grasps on object `mask_id`, best first: points along the object's long axis, each closing
 /// across it in the nearest rotation bins, kept when the section fits the gripper.
 pub fn candidates(obs: &Observation, camera: &Camera, mask_id: u32) -> Vec<Candidate> {
-    candidates_with(obs, camera, mask_id, true)
+    let search = Search {
+        check_clearance: true,
+        free_angle: false,
+    };
+    candidates_with(obs, camera, mask_id, search)
 }
 
 /// [`candidates`], optionally without the gripper-clearance check (a last resort in clutter, where the
@@ -186,7 +201,7 @@ pub fn candidates_with(
     obs: &Observation,
     camera: &Camera,
     mask_id: u32,
-    check_clearance: bool,
+    search: Search,
 ) -> Vec<Candidate> {
     let whole = object_top_pixels_within(obs, mask_id, f64::INFINITY);
     let top = object_top_pixels(obs, mask_id);
@@ -201,7 +216,7 @@ pub fn candidates_with(
             mask_id,
             &top,
             &whole,
-            check_clearance,
+            search,
             0.0,
             |_| top.clone(),
             &mut out,
@@ -222,15 +237,7 @@ pub fn candidates_with(
                 .collect()
         };
         propose(
-            obs,
-            camera,
-            mask_id,
-            &whole,
-            &whole,
-            check_clearance,
-            5.0,
-            local,
-            &mut out,
+            obs, camera, mask_id, &whole, &whole, search, 5.0, local, &mut out,
         );
     }
     out.sort_by(|a, b| a.cost.total_cmp(&b.cost));
@@ -246,7 +253,7 @@ fn propose(
     mask_id: u32,
     axis_pixels: &[(f64, f64)],
     whole: &[(f64, f64)],
-    check_clearance: bool,
+    search: Search,
     penalty: f64,
     section: impl Fn(f64) -> Vec<(f64, f64)>,
     out: &mut Vec<Candidate>,
@@ -308,10 +315,13 @@ fn propose(
             let across = major + 90.0;
             // Every rotation, nearest to across the long axis first: a round object has no long axis,
             // and a box may fit the jaw both ways.
-            for offset_bins in [0i32, 1, -1, 2, -2, 3, -3, 4] {
+            let exact = search.free_angle.then_some(across.rem_euclid(180.0));
+            let bins = [0i32, 1, -1, 2, -2, 3, -3, 4].map(|offset_bins| {
                 let nearest = ((across.rem_euclid(180.0) / BIN_DEG).round() as i32 + offset_bins)
                     .rem_euclid(ROTATION_BINS as i32);
-                let angle = bin_angle_deg(nearest as usize);
+                bin_angle_deg(nearest as usize)
+            });
+            for angle in exact.into_iter().chain(bins) {
                 // The fingers close symmetrically: centre the grasp on the section, not on the axis.
                 let Some((lo, hi)) = chord_px(&pixels, (px, py), angle, 0.0, 2.0) else {
                     continue;
@@ -369,7 +379,8 @@ fn propose(
                 if obs.mask_at(cx.round() as i64, cy.round() as i64).ok() != Some(mask_id) {
                     continue;
                 }
-                if check_clearance && !clear_of_gripper(obs, camera, (cx, cy), angle, depth as f64)
+                if search.check_clearance
+                    && !clear_of_gripper(obs, camera, (cx, cy), angle, depth as f64)
                 {
                     continue;
                 }
@@ -407,9 +418,19 @@ impl OraclePick {
 /// on least come first, then the one whose top is highest (least likely to be buried); on an object that
 /// failed `k` times it takes its `k`-th candidate (wrapping round). `failures[id]` counts failures on
 /// mask id `id`. When no grasp clears the gripper, it tries again without the clearance check.
-pub fn next_pick(obs: &Observation, camera: &Camera, failures: &[usize]) -> Option<OraclePick> {
-    next_pick_with(obs, camera, failures, true)
-        .or_else(|| next_pick_with(obs, camera, failures, false))
+/// `free_angle` as in [`Search`].
+pub fn next_pick(
+    obs: &Observation,
+    camera: &Camera,
+    failures: &[usize],
+    free_angle: bool,
+) -> Option<OraclePick> {
+    let search = |check_clearance| Search {
+        check_clearance,
+        free_angle,
+    };
+    next_pick_with(obs, camera, failures, search(true))
+        .or_else(|| next_pick_with(obs, camera, failures, search(false)))
 }
 
 /// [`next_pick`] with or without the gripper-clearance check, and no fallback (the homework
@@ -418,13 +439,13 @@ pub fn next_pick_with(
     obs: &Observation,
     camera: &Camera,
     failures: &[usize],
-    check_clearance: bool,
+    search: Search,
 ) -> Option<OraclePick> {
     let ids: std::collections::BTreeSet<u32> =
         obs.mask.iter().copied().filter(|&m| m != 0).collect();
     let mut best: Option<((bool, usize), f32, OraclePick)> = None;
     for id in ids {
-        let mut list = candidates_with(obs, camera, id, check_clearance);
+        let mut list = candidates_with(obs, camera, id, search);
         // An object outside tote 1 (dropped on the floor between the totes, seen at the image's
         // edge) is lost, not part of the bin: the robot would only push it further.
         list.retain(|c| grasp_is_over_tote_1(obs, camera, &c.grasp));
@@ -621,6 +642,11 @@ pub fn clear_of_gripper(
 mod tests {
     use super::*;
 
+    const NO_CLEARANCE: Search = Search {
+        check_clearance: false,
+        free_angle: false,
+    };
+
     fn bar(angle_deg: f64) -> Observation {
         // A 40 x 6 px bar centred at (64, 64), long axis at `angle_deg`, 5 cm proud of the floor.
         let (s, c) = angle_deg.to_radians().sin_cos();
@@ -759,7 +785,7 @@ mod tests {
             |x, y| (x - 64.0).powi(2) + (y - 64.0).powi(2) <= 5.9f64.powi(2),
             0.645,
         );
-        assert!(candidates_with(&lid, &camera, 1, false).is_empty());
+        assert!(candidates_with(&lid, &camera, 1, NO_CLEARANCE).is_empty());
         // A lid 0.06 m across fits.
         let small = object(
             |x, y| (x - 64.0).powi(2) + (y - 64.0).powi(2) <= 3.6f64.powi(2),
@@ -776,7 +802,7 @@ mod tests {
             },
             0.645,
         );
-        let c = candidates_with(&clamp, &camera, 1, false);
+        let c = candidates_with(&clamp, &camera, 1, NO_CLEARANCE);
         assert!(c.iter().any(|k| k.cost < NOT_SQUARE_COST), "{c:?}");
     }
 
@@ -792,9 +818,9 @@ mod tests {
                 0.645,
             )
         };
-        assert!(next_pick(&block(64.0, 64.0), &camera, &[]).is_some());
-        assert!(next_pick(&block(3.0, 3.0), &camera, &[]).is_none());
-        assert!(next_pick(&block(64.0, 2.0), &camera, &[]).is_none());
+        assert!(next_pick(&block(64.0, 64.0), &camera, &[], false).is_some());
+        assert!(next_pick(&block(3.0, 3.0), &camera, &[], false).is_none());
+        assert!(next_pick(&block(64.0, 2.0), &camera, &[], false).is_none());
     }
 
     #[test]

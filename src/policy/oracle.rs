@@ -11,7 +11,8 @@ pub struct OraclePolicy {
     /// When no candidate clears the gripper, try candidates that do not (a last resort in clutter,
     /// where the fingers may shove neighbours aside).
     without_clearance_last: bool,
-    /// Round the grasp to whole pixels, as a person's clicks are (the homework's labels.json).
+    /// Round the grasp to whole pixels and keep it on the 8 rotation bins, as a person's labels are
+    /// (the homework's labels.json).
     whole_pixels: bool,
 }
 
@@ -65,8 +66,14 @@ impl Policy for OraclePolicy {
         let failures = Self::failures(view);
         let (obs, camera) = (view.observation, view.camera);
         let pick = match self.without_clearance_last {
-            true => oracle::next_pick(obs, camera, &failures),
-            false => oracle::next_pick_with(obs, camera, &failures, true),
+            true => oracle::next_pick(obs, camera, &failures, !self.whole_pixels),
+            false => {
+                let search = oracle::Search {
+                    check_clearance: true,
+                    free_angle: !self.whole_pixels,
+                };
+                oracle::next_pick_with(obs, camera, &failures, search)
+            }
         };
         let Some(pick) = pick else {
             tracing::debug!(
