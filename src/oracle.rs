@@ -26,8 +26,8 @@ pub const FINGER_WIDTH_M: f64 = 0.022;
 
 /// Depth of the band of an object's highest points whose centroid centres the grasp (m).
 pub const TOP_CENTROID_BAND_M: f64 = 0.006;
-/// Least room the oracle leaves between each open pad and what it closes round (m): the points it
-/// measures from are a pixel (5 to 9 mm) apart, so their extremes may fall short of the outline.
+/// Least room the oracle leaves between each open pad and what it closes round (m), beyond the
+/// half-pixel it adds to the measured width: a 0.079 m chips can leaves the 0.085 m jaw 3 mm a side.
 pub const PAD_ROOM_M: f64 = 0.001;
 
 /// Steepest outline the pads may meet (degrees from square to the closing direction): inside the
@@ -502,27 +502,30 @@ fn pad_contact_height_m(
     Some(surface.z - (tool_tip_z(world.position_m.z) - PAD_HALF_HEIGHT_M))
 }
 
-/// Where the grasp sequence puts the tool tip for a grasp at `pixel` (surface at `depth_m`): the
-/// surface point under it (world), the closing direction and its normal in the floor plane, and the
-/// tool tip's height (the homework height rule, then the floor guard).
-fn grasp_frame(
-    camera: &Camera,
-    pixel: (f64, f64),
-    angle_deg: f64,
-    depth_m: f64,
-) -> Option<(
-    nalgebra::Point3<f64>,
-    nalgebra::Vector2<f64>,
-    nalgebra::Vector2<f64>,
-    f64,
-)> {
-    let surface = camera.pixel_to_world(pixel.0, pixel.1, depth_m).ok()?;
-    let grasp = ImageGrasp::new(pixel.0, pixel.1, angle_deg);
-    let world = camera.image_grasp_to_world(&grasp, depth_m).ok()?;
-    let (s, c) = world.yaw_rad.sin_cos();
-    let closing = nalgebra::Vector2::new(c, s);
-    let normal = nalgebra::Vector2::new(-s, c);
-    Some((surface, closing, normal, tool_tip_z(world.position_m.z)))
+/// Where the grasp sequence puts the tool tip for a grasp, in the world.
+struct GraspFrame {
+    /// The surface point under the grasp pixel.
+    surface: nalgebra::Point3<f64>,
+    /// The closing direction and its normal, in the floor plane.
+    closing: nalgebra::Vector2<f64>,
+    normal: nalgebra::Vector2<f64>,
+    /// The tool tip's height (the homework height rule, then the floor guard).
+    tip_z_m: f64,
+}
+
+impl GraspFrame {
+    fn new(camera: &Camera, pixel: (f64, f64), angle_deg: f64, depth_m: f64) -> Option<Self> {
+        let surface = camera.pixel_to_world(pixel.0, pixel.1, depth_m).ok()?;
+        let grasp = ImageGrasp::new(pixel.0, pixel.1, angle_deg);
+        let world = camera.image_grasp_to_world(&grasp, depth_m).ok()?;
+        let (s, c) = world.yaw_rad.sin_cos();
+        Some(Self {
+            surface,
+            closing: nalgebra::Vector2::new(c, s),
+            normal: nalgebra::Vector2::new(-s, c),
+            tip_z_m: tool_tip_z(world.position_m.z),
+        })
+    }
 }
 
 /// Every pixel within `reach_m` (in the floor plane) of the grasp, as world points, with how far
@@ -534,15 +537,15 @@ fn world_points_near(
     camera: &Camera,
     pixel: (f64, f64),
     depth_m: f64,
-    frame: &(
-        nalgebra::Point3<f64>,
-        nalgebra::Vector2<f64>,
-        nalgebra::Vector2<f64>,
-        f64,
-    ),
+    frame: &GraspFrame,
     reach_m: f64,
 ) -> Vec<(u32, nalgebra::Point3<f64>, f64, f64)> {
-    let (surface, closing, normal, _) = frame;
+    let GraspFrame {
+        surface,
+        closing,
+        normal,
+        ..
+    } = frame;
     // The nearest surface the camera could see is well above the grasp's: pixels are smallest there.
     let m_per_px = (0.5 * depth_m) / camera.intrinsics.fx_px;
     let reach_px = (reach_m / m_per_px).ceil() as i64 + 1;
@@ -583,8 +586,8 @@ pub fn centred_in_world(
     angle_deg: f64,
     depth_m: f64,
 ) -> Option<((f64, f64), f64)> {
-    let frame = grasp_frame(camera, pixel, angle_deg, depth_m)?;
-    let pad_bottom = frame.3 - PAD_HALF_HEIGHT_M;
+    let frame = GraspFrame::new(camera, pixel, angle_deg, depth_m)?;
+    let pad_bottom = frame.tip_z_m - PAD_HALF_HEIGHT_M;
     let points: Vec<(f64, f64, f64)> =
         world_points_near(obs, camera, pixel, depth_m, &frame, FINGER_OUTER_M)
             .into_iter()
@@ -605,9 +608,9 @@ pub fn centred_in_world(
     let half_m = (points.iter()).fold(0.0f64, |h, p| h.max((p.1 - mid).abs()));
     let spacing_m = (points.iter()).fold(0.0f64, |s, p| s.max(p.2 / camera.intrinsics.fx_px));
     let centre = nalgebra::Point3::new(
-        frame.0.x + mid * frame.1.x,
-        frame.0.y + mid * frame.1.y,
-        frame.0.z,
+        frame.surface.x + mid * frame.closing.x,
+        frame.surface.y + mid * frame.closing.y,
+        frame.surface.z,
     );
     let moved = camera.world_to_pixel(&centre).ok()?;
     Some(((moved.x, moved.y), 2.0 * half_m + 0.5 * spacing_m))
@@ -622,10 +625,10 @@ pub fn clear_of_gripper(
     angle_deg: f64,
     depth_m: f64,
 ) -> bool {
-    let Some(frame) = grasp_frame(camera, pixel, angle_deg, depth_m) else {
+    let Some(frame) = GraspFrame::new(camera, pixel, angle_deg, depth_m) else {
         return false;
     };
-    let tip_z = frame.3;
+    let tip_z = frame.tip_z_m;
     let palm_bottom = tip_z + PALM_ABOVE_TIP_M - 0.005;
     let finger_bottom = tip_z - PAD_HALF_HEIGHT_M + 0.01;
     let reach_m = (RAIL_LENGTH_M / 2.0).hypot(RAIL_WIDTH_M / 2.0);
@@ -821,6 +824,131 @@ mod tests {
         assert!(next_pick(&block(64.0, 64.0), &camera, &[], false).is_some());
         assert!(next_pick(&block(3.0, 3.0), &camera, &[], false).is_none());
         assert!(next_pick(&block(64.0, 2.0), &camera, &[], false).is_none());
+    }
+
+    /// The homework camera's view of a standing can (mask 1) of radius `r` and top height `top_z`
+    /// on the tote floor at world `(cx, cy)`, by casting a ray through every pixel: its lid, the
+    /// side the camera sees in perspective, and the floor.
+    fn standing_can(camera: &Camera, (cx, cy): (f64, f64), r: f64, top_z: f64) -> Observation {
+        use nalgebra::Point2;
+        let floor_z = crate::scene::workcell::TOTE_FLOOR_TOP_M;
+        let (mut mask, mut depth_m) = (vec![0u32; 128 * 128], vec![0f32; 128 * 128]);
+        for y in 0..128 {
+            for x in 0..128 {
+                let pixel = Point2::new(x as f64, y as f64);
+                let (a, b) = (camera.unproject(pixel, 0.1), camera.unproject(pixel, 1.0));
+                let d = b - a;
+                let at = |t: f64| a + d * t;
+                let off =
+                    |p: &nalgebra::Point3<f64>| ((p.x - cx).powi(2) + (p.y - cy).powi(2)).sqrt();
+                let lid = at((top_z - a.z) / d.z);
+                // The side: the nearer root of |a.xy + t d.xy - c| = r.
+                let (ox, oy) = (a.x - cx, a.y - cy);
+                let qa = d.x * d.x + d.y * d.y;
+                let qb = 2.0 * (ox * d.x + oy * d.y);
+                let qc = ox * ox + oy * oy - r * r;
+                let side = (qb * qb - 4.0 * qa * qc >= 0.0)
+                    .then(|| at((-qb - (qb * qb - 4.0 * qa * qc).sqrt()) / (2.0 * qa)))
+                    .filter(|p| (floor_z..=top_z).contains(&p.z));
+                let (hit, id) = if off(&lid) <= r {
+                    (lid, 1)
+                } else if let Some(p) = side {
+                    (p, 1)
+                } else {
+                    (at((floor_z - a.z) / d.z), 0)
+                };
+                mask[y * 128 + x] = id;
+                depth_m[y * 128 + x] = (camera.camera_from_world() * hit).z as f32;
+            }
+        }
+        Observation {
+            width: 128,
+            height: 128,
+            rgb: vec![0; 128 * 128 * 3],
+            depth_m,
+            mask,
+        }
+    }
+
+    #[test]
+    fn grasps_centre_on_a_can_seen_in_perspective() {
+        // A can (radius 0.025 m, 0.15 m tall) 0.3 m off the camera's axis: the image shows its side
+        // beside the lid, toward the image centre, so the middle of what the image shows is off the
+        // can's axis (the section's middle in the image misses it by about 5 mm); the grasp must not
+        // be.
+        let camera = Camera::homework_top_down();
+        let centre = (0.5 + 0.3, 0.0);
+        let top_z = crate::scene::workcell::TOTE_FLOOR_TOP_M + 0.15;
+        let obs = standing_can(&camera, centre, 0.025, top_z);
+        let seen: Vec<(f64, f64)> = (0..obs.mask.len())
+            .filter(|&i| obs.mask[i] == 1)
+            .map(|i| ((i % 128) as f64, (i / 128) as f64))
+            .collect();
+        let n = seen.len() as f64;
+        let image_middle = (
+            seen.iter().map(|p| p.0).sum::<f64>() / n,
+            seen.iter().map(|p| p.1).sum::<f64>() / n,
+        );
+        let axis_px = camera
+            .world_to_pixel(&nalgebra::Point3::new(centre.0, centre.1, top_z))
+            .unwrap();
+        assert!(
+            (image_middle.0 - axis_px.x).hypot(image_middle.1 - axis_px.y) > 0.5,
+            "the side should show: {image_middle:?} against the lid's centre {axis_px:?}"
+        );
+        let c = candidates(&obs, &camera, 1);
+        assert!(!c.is_empty());
+        for k in c.iter().filter(|k| k.cost < NOT_SQUARE_COST) {
+            let depth = obs
+                .depth_at(k.grasp.x.round() as i64, k.grasp.y.round() as i64)
+                .unwrap();
+            let world = camera.image_grasp_to_world(&k.grasp, depth as f64).unwrap();
+            let (s, co) = world.yaw_rad.sin_cos();
+            let (dx, dy) = (world.position_m.x - centre.0, world.position_m.y - centre.1);
+            let along = (dx * co + dy * s).abs();
+            assert!(
+                along <= 0.003,
+                "{k:?}: {along} m off the axis along the closing direction"
+            );
+        }
+    }
+
+    #[test]
+    fn a_free_angle_closes_square_on_a_box_between_bins() {
+        // A 0.06 x 0.09 m box top at depth 0.645 m (8.45 mm a pixel), its short side 11.25 degrees
+        // from the nearest rotation bins: closing on a bin spans 0.06 cos 11.25 + 0.09 sin 11.25 =
+        // 0.076 m, closing square 0.06 m.
+        let camera = Camera::homework_top_down();
+        let (s, c) = (11.25f64).to_radians().sin_cos();
+        let (half_w, half_l) = (0.03 / 0.00845, 0.045 / 0.00845);
+        let brick = object(
+            |x, y| {
+                let (dx, dy) = (x - 64.0, y - 64.0);
+                (dx * c + dy * s).abs() <= half_w && (-dx * s + dy * c).abs() <= half_l
+            },
+            0.645,
+        );
+        let search = |free_angle| Search {
+            check_clearance: true,
+            free_angle,
+        };
+        let on_bins = candidates_with(&brick, &camera, 1, search(false));
+        let free = candidates_with(&brick, &camera, 1, search(true));
+        let (bin_best, free_best) = (on_bins[0], free[0]);
+        assert!(
+            (free_best.grasp.angle_deg - 11.25).abs() < 5.0,
+            "{free_best:?}"
+        );
+        assert!(free_best.cost < NOT_SQUARE_COST, "{free_best:?}");
+        assert!(
+            free_best.width_m < bin_best.width_m - 0.005,
+            "square {free_best:?}, on a bin {bin_best:?}"
+        );
+        assert!(
+            on_bins
+                .iter()
+                .all(|k| k.grasp.nearest_bin() as f64 * BIN_DEG == k.grasp.angle_deg)
+        );
     }
 
     #[test]
