@@ -33,7 +33,9 @@ fn an_oracle_grasp_plays_in_real_time_and_the_next_scene_follows() {
         .observation()
         .clone();
     let camera = pickmap::camera::Camera::homework_top_down();
+    // A click lands on a whole pixel; the oracle's candidates are sub-pixel.
     let best = pickmap::oracle::candidates(&obs, &camera, 1)[0].grasp;
+    let best = pickmap::grasp::ImageGrasp::new(best.x.round(), best.y.round(), best.angle_deg);
     common::gui::click_pixel(&mut h, best.x as u32, best.y as u32);
     for _ in 0..best.nearest_bin() {
         h.key_press(Key::D);
