@@ -10,14 +10,14 @@ use std::sync::mpsc::Receiver;
 use std::thread::JoinHandle;
 
 use egui::Vec2;
-use egui_plot::{Legend, Line, Plot, PlotPoints};
+use egui_plot::{Legend, Line, Plot, Points, uniform_grid_spacer};
 
 use super::texture::TextureSlot;
 use crate::background::spawn_low_priority;
 use crate::model::ModelKind;
 use crate::train::{HeatmapPreview, TrainConfig, TrainError, TrainEvent, train_with_preview};
 use crate::vision::colormap::viridis_image;
-use crate::vision::plot::HistoryPoint;
+use crate::vision::plot::{HistoryPoint, TEST_COLOR, TRAIN_COLOR};
 
 struct Running {
     events: Receiver<TrainEvent>,
@@ -382,28 +382,60 @@ impl TrainPanel {
                 }
             });
         }
-        let plot_size = Vec2::new(ui.available_width().max(300.0), 300.0);
-        ui.label("log10 loss per epoch (train, test) and log10 learning rate");
-        let line = |name: &str, f: fn(&HistoryPoint) -> f64| {
-            let points: PlotPoints = self
-                .history
-                .iter()
+        let width = ui.available_width().max(300.0);
+        let log_series = |f: fn(&HistoryPoint) -> f64| -> Vec<[f64; 2]> {
+            (self.history.iter())
                 .filter(|p| f(p) > 0.0)
                 .map(|p| [p.epoch as f64, f(p).log10()])
-                .collect();
-            Line::new(name.to_string(), points)
+                .collect()
         };
+        let (train, test) = (log_series(|p| p.train_loss), log_series(|p| p.test_loss));
+        let rate = log_series(|p| p.learning_rate);
+        let colour = |c: [u8; 3]| egui::Color32::from_rgb(c[0], c[1], c[2]);
+        let (train_colour, test_colour) = (colour(TRAIN_COLOR), colour(TEST_COLOR));
+        // Both plots share the epoch axis; points as well as lines, so a single epoch shows.
+        let epochs = egui::Id::unique("train panel epochs");
         // No filled background: on a software rasteriser it is a third of the frame.
         Plot::new("loss curves")
             .show_background(false)
             .legend(Legend::default())
-            .width(plot_size.x)
-            .height(plot_size.y)
+            .width(width)
+            .height(240.0)
+            .x_axis_label("epoch")
+            .y_axis_label("log10 loss")
+            .x_grid_spacer(uniform_grid_spacer(|input| epoch_grid_steps(input.bounds)))
+            .x_axis_formatter(|mark, _| whole_epoch_label(mark.value))
+            .link_axis(epochs, [true, false])
             .show(ui, |plot| {
-                plot.line(line("train loss", |p| p.train_loss));
-                plot.line(line("test loss", |p| p.test_loss));
-                plot.line(line("learning rate", |p| p.learning_rate));
+                plot.line(Line::new("train loss", train.clone()).color(train_colour));
+                plot.points(
+                    Points::new("train loss", train)
+                        .color(train_colour)
+                        .radius(3.0),
+                );
+                plot.line(Line::new("test loss", test.clone()).color(test_colour));
+                plot.points(
+                    Points::new("test loss", test)
+                        .color(test_colour)
+                        .radius(3.0),
+                );
             });
+        Plot::new("learning rate")
+            .show_background(false)
+            .width(width)
+            .height(110.0)
+            .x_axis_label("epoch")
+            .y_axis_label("log10 rate")
+            .x_grid_spacer(uniform_grid_spacer(|input| epoch_grid_steps(input.bounds)))
+            .x_axis_formatter(|mark, _| whole_epoch_label(mark.value))
+            .link_axis(epochs, [true, false])
+            .show(ui, |plot| {
+                plot.line(Line::new("learning rate", rate.clone()));
+                plot.points(Points::new("learning rate", rate).radius(3.0));
+            });
+        if let Some(note) = stalled_rate_note(&self.history) {
+            ui.colored_label(egui::Color32::from_rgb(230, 160, 40), note);
+        }
         self.preview_ui(ui);
     }
 
@@ -496,6 +528,40 @@ pub fn read_history(path: &Path) -> Vec<HistoryPoint> {
         .collect()
 }
 
+/// Below this learning rate (per step) an Adam step moves a weight by about that much at most:
+/// training has in effect stopped.
+pub const STALLED_LEARNING_RATE: f64 = 1e-7;
+
+/// Grid steps for an epoch axis spanning `bounds`: whole epochs, about ten lines across.
+fn epoch_grid_steps(bounds: (f64, f64)) -> [f64; 3] {
+    let span = (bounds.1 - bounds.0).abs().max(1.0);
+    let fine = [1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0, 500.0]
+        .into_iter()
+        .find(|&s| span / s <= 10.0)
+        .unwrap_or(1000.0);
+    [fine, fine * 5.0, fine * 10.0]
+}
+
+/// An epoch axis label: whole epochs only.
+fn whole_epoch_label(value: f64) -> String {
+    if value >= 0.0 && value.fract() == 0.0 {
+        format!("{}", value as i64)
+    } else {
+        String::new()
+    }
+}
+
+/// A warning when the schedule has brought the learning rate below [`STALLED_LEARNING_RATE`].
+fn stalled_rate_note(history: &[HistoryPoint]) -> Option<String> {
+    let last = history.last()?;
+    let first = (history.iter()).find(|p| p.learning_rate < STALLED_LEARNING_RATE)?;
+    Some(format!(
+        "the learning rate is {:.1e} since epoch {} (below {STALLED_LEARNING_RATE:.0e}): Adam's steps \
+         move the weights by about that much, so training has in effect stopped",
+        last.learning_rate, first.epoch
+    ))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -527,5 +593,33 @@ mod tests {
             let white = image::Rgb([255, 255, 255]);
             assert_eq!(left == white, k == 2, "tile {k}");
         }
+    }
+
+    #[test]
+    fn epoch_axis_has_whole_steps_and_labels() {
+        assert_eq!(epoch_grid_steps((0.0, 0.0)), [1.0, 5.0, 10.0]);
+        assert_eq!(epoch_grid_steps((0.0, 8.0)), [1.0, 5.0, 10.0]);
+        assert_eq!(epoch_grid_steps((0.0, 101.0)), [20.0, 100.0, 200.0]);
+        assert_eq!(whole_epoch_label(3.0), "3");
+        assert_eq!(whole_epoch_label(0.1), "");
+        assert_eq!(whole_epoch_label(-1.0), "");
+    }
+
+    #[test]
+    fn a_rate_below_anything_that_trains_is_named_with_its_epoch() {
+        let point = |epoch, learning_rate| HistoryPoint {
+            epoch,
+            train_loss: 0.01,
+            test_loss: 0.02,
+            learning_rate,
+        };
+        let healthy = [point(0, 1e-3), point(1, 1e-4)];
+        assert_eq!(stalled_rate_note(&healthy), None);
+        let stalled = [point(0, 1e-3), point(5, 1e-8), point(6, 1e-21)];
+        let note = stalled_rate_note(&stalled).unwrap();
+        assert!(
+            note.contains("1.0e-21") && note.contains("epoch 5"),
+            "{note}"
+        );
     }
 }
