@@ -1,6 +1,6 @@
 //! The label panel in an egui_kittest harness: a click on a known camera pixel, D twice and Enter
 //! hand the core exactly that label; A from 0 gives 157.5; Q confirms like Enter; a failed grasp
-//! leaves the labels unchanged.
+//! leaves the labels unchanged; the banner over the camera names each outcome, failures numbered.
 
 mod common;
 
@@ -67,6 +67,11 @@ fn click_d_d_enter_hands_the_core_that_pixel_at_45_degrees() {
                 vec![ImageGrasp::new(x as f64, y as f64, 45.0)]
             );
             assert!(labels.path().join("YcbHammer_0_rgb.png").is_file());
+            let banner = h.state().label.outcome_banner();
+            assert_eq!(
+                banner,
+                Some(("lifted YcbHammer: label 1 saved".to_string(), true))
+            );
         }
         Some(LabelEvent::Failed { .. }) => assert_eq!(session.labels().total(), 0),
         other => panic!("Enter did not try the grasp: {other:?}"),
@@ -116,8 +121,22 @@ fn a_from_zero_wraps_to_157_5_and_q_confirms_a_failing_grasp() {
     let session = h.state().label.session.as_ref().unwrap();
     assert_eq!(session.labels().total(), 0);
     assert!(!labels.path().join("labels.json").exists());
-    // The same scene comes back for another try, and Esc clears the grasp.
+    // The banner over the camera says so, in red, numbered.
+    let (text, success) = h.state().label.outcome_banner().unwrap();
+    assert!(
+        !success && text.starts_with("attempt 1 on this scene failed"),
+        "{text}"
+    );
+    // The same scene comes back for another try; a second failure reads as a new attempt.
     assert_eq!(session.scene_seed(), Some(0));
+    common::gui::click_pixel(&mut h, x, y);
+    press(&mut h, Key::Q);
+    let (text, success) = h.state().label.outcome_banner().unwrap();
+    assert!(
+        !success && text.starts_with("attempt 2 on this scene failed"),
+        "{text}"
+    );
+    // Esc clears a grasp.
     common::gui::click_pixel(&mut h, x, y);
     press(&mut h, Key::Escape);
     assert_eq!(pending(&h), None);

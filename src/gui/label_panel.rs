@@ -41,6 +41,8 @@ pub struct LabelPanel {
     pub speed: f32,
     pub animate: bool,
     last_event: Option<LabelEvent>,
+    /// Failed attempts on the scene shown now (a failed grasp brings the same scene back).
+    failures_on_scene: usize,
     prediction: Option<(AffordancePrediction, String)>,
     predicted: Option<ImageGrasp>,
     model_kind: ModelKind,
@@ -107,6 +109,7 @@ impl LabelPanel {
             heatmaps_dirty: false,
             confirm_undo: None,
             predicting: None,
+            failures_on_scene: 0,
         }
     }
 
@@ -136,10 +139,42 @@ impl LabelPanel {
                     self.note(r);
                     return;
                 }
-                self.last_event = Some(event);
+                self.record(event);
             }
             Ok(None) => {}
             Err(e) => self.error = Some(e.to_string()),
+        }
+    }
+
+    /// Keeps the last event and counts failed attempts on the scene shown.
+    fn record(&mut self, event: LabelEvent) {
+        match &event {
+            LabelEvent::Failed { .. } => self.failures_on_scene += 1,
+            LabelEvent::Started => {}
+            _ => self.failures_on_scene = 0,
+        }
+        self.last_event = Some(event);
+    }
+
+    /// What the banner over the camera image says about the last attempt, and whether it
+    /// succeeded: `None` before the first attempt and while the robot moves.
+    pub fn outcome_banner(&self) -> Option<(String, bool)> {
+        match self.last_event.as_ref()? {
+            LabelEvent::Saved { object, index } => {
+                Some((format!("lifted {object}: label {} saved", index + 1), true))
+            }
+            LabelEvent::Failed { reason } => Some((
+                format!(
+                    "attempt {} on this scene failed ({reason}): place another grasp",
+                    self.failures_on_scene
+                ),
+                false,
+            )),
+            LabelEvent::AllDone => Some(("every label is done".into(), true)),
+            LabelEvent::Undone { object, index } => {
+                Some((format!("removed label {object} {}", index + 1), true))
+            }
+            LabelEvent::Started => None,
         }
     }
 
@@ -153,7 +188,7 @@ impl LabelPanel {
                     self.prediction = None;
                     self.predicted = None;
                 }
-                self.last_event = Some(e);
+                self.record(e);
             }
             Ok(None) => {}
             Err(e) => self.error = Some(e.to_string()),
@@ -285,6 +320,7 @@ impl LabelPanel {
         for command in camera_key_commands(ui.ctx()) {
             self.apply(command);
         }
+        let banner = self.outcome_banner();
         let Some(session) = self.session.as_mut() else {
             return;
         };
@@ -305,6 +341,17 @@ impl LabelPanel {
         ui.horizontal_top(|ui| {
             ui.vertical(|ui| {
                 ui.heading(&progress);
+                // The last attempt's outcome, unmistakable: green for a saved label, red for a
+                // failure, numbered so a repeated failure reads as a new attempt.
+                let (text, fill) = match &banner {
+                    Some((text, true)) => (text.clone(), Color32::from_rgb(30, 120, 50)),
+                    Some((text, false)) => (text.clone(), Color32::from_rgb(150, 35, 35)),
+                    None if session.is_running() => ("the robot is trying the grasp".into(), Color32::from_gray(60)),
+                    None => ("place a grasp and press Q or Enter".into(), Color32::from_gray(60)),
+                };
+                egui::Frame::new().fill(fill).inner_margin(6.0).corner_radius(4.0).show(ui, |ui| {
+                    ui.colored_label(Color32::WHITE, egui::RichText::new(text).strong());
+                });
                 if let Some(t) = self.camera_texture.get() {
                     // The prediction in green under the grasp being placed in red: both stay visible.
                     let shown: Vec<_> = (self.predicted.map(|g| (g, Color32::GREEN)).into_iter())
