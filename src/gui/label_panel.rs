@@ -10,6 +10,7 @@ use super::camera_view::{camera_key_commands, camera_view};
 use super::checkpoint_field::{checkpoint_field, chosen_checkpoint};
 use super::scene_view::SceneView;
 use super::texture::TextureSlot;
+use super::train_panel::strip_maximum;
 use crate::background::spawn_low_priority;
 use crate::grasp::{ImageGrasp, ROTATION_BINS, bin_angle_deg};
 use crate::model::predict::{AffordancePrediction, Prediction, predict};
@@ -457,8 +458,10 @@ impl LabelPanel {
             return;
         };
         ui.separator();
+        let top = strip_maximum(&p.heatmaps);
         ui.label(format!(
-            "affordance maps of {source}: best bin {} ({} deg), value {:.3}",
+            "affordance maps of {source}: best bin {} ({} deg), value {:.3}; colours span 0 to the \
+             maps' maximum, {top:.3}",
             p.bin,
             bin_angle_deg(p.bin),
             p.affordance
@@ -468,7 +471,7 @@ impl LabelPanel {
         ui.horizontal(|ui| {
             for k in 0..ROTATION_BINS {
                 if upload {
-                    let img = viridis_image(&p.heatmaps[k], p.width, p.height, 0.0, 1.0);
+                    let img = viridis_image(&p.heatmaps[k], p.width, p.height, 0.0, top);
                     self.heatmap_textures[k].set_rgb(ui.ctx(), &format!("heatmap {k}"), &img, true);
                 }
                 if let Some(t) = self.heatmap_textures[k].get() {

@@ -457,10 +457,12 @@ impl TrainPanel {
             }
             match &self.preview {
                 Some(p) => ui.label(format!(
-                    "(showing image {} of {} after epoch {}; a new choice shows after the next epoch)",
+                    "(showing image {} of {} after epoch {}; a new choice shows after the next epoch; \
+                     colours span 0 to the strip's maximum, {:.3})",
                     p.test_index,
                     p.test_count,
-                    p.epoch
+                    p.epoch,
+                    strip_maximum(&p.heatmaps)
                 )),
                 None => ui.label("(appears after the first epoch of an affordance run)"),
             };
@@ -484,11 +486,22 @@ impl TrainPanel {
     }
 }
 
-/// The 8 heat maps side by side (viridis, 4 px dark gaps), the label's bin framed in white.
+/// The largest value of the 8 heat maps (at least a small positive floor): the colour scale's top,
+/// so maps whose peaks are 0.2 are not near-uniform purple, and rotations stay comparable.
+pub fn strip_maximum(heatmaps: &[Vec<f32>]) -> f32 {
+    (heatmaps.iter().flatten())
+        .copied()
+        .filter(|v| v.is_finite())
+        .fold(1e-6f32, f32::max)
+}
+
+/// The 8 heat maps side by side (viridis from 0 to [`strip_maximum`], 4 px dark gaps), the label's
+/// bin framed in white.
 pub fn heatmap_strip(p: &HeatmapPreview) -> image::RgbImage {
     const GAP: u32 = 4;
     let (w, h) = (p.width, p.height);
     let n = p.heatmaps.len() as u32;
+    let top = strip_maximum(&p.heatmaps);
     let mut strip =
         image::RgbImage::from_pixel(n * (w + GAP) + GAP, h + 2 * GAP, image::Rgb([20, 20, 20]));
     for (k, map) in p.heatmaps.iter().enumerate() {
@@ -501,7 +514,7 @@ pub fn heatmap_strip(p: &HeatmapPreview) -> image::RgbImage {
         }
         image::imageops::replace(
             &mut strip,
-            &viridis_image(map, w, h, 0.0, 1.0),
+            &viridis_image(map, w, h, 0.0, top),
             x0 as i64,
             GAP as i64,
         );
@@ -621,5 +634,24 @@ mod tests {
             note.contains("1.0e-21") && note.contains("epoch 5"),
             "{note}"
         );
+    }
+
+    #[test]
+    fn the_strip_is_scaled_to_its_maximum() {
+        let heatmaps: Vec<Vec<f32>> = (0..8).map(|k| vec![0.2 * k as f32 / 7.0; 4]).collect();
+        assert!((strip_maximum(&heatmaps) - 0.2).abs() < 1e-6);
+        let strip = heatmap_strip(&HeatmapPreview {
+            epoch: 0,
+            test_index: 0,
+            test_count: 1,
+            label_bin: 0,
+            width: 2,
+            height: 2,
+            heatmaps: heatmaps.clone(),
+        });
+        // The map that reaches the maximum gets the top colour of the scale.
+        let top = viridis_image(&[1.0], 1, 1, 0.0, 1.0);
+        assert_eq!(strip.get_pixel(4 + 7 * 6, 4), top.get_pixel(0, 0));
+        assert_eq!(strip_maximum(&[vec![f32::NAN, 0.0]]), 1e-6);
     }
 }
