@@ -327,8 +327,8 @@ fn propose(
                     continue;
                 };
                 let (s, c) = angle.to_radians().sin_cos();
-                // Sub-pixel: a pixel is about 8 mm at the tote's depth, and a lying chips can leaves
-                // the open pads 5 mm either side, so rounding the centre would put a pad on it.
+                // The middle of the image section, sub-pixel: where the checks on the section below
+                // look, before [`centred_in_world`] moves the grasp to the object's middle.
                 let mid = section_mid_px(&pixels, (px, py), angle).unwrap_or(0.5 * (lo + hi));
                 let (cx, cy) = (px + mid * c, py + mid * s);
                 let (px, py) = (cx.round(), cy.round());
@@ -480,12 +480,10 @@ pub fn next_pick_with(
     best.map(|(_, _, pick)| pick)
 }
 
-/// Whether the grasp's surface point lies over tote 1's floor, between its walls.
+/// Whether the grasp's point lies over tote 1's floor, between its walls.
 fn grasp_is_over_tote_1(obs: &Observation, camera: &Camera, grasp: &ImageGrasp) -> bool {
-    obs.depth_at(grasp.x as i64, grasp.y as i64)
-        .ok()
-        .and_then(|d| camera.pixel_to_world(grasp.x, grasp.y, d as f64).ok())
-        .is_some_and(|p| Tote::One.is_over(&p))
+    obs.world_grasp(camera, grasp)
+        .is_ok_and(|w| Tote::One.is_over(&w.position_m))
 }
 
 /// How far the surface at the grasp pixel stands above the pads' lower edge once the tool tip is
@@ -588,13 +586,14 @@ pub fn centred_in_world(
 ) -> Option<((f64, f64), f64)> {
     let frame = GraspFrame::new(camera, pixel, angle_deg, depth_m)?;
     let pad_bottom = frame.tip_z_m - PAD_HALF_HEIGHT_M;
+    let camera_from_world = camera.camera_from_world();
     let points: Vec<(f64, f64, f64)> =
         world_points_near(obs, camera, pixel, depth_m, &frame, FINGER_OUTER_M)
             .into_iter()
             .filter(|&(id, p, _, across)| {
                 id == mask_id && p.z > pad_bottom && across.abs() <= FINGER_WIDTH_M / 2.0
             })
-            .map(|(_, p, along, _)| (p.z, along, (camera.camera_from_world() * p).z))
+            .map(|(_, p, along, _)| (p.z, along, (camera_from_world * p).z))
             .collect();
     let top_z = points.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max);
     let crown: Vec<f64> = (points.iter())
@@ -650,6 +649,17 @@ mod tests {
         free_angle: false,
     };
 
+    /// A 128 x 128 observation with these masks and depths (black RGB).
+    fn observation(mask: Vec<u32>, depth_m: Vec<f32>) -> Observation {
+        Observation {
+            width: 128,
+            height: 128,
+            rgb: vec![0; 128 * 128 * 3],
+            depth_m,
+            mask,
+        }
+    }
+
     fn bar(angle_deg: f64) -> Observation {
         // A 40 x 6 px bar centred at (64, 64), long axis at `angle_deg`, 5 cm proud of the floor.
         let (s, c) = angle_deg.to_radians().sin_cos();
@@ -698,13 +708,7 @@ mod tests {
                 }
             }
         }
-        Observation {
-            width: 128,
-            height: 128,
-            rgb: vec![0; 128 * 128 * 3],
-            depth_m,
-            mask,
-        }
+        observation(mask, depth_m)
     }
 
     #[test]
@@ -861,13 +865,7 @@ mod tests {
                 depth_m[y * 128 + x] = (camera.camera_from_world() * hit).z as f32;
             }
         }
-        Observation {
-            width: 128,
-            height: 128,
-            rgb: vec![0; 128 * 128 * 3],
-            depth_m,
-            mask,
-        }
+        observation(mask, depth_m)
     }
 
     #[test]

@@ -10,7 +10,6 @@ use super::camera_view::{camera_key_commands, camera_view};
 use super::checkpoint_field::{checkpoint_field, chosen_checkpoint};
 use super::scene_view::SceneView;
 use super::texture::TextureSlot;
-use super::train_panel::strip_maximum;
 use crate::background::spawn_low_priority;
 use crate::grasp::{ImageGrasp, ROTATION_BINS, bin_angle_deg};
 use crate::model::predict::{AffordancePrediction, Prediction, predict};
@@ -20,7 +19,7 @@ use crate::scene::object_set::Split;
 use crate::scene::{ObjectSet, Workcell};
 use crate::session::{LabelCommand, LabelEvent, LabelSession};
 use crate::sim::Sim;
-use crate::vision::colormap::viridis_image;
+use crate::vision::colormap::{strip_maximum, viridis_image};
 
 /// Which image the camera view shows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

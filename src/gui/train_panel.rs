@@ -16,7 +16,7 @@ use super::texture::TextureSlot;
 use crate::background::spawn_low_priority;
 use crate::model::ModelKind;
 use crate::train::{HeatmapPreview, TrainConfig, TrainError, TrainEvent, train_with_preview};
-use crate::vision::colormap::viridis_image;
+use crate::vision::colormap::{strip_maximum, viridis_image};
 use crate::vision::plot::{HistoryPoint, TEST_COLOR, TRAIN_COLOR};
 
 struct Running {
@@ -395,17 +395,8 @@ impl TrainPanel {
         let (train_colour, test_colour) = (colour(TRAIN_COLOR), colour(TEST_COLOR));
         // Both plots share the epoch axis; points as well as lines, so a single epoch shows.
         let epochs = egui::Id::unique("train panel epochs");
-        // No filled background: on a software rasteriser it is a third of the frame.
-        Plot::new("loss curves")
-            .show_background(false)
+        epoch_plot("loss curves", "log10 loss", epochs, width, 240.0)
             .legend(Legend::default())
-            .width(width)
-            .height(240.0)
-            .x_axis_label("epoch")
-            .y_axis_label("log10 loss")
-            .x_grid_spacer(uniform_grid_spacer(|input| epoch_grid_steps(input.bounds)))
-            .x_axis_formatter(|mark, _| whole_epoch_label(mark.value))
-            .link_axis(epochs, [true, false])
             .show(ui, |plot| {
                 plot.line(Line::new("train loss", train.clone()).color(train_colour));
                 plot.points(
@@ -420,19 +411,10 @@ impl TrainPanel {
                         .radius(3.0),
                 );
             });
-        Plot::new("learning rate")
-            .show_background(false)
-            .width(width)
-            .height(110.0)
-            .x_axis_label("epoch")
-            .y_axis_label("log10 rate")
-            .x_grid_spacer(uniform_grid_spacer(|input| epoch_grid_steps(input.bounds)))
-            .x_axis_formatter(|mark, _| whole_epoch_label(mark.value))
-            .link_axis(epochs, [true, false])
-            .show(ui, |plot| {
-                plot.line(Line::new("learning rate", rate.clone()));
-                plot.points(Points::new("learning rate", rate).radius(3.0));
-            });
+        epoch_plot("learning rate", "log10 rate", epochs, width, 110.0).show(ui, |plot| {
+            plot.line(Line::new("learning rate", rate.clone()));
+            plot.points(Points::new("learning rate", rate).radius(3.0));
+        });
         if let Some(note) = stalled_rate_note(&self.history) {
             ui.colored_label(egui::Color32::from_rgb(230, 160, 40), note);
         }
@@ -486,15 +468,6 @@ impl TrainPanel {
     }
 }
 
-/// The largest value of the 8 heat maps (at least a small positive floor): the colour scale's top,
-/// so maps whose peaks are 0.2 are not near-uniform purple, and rotations stay comparable.
-pub fn strip_maximum(heatmaps: &[Vec<f32>]) -> f32 {
-    (heatmaps.iter().flatten())
-        .copied()
-        .filter(|v| v.is_finite())
-        .fold(1e-6f32, f32::max)
-}
-
 /// The 8 heat maps side by side (viridis from 0 to [`strip_maximum`], 4 px dark gaps), the label's
 /// bin framed in white.
 pub fn heatmap_strip(p: &HeatmapPreview) -> image::RgbImage {
@@ -544,6 +517,26 @@ pub fn read_history(path: &Path) -> Vec<HistoryPoint> {
 /// Below this learning rate (per step) an Adam step moves a weight by about that much at most:
 /// training has in effect stopped.
 pub const STALLED_LEARNING_RATE: f64 = 1e-7;
+
+/// A plot over whole epochs, its x axis linked to the others in `epochs`.
+fn epoch_plot<'a>(
+    name: &'a str,
+    y_label: &'a str,
+    epochs: egui::Id,
+    width: f32,
+    height: f32,
+) -> Plot<'a> {
+    // No filled background: on a software rasteriser it is a third of the frame.
+    Plot::new(name)
+        .show_background(false)
+        .width(width)
+        .height(height)
+        .x_axis_label("epoch")
+        .y_axis_label(y_label)
+        .x_grid_spacer(uniform_grid_spacer(|input| epoch_grid_steps(input.bounds)))
+        .x_axis_formatter(|mark, _| whole_epoch_label(mark.value))
+        .link_axis(epochs, [true, false])
+}
 
 /// Grid steps for an epoch axis spanning `bounds`: whole epochs, about ten lines across.
 fn epoch_grid_steps(bounds: (f64, f64)) -> [f64; 3] {

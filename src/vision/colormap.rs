@@ -9,6 +9,16 @@ pub fn viridis(t: f64) -> [u8; 3] {
     [c.r, c.g, c.b]
 }
 
+/// The largest finite value of a set of heat maps (at least a small positive floor): the colour
+/// scale's top, so maps whose peaks are 0.2 are not near-uniform purple, and maps drawn with the
+/// same top stay comparable.
+pub fn strip_maximum(heatmaps: &[Vec<f32>]) -> f32 {
+    (heatmaps.iter().flatten())
+        .copied()
+        .filter(|v| v.is_finite())
+        .fold(1e-6f32, f32::max)
+}
+
 /// Maps values to viridis between `lo` and `hi` (dark = `lo`).
 pub fn viridis_image(values: &[f32], width: u32, height: u32, lo: f32, hi: f32) -> image::RgbImage {
     let span = (hi - lo).max(f32::EPSILON);
