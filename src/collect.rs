@@ -14,8 +14,8 @@ use serde::Serialize;
 use crate::attempt::{Attempt, AttemptError, BinObserver, BinSpec, run_bin};
 use crate::camera::Camera;
 use crate::dataset::labels::{
-    FAILURES_FILE, LABELS_FILE, Labels, LabelsError, failure_image_name, image_name,
-    save_png_atomic,
+    FAILURES_FILE, LABELS_FILE, Labels, LabelsError, failure_image_name, height_image_name,
+    image_name, save_frame_atomic,
 };
 use crate::policy::{OraclePolicy, Policy};
 use crate::render::Renderer;
@@ -197,9 +197,10 @@ impl<P: FnMut(&CollectProgress)> BinObserver<CollectError> for LabelSaver<'_, P>
         .into_iter()
         .find(|r| record.failure_reason.as_deref() == Some(r.name()));
         let out_dir = &self.config.out_dir;
-        let rgb = attempt.observation.rgb_image();
+        let camera = Camera::homework_top_down();
         let append = |list: &mut Labels, file, name_of: fn(&str, usize) -> String, key: &str| {
-            save_png_atomic(&out_dir.join(name_of(key, list.count(key))), &rgb)?;
+            let rgb_name = name_of(key, list.count(key));
+            save_frame_atomic(out_dir, &rgb_name, &attempt.observation, &camera)?;
             list.by_object
                 .entry(key.to_string())
                 .or_default()
@@ -263,6 +264,11 @@ fn copy_base(
                 source,
             })?;
             crate::dataset::labels::write_atomic(&out.join(&name), &bytes)?;
+            // The homework's folders have no height images; copy those that exist.
+            let height = height_image_name(&name);
+            if let Ok(bytes) = std::fs::read(base.join(&height)) {
+                crate::dataset::labels::write_atomic(&out.join(&height), &bytes)?;
+            }
         }
     }
     Ok(labels)

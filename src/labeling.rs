@@ -12,8 +12,9 @@ use serde::Serialize;
 use crate::attempt::{AttemptError, AttemptRecord, AttemptSpec, run_attempt};
 use crate::camera::Camera;
 use crate::dataset::labels::{
-    LABELS_FILE, Labels, LabelsError, image_name, remove_stale_temporaries, save_png_atomic,
+    LABELS_FILE, Labels, LabelsError, image_name, remove_stale_temporaries, save_frame_atomic,
 };
+use crate::observation::Observation;
 use crate::policy::{Explanation, OraclePolicy};
 use crate::render::{RenderError, Renderer};
 use crate::sim::task::FailureReason;
@@ -134,9 +135,9 @@ pub fn label_with_oracle(
                 seed,
                 config,
                 &mut stats,
-                |rgb| {
-                    let path = config.out_dir.join(image_name(name, label_index));
-                    save_png_atomic(&path, rgb)
+                |observation| {
+                    let rgb_name = image_name(name, label_index);
+                    save_frame_atomic(&config.out_dir, &rgb_name, observation, &camera)
                 },
                 &mut labels,
             )?;
@@ -174,7 +175,7 @@ fn label_scene(
     seed: u64,
     config: &LabelingConfig,
     stats: &mut ObjectLabelStats,
-    save_image: impl Fn(&image::RgbImage) -> Result<(), LabelsError>,
+    save_image: impl Fn(&Observation) -> Result<(), LabelsError>,
     labels: &mut Labels,
 ) -> Result<(bool, usize), LabelingError> {
     let mut oracle = OraclePolicy::clear_candidates_only();
@@ -206,7 +207,7 @@ fn label_scene(
             if tries.is_empty() {
                 stats.first_try_successes += 1;
             }
-            save_image(&attempt.observation.rgb_image())?;
+            save_image(&attempt.observation)?;
             labels
                 .by_object
                 .entry(name.to_string())

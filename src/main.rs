@@ -122,6 +122,10 @@ struct TrainArgs {
     /// Train on the labels only, leaving the folder's failures.json (failed grasps) out.
     #[arg(long)]
     ignore_failures: bool,
+    /// What the affordance network sees: rgb (the homework) or rgb_height (RGB plus the height
+    /// above the tote floor; every label needs its _height.png, which label and collect write).
+    #[arg(long, default_value = "rgb")]
+    input: pickmap::model::input::ModelInput,
 }
 
 #[derive(Args, Default)]
@@ -870,12 +874,15 @@ fn collect(args: CollectArgs) -> Result<()> {
                 &candle_core::Device::Cpu,
             )
             .with_context(|| format!("loading the --policy checkpoint {}", path.display()))?;
-            Box::new(pickmap::policy::LearnedPolicy::new(
-                net,
-                "self-supervised",
-                args.n_past_actions,
-                Some(path.clone()),
-            ))
+            Box::new(
+                pickmap::policy::LearnedPolicy::new(
+                    net,
+                    "self-supervised",
+                    args.n_past_actions,
+                    Some(path.clone()),
+                )
+                .with_failure_memory(),
+            )
         }
     };
     let start = Instant::now();
@@ -1609,6 +1616,7 @@ fn train(args: TrainArgs) -> Result<()> {
         learning_rate: args.learning_rate,
         init_checkpoint: args.init.clone(),
         ignore_failures: args.ignore_failures,
+        input: args.input,
         ..homework
     };
     let (tx, rx) = std::sync::mpsc::channel();

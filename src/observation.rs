@@ -7,6 +7,9 @@ use crate::camera::{Camera, CameraError};
 use crate::grasp::{ImageGrasp, WorldGrasp};
 use crate::vision::colormap::{mask_color, viridis_image};
 
+/// Metres of height per grey level of [`Observation::height_image`].
+pub const HEIGHT_M_PER_LEVEL: f64 = 0.001;
+
 /// One camera frame, row-major, origin at the top-left pixel.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Observation {
@@ -90,6 +93,26 @@ impl Observation {
             (lo.min(d), hi.max(d))
         });
         viridis_image(&self.depth_m, self.width, self.height, lo, hi)
+    }
+
+    /// The height of each pixel's surface above tote 1's floor as 8-bit grey, 1 mm a level (0 at or
+    /// below the floor, 255 at 255 mm and above; the totes' walls reach 188 mm), back-projected
+    /// through `camera`: the height channel an RGB-and-height network sees.
+    pub fn height_image(&self, camera: &Camera) -> image::GrayImage {
+        let floor_m = crate::scene::workcell::TOTE_FLOOR_TOP_M;
+        let pixels = (0..self.height)
+            .flat_map(|y| (0..self.width).map(move |x| (x, y)))
+            .map(|(x, y)| {
+                let depth_m = self.depth_m[(y * self.width + x) as usize] as f64;
+                match camera.pixel_to_world(x as f64, y as f64, depth_m) {
+                    Ok(p) if p.z.is_finite() => ((p.z - floor_m) / HEIGHT_M_PER_LEVEL)
+                        .round()
+                        .clamp(0.0, 255.0) as u8,
+                    _ => 0,
+                }
+            })
+            .collect();
+        image::GrayImage::from_raw(self.width, self.height, pixels).expect("one value a pixel")
     }
 
     /// The mask with one colour per object.
@@ -228,6 +251,33 @@ mod tests {
         assert_eq!((10 + header_len) % 64, 0);
         assert_eq!(read_npy_f32(&path).unwrap(), (3, 4, values));
         std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn height_image_of_a_level_surface_is_its_height_above_the_floor() {
+        // The homework camera looks straight down from 0.70711 m: a level surface at z has depth
+        // 0.70711 - z at every pixel, and 0.112 m is 100 mm above the 12 mm tote floor.
+        let camera = Camera::homework_top_down();
+        let eye_m = crate::camera::HOMEWORK_CAMERA_HEIGHT_M;
+        let n = 128 * 128;
+        let mut o = Observation {
+            width: 128,
+            height: 128,
+            rgb: vec![0; n * 3],
+            depth_m: vec![(eye_m - 0.112) as f32; n],
+            mask: vec![0; n],
+        };
+        o.depth_m[5] = (eye_m - 0.5) as f32; // 488 mm up: saturates
+        o.depth_m[6] = eye_m as f32; // the ground, below the floor: 0
+        o.depth_m[7] = camera.intrinsics.far_m as f32; // nothing drawn: 0
+        let h = o.height_image(&camera);
+        assert_eq!(h.dimensions(), (128, 128));
+        assert!(
+            h.pixels().skip(8).all(|p| p[0] == 100),
+            "{:?}",
+            &h.as_raw()[..16]
+        );
+        assert_eq!(&h.as_raw()[5..8], &[255, 0, 0]);
     }
 
     #[test]

@@ -7,7 +7,9 @@
 use std::path::PathBuf;
 
 use crate::camera::Camera;
-use crate::dataset::labels::{Labels, LabelsError, image_name, save_png_atomic};
+use crate::dataset::labels::{
+    Labels, LabelsError, height_image_name, image_name, save_frame_atomic,
+};
 use crate::grasp::{BIN_DEG, ImageGrasp};
 use crate::observation::Observation;
 use crate::render::{RenderError, Renderer};
@@ -165,6 +167,11 @@ impl LabelSession {
         &self.labels
     }
 
+    /// The camera the observations are taken with.
+    pub fn camera(&self) -> &Camera {
+        &self.camera
+    }
+
     pub fn observation(&self) -> &Observation {
         &self.observation
     }
@@ -286,9 +293,11 @@ impl LabelSession {
         };
         if outcome.success && outcome.object.as_deref() == Some(name.as_str()) {
             let index = self.labels.count(&name);
-            save_png_atomic(
-                &self.out_dir.join(image_name(&name, index)),
-                &self.observation.rgb_image(),
+            save_frame_atomic(
+                &self.out_dir,
+                &image_name(&name, index),
+                &self.observation,
+                &self.camera,
             )?;
             self.labels
                 .by_object
@@ -345,7 +354,9 @@ impl LabelSession {
             }
         }
         self.labels.save(&self.out_dir)?;
-        let _ = std::fs::remove_file(self.out_dir.join(image_name(&name, index)));
+        let rgb_name = image_name(&name, index);
+        let _ = std::fs::remove_file(self.out_dir.join(height_image_name(&rgb_name)));
+        let _ = std::fs::remove_file(self.out_dir.join(rgb_name));
         self.object_index = k;
         self.pending = None;
         self.load_scene()?;

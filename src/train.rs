@@ -24,12 +24,14 @@ use crate::dataset::transforms::{
     affordance_example, augment, failed_affordance_example, recover_action, regression_target,
 };
 use crate::model::checkpoint;
+use crate::model::input::ModelInput;
 use crate::model::loss::{bce_with_logits, mse, weighted_bce_with_logits};
 use crate::model::mini_unet::images_to_tensor;
 use crate::model::{ModelError, ModelKind, Net};
 use crate::vision::colormap::viridis_image;
 use crate::vision::draw::draw_grasp;
 use crate::vision::plot::{HistoryPoint, loss_curve};
+use crate::vision::warp::{Image8, WarpPixel};
 
 /// Options of a training run.
 #[derive(Debug, Clone, Serialize)]
@@ -49,6 +51,9 @@ pub struct TrainConfig {
     /// Leave the labels folder's failures.json out (labels only, as the homework trains).
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub ignore_failures: bool,
+    /// What the network sees: RGB (the homework), or RGB and height (every label then needs its
+    /// height image).
+    pub input: ModelInput,
 }
 
 impl TrainConfig {
@@ -65,6 +70,7 @@ impl TrainConfig {
             seed: 0,
             init_checkpoint: None,
             ignore_failures: false,
+            input: ModelInput::Rgb,
         }
     }
 }
@@ -128,12 +134,16 @@ pub enum TrainError {
     Write { path: PathBuf, message: String },
     #[error("{0} labels are too few for a 90/10 train/test split (at least 6 are needed)")]
     TooFew(usize),
+    #[error("{} sees RGB only; input '{input}' is for the affordance network", model.name())]
+    InputNotTaken { model: ModelKind, input: ModelInput },
 }
 
 /// The `best.json` sidecar of a checkpoint.
 #[derive(Debug, Clone, Serialize)]
 pub struct BestInfo {
     pub model: ModelKind,
+    /// What the network sees ([`crate::model::checkpoint::recorded_input`] reads it back).
+    pub input: ModelInput,
     pub epoch: usize,
     pub train_loss: f64,
     pub test_loss: f64,
@@ -147,11 +157,26 @@ pub struct BestInfo {
 }
 
 /// Inputs, targets and (when a failed grasp is among them) per-pixel loss weights of a list of
-/// samples as tensors for `kind` (affordance transform or regression target), with optional
-/// augmentation.
+/// samples as tensors for `kind` (affordance transform or regression target) seeing `input`, with
+/// optional augmentation.
 fn batch(
     kind: ModelKind,
+    input: ModelInput,
     samples: &[&Sample],
+    rng: Option<&mut ChaCha8Rng>,
+    device: &Device,
+) -> Result<Batch, TrainError> {
+    match input {
+        ModelInput::Rgb => batch_of(kind, samples, |s| Ok(s.image.clone()), rng, device),
+        ModelInput::RgbHeight => batch_of(kind, samples, |s| Ok(s.rgb_height()?), rng, device),
+    }
+}
+
+/// [`batch`] with each sample's input image made by `image_of` (RGB, or RGB plus height).
+fn batch_of<P: WarpPixel>(
+    kind: ModelKind,
+    samples: &[&Sample],
+    image_of: impl Fn(&Sample) -> Result<Image8<P>, TrainError>,
     mut rng: Option<&mut ChaCha8Rng>,
     device: &Device,
 ) -> Result<Batch, TrainError> {
@@ -160,9 +185,10 @@ fn batch(
     let any_failed = samples.iter().any(|s| s.failed);
     let mut weights = Vec::new();
     for s in samples {
+        let original = image_of(s)?;
         let (image, grasp) = match rng.as_deref_mut() {
-            Some(r) => augment(&s.image, &s.grasp, r),
-            None => (s.image.clone(), s.grasp),
+            Some(r) => augment(&original, &s.grasp, r),
+            None => (original, s.grasp),
         };
         match kind {
             ModelKind::Affordance => {
@@ -187,7 +213,7 @@ fn batch(
         }
     }
     let (w, h) = inputs[0].dimensions();
-    let refs: Vec<&image::RgbImage> = inputs.iter().collect();
+    let refs: Vec<&Image8<P>> = inputs.iter().collect();
     let x = images_to_tensor(&refs, device)?;
     let map_shape = (samples.len(), 1, h as usize, w as usize);
     let y = match kind {
@@ -290,14 +316,17 @@ pub fn train_with_preview(
         test: test_set.len(),
         failures: failures.len(),
     });
-    let kind = config.model;
+    let (kind, input) = (config.model, config.input);
+    if !kind.takes(input) {
+        return Err(TrainError::InputNotTaken { model: kind, input });
+    }
     let (net, varmap) = match &config.init_checkpoint {
-        Some(path) => Net::load(kind, path, &device)?,
-        None => Net::new_seeded(kind, config.seed, &device)?,
+        Some(path) => Net::load_expecting(kind, input, path, &device)?,
+        None => Net::new_seeded_for(kind, input, config.seed, &device)?,
     };
     let mut opt = crate::model::adam(varmap.all_vars(), config.learning_rate)?;
     let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
-    let test_batch = batch(kind, &test_set, None, &device)?;
+    let test_batch = batch(kind, input, &test_set, None, &device)?;
     let vis_dir = config.out_dir.join("training_vis");
     std::fs::create_dir_all(&vis_dir).map_err(|e| TrainError::Write {
         path: vis_dir.clone(),
@@ -328,6 +357,7 @@ pub fn train_with_preview(
                     let batch_samples: Vec<&Sample> = chunk.iter().map(|&i| train_set[i]).collect();
                     let made = batch(
                         kind,
+                        input,
                         &batch_samples,
                         augmentation.then_some(&mut *rng),
                         device,
@@ -375,6 +405,7 @@ pub fn train_with_preview(
             checkpoint::save(&varmap, &config.out_dir.join("best.safetensors"))?;
             let info = BestInfo {
                 model: kind,
+                input,
                 epoch,
                 train_loss,
                 test_loss,
@@ -434,7 +465,7 @@ pub fn train_with_preview(
         if let (Net::Affordance(model), Some(request)) = (&net, preview) {
             let test_index = request.load(Ordering::Relaxed).min(test.len() - 1);
             let sample = test[test_index];
-            let p = crate::model::predict::predict_affordance(model, &sample.image, &[])?;
+            let p = crate::model::predict::predict_affordance(model, sample.frame(), &[])?;
             let (width, height) = sample.image.dimensions();
             let _ = events.send(TrainEvent::Preview(HeatmapPreview {
                 epoch,
@@ -454,9 +485,10 @@ pub fn train_with_preview(
     Ok(best_saved)
 }
 
-/// The images of a batch `N x 3 x H x W` in [0, 1] as RGB images.
+/// The images of a batch `N x C x H x W` in [0, 1] as RGB images (the first 3 channels).
 fn batch_images(x: &Tensor) -> Result<Vec<image::RgbImage>, TrainError> {
     let (n, _, h, w) = x.dims4()?;
+    let x = x.narrow(1, 0, 3)?;
     (0..n)
         .map(|i| {
             let rgb = x
@@ -602,14 +634,15 @@ pub fn split_peaks(
     let mut out = Vec::new();
     for i in chosen {
         let s = &samples[i];
-        let ex = affordance_example(&s.image, &s.grasp);
-        let x = images_to_tensor(&[&ex.input], &Device::Cpu)?;
+        let (x, (cx, cy)) = match model.input() {
+            ModelInput::Rgb => example_tensor(&s.image, &s.grasp)?,
+            ModelInput::RgbHeight => example_tensor(&s.rgb_height()?, &s.grasp)?,
+        };
         let logits = model.forward_fast(&x)?.flatten_all()?;
         let best = logits.argmax(0)?.to_scalar::<u32>()? as usize;
         let peak_logit = logits.get(best)?.to_scalar::<f32>()? as f64;
-        let w = ex.input.width() as usize;
+        let w = x.dim(3)?;
         let (px, py) = ((best % w) as f64, (best / w) as f64);
-        let (cx, cy) = ex.rotated_centre;
         out.push(PeakCheck {
             object: s.object.clone(),
             index: s.index,
@@ -619,4 +652,16 @@ pub fn split_peaks(
         });
     }
     Ok(out)
+}
+
+/// The affordance example of one image as a 1-image batch, with its rotated label centre.
+fn example_tensor<P: WarpPixel>(
+    image: &Image8<P>,
+    grasp: &crate::grasp::ImageGrasp,
+) -> Result<(Tensor, (f64, f64)), TrainError> {
+    let ex = affordance_example(image, grasp);
+    Ok((
+        images_to_tensor(&[&ex.input], &Device::Cpu)?,
+        ex.rotated_centre,
+    ))
 }

@@ -6,7 +6,9 @@ mod common;
 
 use common::sim::{names, sim_with};
 use pickmap::collect::{CollectConfig, CollectError, collect_clutter_labels};
-use pickmap::dataset::labels::{FAILURES_FILE, Labels, failure_image_name, image_name};
+use pickmap::dataset::labels::{
+    FAILURES_FILE, Labels, failure_image_name, height_image_name, image_name,
+};
 
 const OBJECTS: [&str; 3] = ["YcbTomatoSoupCan", "YcbMediumClamp", "YcbMustardBottle"];
 
@@ -89,13 +91,23 @@ fn collects_labels_in_clutter_over_a_copy_of_the_base() {
             "{reason}"
         );
         for i in 0..grasps.len() {
-            assert!(out.path().join(failure_image_name(reason, i)).is_file());
+            let rgb = failure_image_name(reason, i);
+            assert!(out.path().join(&rgb).is_file());
+            let from_base = base.path().join(&rgb).is_file();
+            assert!(
+                from_base || out.path().join(height_image_name(&rgb)).is_file(),
+                "{rgb}"
+            );
         }
     }
     for (object, grasps) in &labels.by_object {
         for (i, g) in grasps.iter().enumerate() {
             let img = image::open(out.path().join(image_name(object, i))).unwrap();
             assert_eq!((img.width(), img.height()), (128, 128));
+            // Every new label has its height image (the homework base has none to copy).
+            let height = out.path().join(height_image_name(&image_name(object, i)));
+            let from_base = base.path().join(image_name(object, i)).is_file();
+            assert!(from_base || height.is_file(), "{}", height.display());
             assert!(
                 (0.0..128.0).contains(&g.x) && (0.0..128.0).contains(&g.y),
                 "{g:?}"

@@ -12,6 +12,7 @@ use std::sync::atomic::AtomicBool;
 use candle_core::Device;
 use pickmap::dataset::labels::{FAILURES_FILE, Labels, failure_image_name, image_name};
 use pickmap::dataset::samples::DatasetError;
+use pickmap::model::input::Frame;
 use pickmap::model::mini_unet::MiniUNet;
 use pickmap::model::predict::predict_affordance;
 use pickmap::model::{ModelKind, Net};
@@ -68,7 +69,9 @@ fn folder(failures: bool) -> tempfile::TempDir {
         let net = shipped_model();
         let mut failed = Labels::default();
         for (k, img) in failure_images().iter().enumerate() {
-            let choice = predict_affordance(unet(&net), img, &[]).unwrap().grasp;
+            let choice = predict_affordance(unet(&net), Frame::rgb(img), &[])
+                .unwrap()
+                .grasp;
             img.save(dir.path().join(failure_image_name("collision", k)))
                 .unwrap();
             failed
@@ -114,8 +117,8 @@ fn affordance_at_failures(net: &Net) -> f32 {
     let images = failure_images();
     let mut sum = 0.0;
     for img in &images {
-        let choice = predict_affordance(unet(&shipped), img, &[]).unwrap();
-        let p = predict_affordance(unet(net), img, &[]).unwrap();
+        let choice = predict_affordance(unet(&shipped), Frame::rgb(img), &[]).unwrap();
+        let p = predict_affordance(unet(net), Frame::rgb(img), &[]).unwrap();
         let (x, y) = choice.pixel_in_rotated;
         sum += p.heatmaps[choice.bin][(y * img.width() + x) as usize];
     }

@@ -88,6 +88,31 @@ pub fn image_name(object: &str, index: usize) -> String {
     format!("{object}_{index}_rgb.png")
 }
 
+/// Name of the height image beside the RGB image `rgb_name` (`X_rgb.png` -> `X_height.png`): 8-bit
+/// grey, 1 mm a level above the tote floor ([`crate::observation::Observation::height_image`]). The
+/// homework's folders have none; an RGB-and-height network needs them.
+pub fn height_image_name(rgb_name: &str) -> String {
+    match rgb_name.strip_suffix("_rgb.png") {
+        Some(stem) => format!("{stem}_height.png"),
+        None => format!("{rgb_name}.height.png"),
+    }
+}
+
+/// Writes a camera frame's RGB image as `dir/rgb_name` and its height image beside it (height
+/// first: the RGB image is what marks a label as saved), both atomically.
+pub fn save_frame_atomic(
+    dir: &Path,
+    rgb_name: &str,
+    observation: &crate::observation::Observation,
+    camera: &crate::camera::Camera,
+) -> Result<(), LabelsError> {
+    save_png_atomic(
+        &dir.join(height_image_name(rgb_name)),
+        &observation.height_image(camera),
+    )?;
+    save_png_atomic(&dir.join(rgb_name), &observation.rgb_image())
+}
+
 impl Labels {
     /// Reads `<dir>/labels.json`; a missing file is an empty label set (a fresh start).
     pub fn load(dir: &Path) -> Result<Self, LabelsError> {
@@ -239,8 +264,14 @@ fn process_alive(pid: u32) -> bool {
     }
 }
 
-/// Writes an RGB image atomically as PNG.
-pub fn save_png_atomic(path: &Path, image: &image::RgbImage) -> Result<(), LabelsError> {
+/// Writes an 8-bit image (RGB, or a grey height image) atomically as PNG.
+pub fn save_png_atomic<P>(
+    path: &Path,
+    image: &image::ImageBuffer<P, Vec<u8>>,
+) -> Result<(), LabelsError>
+where
+    P: image::PixelWithColorType<Subpixel = u8>,
+{
     let mut bytes = Vec::new();
     image
         .write_to(

@@ -1,10 +1,11 @@
-//! A labels folder as training samples: each label's RGB image and grasp (and, where the folder has
-//! `failures.json`, each failed grasp's), checked on the way in.
+//! A labels folder as training samples: each label's RGB image, height image where there is one,
+//! and grasp (and, where the folder has `failures.json`, each failed grasp's), checked on the way in.
 
 use std::path::{Path, PathBuf};
 
 use super::labels::{
-    FAILURES_FILE, LABELS_FILE, Labels, LabelsError, failure_image_name, image_name,
+    FAILURES_FILE, LABELS_FILE, Labels, LabelsError, failure_image_name, height_image_name,
+    image_name,
 };
 use crate::camera::IMAGE_SIZE;
 use crate::grasp::ImageGrasp;
@@ -16,6 +17,11 @@ pub struct Sample {
     pub object: String,
     pub index: usize,
     pub image: image::RgbImage,
+    /// Height above the tote floor, 1 mm a level (`<name>_height.png`); None where the folder has
+    /// no height image for it (the homework's folders).
+    pub height_mm: Option<image::GrayImage>,
+    /// Where the height image is (or would be), for errors.
+    pub height_path: PathBuf,
     pub grasp: ImageGrasp,
     /// A grasp that was tried and failed (a negative), not a label.
     pub failed: bool,
@@ -49,8 +55,38 @@ pub enum DatasetError {
         y: f64,
         size: u32,
     },
+    #[error(
+        "{path} is missing: a network that sees height needs a height image beside every label and failure (label and collect write them; the homework's folders have none)"
+    )]
+    MissingHeight { path: PathBuf },
     #[error("{dir}: no labels (labels.json is missing or empty)")]
     Empty { dir: PathBuf },
+}
+
+impl Sample {
+    /// The frame a network sees.
+    pub fn frame(&self) -> crate::model::input::Frame<'_> {
+        crate::model::input::Frame {
+            rgb: &self.image,
+            height_mm: self.height_mm.as_ref(),
+        }
+    }
+
+    /// RGB with the height in the fourth channel; an error names the missing height image.
+    pub fn rgb_height(&self) -> Result<image::RgbaImage, DatasetError> {
+        let height = self
+            .height_mm
+            .as_ref()
+            .ok_or_else(|| DatasetError::MissingHeight {
+                path: self.height_path.clone(),
+            })?;
+        crate::model::input::rgb_height_image(&self.image, height).map_err(|message| {
+            DatasetError::BadImage {
+                path: self.height_path.clone(),
+                message,
+            }
+        })
+    }
 }
 
 /// Loads every label of `dir` (homework layout) with its image, in object-name then label order.
@@ -92,7 +128,9 @@ fn load_list(
                     size: IMAGE_SIZE,
                 });
             }
-            let path = dir.join(name(object, index));
+            let rgb_name = name(object, index);
+            let height_path = dir.join(height_image_name(&rgb_name));
+            let path = dir.join(rgb_name);
             if !path.is_file() {
                 return Err(DatasetError::MissingImage {
                     path,
@@ -125,14 +163,48 @@ fn load_list(
                     expected: IMAGE_SIZE,
                 });
             }
+            let height_mm = match height_path.is_file() {
+                true => Some(load_height(&height_path)?),
+                false => None,
+            };
             out.push(Sample {
                 object: object.clone(),
                 index,
                 image,
+                height_mm,
+                height_path,
                 grasp: *grasp,
                 failed,
             });
         }
     }
     Ok(out)
+}
+
+/// A height image: 8-bit grey of the camera's size.
+fn load_height(path: &Path) -> Result<image::GrayImage, DatasetError> {
+    let decoded = image::open(path).map_err(|e| DatasetError::BadImage {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })?;
+    if decoded.color() != image::ColorType::L8 {
+        return Err(DatasetError::BadImage {
+            path: path.to_path_buf(),
+            message: format!(
+                "its pixels are {:?}; a height image is 8-bit grey (1 mm a level)",
+                decoded.color()
+            ),
+        });
+    }
+    let height = decoded.to_luma8();
+    if height.dimensions() != (IMAGE_SIZE, IMAGE_SIZE) {
+        let (width, height) = height.dimensions();
+        return Err(DatasetError::WrongSize {
+            path: path.to_path_buf(),
+            width,
+            height,
+            expected: IMAGE_SIZE,
+        });
+    }
+    Ok(height)
 }

@@ -1,14 +1,15 @@
 //! Training transforms of the homework: keypoint-consistent augmentation, the affordance transform
 //! (rotate to the label's bin, Gaussian target) and the action-regression target.
 
-use image::RgbImage;
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
 use crate::camera::IMAGE_SIZE;
 use crate::grasp::{ImageGrasp, bin_angle_deg, nearest_bin};
 use crate::vision::gaussian::gaussian_map;
-use crate::vision::warp::{Affine2, rotate_image, rotate_point, rotation_centre};
+use crate::vision::warp::{
+    Affine2, Image8, WarpPixel, rotate_image, rotate_point, rotation_centre,
+};
 
 /// Probability that a training sample is augmented.
 pub const AUGMENT_PROBABILITY: f64 = 0.7;
@@ -27,11 +28,11 @@ pub const FAILURE_RADIUS_PX: f64 = 3.0;
 /// The homework augmentation: with p = 0.7 a random affine (translation up to ±20 %, rotation up to
 /// ±11.25 degrees about the centre) moves the image and the two finger points; the grasp centre and
 /// angle are recomputed from where the points land. Otherwise the sample is returned unchanged.
-pub fn augment(
-    image: &RgbImage,
+pub fn augment<P: WarpPixel>(
+    image: &Image8<P>,
     grasp: &ImageGrasp,
     rng: &mut ChaCha8Rng,
-) -> (RgbImage, ImageGrasp) {
+) -> (Image8<P>, ImageGrasp) {
     if !rng.random_bool(AUGMENT_PROBABILITY) {
         return (image.clone(), *grasp);
     }
@@ -56,8 +57,8 @@ pub fn warp_grasp(map: &Affine2, grasp: &ImageGrasp) -> ImageGrasp {
 
 /// One affordance training example: the image rotated by minus the label's nearest bin angle (so its
 /// grasp is horizontal), and the target heat map with a Gaussian at the rotated grasp centre.
-pub struct AffordanceExample {
-    pub input: RgbImage,
+pub struct AffordanceExample<P: WarpPixel> {
+    pub input: Image8<P>,
     /// Row-major, same size as `input`, peak 1 (all 0 for a failed grasp).
     pub target: Vec<f32>,
     /// Per-pixel loss weights: None for a label (every pixel counts, the homework loss); for a failed
@@ -68,7 +69,10 @@ pub struct AffordanceExample {
     pub rotated_centre: (f64, f64),
 }
 
-pub fn affordance_example(image: &RgbImage, grasp: &ImageGrasp) -> AffordanceExample {
+pub fn affordance_example<P: WarpPixel>(
+    image: &Image8<P>,
+    grasp: &ImageGrasp,
+) -> AffordanceExample<P> {
     let bin = nearest_bin(grasp.angle_deg);
     let angle = -bin_angle_deg(bin);
     let (w, h) = image.dimensions();
@@ -84,7 +88,10 @@ pub fn affordance_example(image: &RgbImage, grasp: &ImageGrasp) -> AffordanceExa
 
 /// The example of a grasp that was tried and failed: rotated like a label, target 0 and weight 1 on
 /// a disc around the rotated centre, weight 0 elsewhere.
-pub fn failed_affordance_example(image: &RgbImage, grasp: &ImageGrasp) -> AffordanceExample {
+pub fn failed_affordance_example<P: WarpPixel>(
+    image: &Image8<P>,
+    grasp: &ImageGrasp,
+) -> AffordanceExample<P> {
     let mut ex = affordance_example(image, grasp);
     let (w, h) = image.dimensions();
     let (cx, cy) = ex.rotated_centre;
@@ -122,6 +129,7 @@ pub fn recover_action(output: [f32; 3]) -> ImageGrasp {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use image::RgbImage;
     use rand::SeedableRng;
 
     /// An image with two bright dots at the finger points of `g`.

@@ -19,7 +19,7 @@ use crate::background::spawn_low_priority;
 use crate::eval::{
     AttemptRecord, EMPTY_BIN_SEED, EvalConfig, EvalObserver, EvalReport, EvalTask, run_eval,
 };
-use crate::model::{IMPROVED_MODEL, Net, named_model};
+use crate::model::{IMPROVED_MODEL, ModelKind, Net, named_model};
 use crate::policy::{LearnedPolicy, Policy, RandomPolicy};
 use crate::render::{Gpu, Renderer};
 use crate::scene::object_set::Split;
@@ -207,7 +207,11 @@ impl EvalPanel {
                     let (net, _) = Net::load(kind, &path, &candle_core::Device::Cpu)
                         .map_err(|e| e.to_string())?;
                     let policy = LearnedPolicy::new(net, model.clone(), n_past, Some(path.clone()));
-                    (Box::new(policy), Some(path))
+                    // As on the command line: only the homework's model keeps its plain argmax.
+                    match model == ModelKind::Affordance.name() {
+                        true => (Box::new(policy), Some(path)),
+                        false => (Box::new(policy.with_failure_memory()), Some(path)),
+                    }
                 };
                 let models = objects
                     .iter()

@@ -248,13 +248,17 @@ impl LabelPanel {
         }
         let path = chosen_checkpoint(&self.checkpoint, self.model_kind.name(), &self.data_dir);
         let image = session.observation().rgb_image();
+        let height_mm = session.observation().height_image(session.camera());
         let kind = self.model_kind;
         let (tx, rx) = std::sync::mpsc::channel();
         let job_path = path.clone();
         let job = move || {
             let result = Net::load(kind, &job_path, &candle_core::Device::Cpu)
                 .map_err(|e| e.to_string())
-                .and_then(|(net, _)| predict(&net, &image, &[]).map_err(|e| e.to_string()));
+                .and_then(|(net, _)| {
+                    let frame = crate::model::input::Frame::with_height(&image, &height_mm);
+                    predict(&net, frame, &[]).map_err(|e| e.to_string())
+                });
             let _ = tx.send(result);
         };
         match spawn_low_priority("predict", job) {

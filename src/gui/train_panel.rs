@@ -15,6 +15,7 @@ use egui_plot::{Legend, Line, Plot, Points, uniform_grid_spacer};
 use super::texture::TextureSlot;
 use crate::background::spawn_low_priority;
 use crate::model::ModelKind;
+use crate::model::input::ModelInput;
 use crate::train::{HeatmapPreview, TrainConfig, TrainError, TrainEvent, train_with_preview};
 use crate::vision::colormap::{strip_maximum, viridis_image};
 use crate::vision::plot::{HistoryPoint, TEST_COLOR, TRAIN_COLOR};
@@ -30,6 +31,8 @@ pub struct TrainPanel {
     pub data_dir: PathBuf,
     pub model: ModelKind,
     pub augmentation: bool,
+    /// The affordance network also sees the height above the tote floor (labels need height images).
+    pub height_channel: bool,
     pub epochs: usize,
     pub seed: u64,
     running: Option<Running>,
@@ -84,6 +87,7 @@ impl TrainPanel {
             data_dir,
             model,
             augmentation: true,
+            height_channel: false,
             epochs: model.default_epochs(),
             seed: 0,
             running: None,
@@ -142,6 +146,10 @@ impl TrainPanel {
             epochs: self.epochs,
             augmentation: self.augmentation,
             seed: self.seed,
+            input: match self.height_channel && self.model == ModelKind::Affordance {
+                true => ModelInput::RgbHeight,
+                false => ModelInput::Rgb,
+            },
             ..TrainConfig::homework(self.model, self.labels_dir.clone(), run_dir.clone())
         };
         let (tx, rx) = std::sync::mpsc::channel();
@@ -323,6 +331,14 @@ impl TrainPanel {
                     "action regression",
                 );
                 ui.checkbox(&mut self.augmentation, "augmentation");
+                ui.add_enabled(
+                    self.model == ModelKind::Affordance,
+                    egui::Checkbox::new(&mut self.height_channel, "height channel"),
+                )
+                .on_hover_text(
+                    "RGB plus the height above the tote floor; every label needs its _height.png \
+                     (label and collect write them)",
+                );
                 ui.add(
                     egui::DragValue::new(&mut self.epochs)
                         .range(1..=1000)

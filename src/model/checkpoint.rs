@@ -9,6 +9,40 @@ use candle_nn::VarMap;
 
 use super::ModelError;
 use super::init::ParamSpec;
+use super::input::ModelInput;
+
+/// The sidecar of checkpoint `path` (`best.safetensors` -> `best.json`), written by training.
+pub fn sidecar_path(path: &Path) -> std::path::PathBuf {
+    path.with_extension("json")
+}
+
+/// The input a checkpoint's network sees, from the `"input"` field of its sidecar: RGB when there is
+/// no sidecar or it names no input (the homework's checkpoints, PyTorch's); an unreadable sidecar is
+/// an error.
+pub fn recorded_input(path: &Path) -> Result<ModelInput, ModelError> {
+    #[derive(serde::Deserialize)]
+    struct Recorded {
+        #[serde(default)]
+        input: ModelInput,
+    }
+    let sidecar = sidecar_path(path);
+    let bytes = match std::fs::read(&sidecar) {
+        Ok(bytes) => bytes,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(ModelInput::Rgb),
+        Err(e) => {
+            return Err(ModelError::Checkpoint {
+                path: sidecar,
+                message: e.to_string(),
+            });
+        }
+    };
+    serde_json::from_slice::<Recorded>(&bytes)
+        .map(|r| r.input)
+        .map_err(|e| ModelError::Checkpoint {
+            path: sidecar,
+            message: format!("the sidecar is not readable JSON with an optional \"input\" ({e})"),
+        })
+}
 
 /// Writes every variable of `varmap` to `path` (safetensors), atomically.
 pub fn save(varmap: &VarMap, path: &Path) -> Result<(), ModelError> {

@@ -1,7 +1,8 @@
 //! The homework's MiniUNet with its parameter names, so a PyTorch state_dict maps one to one:
 //! inc Conv(3->64)+ReLU; down1 MaxPool2+Conv(64->128)+ReLU; down2 MaxPool2+Conv(128->256)+ReLU;
 //! upconv1 ConvT(256->128, k2, s2); cat down1; conv1 Conv(256->128)+ReLU; upconv2 ConvT(128->64, k2, s2);
-//! cat inc; conv2 Conv(128->64)+ReLU; outc Conv(64->1, 1x1). Input N x 3 x H x W in [0, 1]; output logits N x 1 x H x W.
+//! cat inc; conv2 Conv(128->64)+ReLU; outc Conv(64->1, 1x1). Input N x 3 x H x W in [0, 1] (N x 4 with the
+//! height channel, [`ModelInput::RgbHeight`]: only `inc.0.weight` widens); output logits N x 1 x H x W.
 
 use std::collections::BTreeMap;
 
@@ -9,6 +10,10 @@ use candle_core::{D, Device, Module, Result, Tensor};
 use candle_nn::{Conv2d, Conv2dConfig, ConvTranspose2d, ConvTranspose2dConfig, VarBuilder, VarMap};
 
 use super::init::{ParamSpec, init_params, torch_default_bound};
+use super::input::ModelInput;
+
+/// The layer that takes the input image.
+pub const FIRST_LAYER: &str = "inc.0";
 
 /// (name, weight shape) of every layer; biases are `<name>.bias` with the output channel count.
 const LAYERS: [(&str, [usize; 4], bool); 8] = [
@@ -22,10 +27,18 @@ const LAYERS: [(&str, [usize; 4], bool); 8] = [
     ("outc", [1, 64, 1, 1], false),
 ];
 
-/// Every parameter name and shape (the PyTorch state_dict keys).
+/// Every parameter name and shape (the PyTorch state_dict keys) of the homework's RGB network.
 pub fn param_specs() -> BTreeMap<String, ParamSpec> {
+    param_specs_for(ModelInput::Rgb)
+}
+
+/// Every parameter name and shape of the network that sees `input`.
+pub fn param_specs_for(input: ModelInput) -> BTreeMap<String, ParamSpec> {
     let mut specs = BTreeMap::new();
-    for (name, shape, transposed) in LAYERS {
+    for (name, mut shape, transposed) in LAYERS {
+        if name == FIRST_LAYER {
+            shape[1] = input.channels();
+        }
         let bound = torch_default_bound(&shape);
         let out_channels = if transposed { shape[1] } else { shape[0] };
         specs.insert(
@@ -47,6 +60,7 @@ pub fn param_specs() -> BTreeMap<String, ParamSpec> {
 }
 
 pub struct MiniUNet {
+    input: ModelInput,
     inc: Conv2d,
     down1: Conv2d,
     down2: Conv2d,
@@ -58,25 +72,40 @@ pub struct MiniUNet {
 }
 
 impl MiniUNet {
-    /// A model with seeded weights, its parameters held in `varmap` (for the optimiser and checkpoints).
+    /// The homework's RGB model with seeded weights, its parameters held in `varmap` (for the
+    /// optimiser and checkpoints).
     pub fn new_seeded(seed: u64, device: &Device) -> Result<(Self, VarMap)> {
+        Self::new_seeded_for(ModelInput::Rgb, seed, device)
+    }
+
+    /// [`MiniUNet::new_seeded`] for a network that sees `input`.
+    pub fn new_seeded_for(input: ModelInput, seed: u64, device: &Device) -> Result<(Self, VarMap)> {
         let varmap = VarMap::new();
         {
             let mut data = varmap.data().lock().expect("fresh var map");
-            for (name, tensor) in init_params(&param_specs(), seed, device)? {
+            for (name, tensor) in init_params(&param_specs_for(input), seed, device)? {
                 data.insert(name, candle_core::Var::from_tensor(&tensor)?);
             }
         }
-        let model = Self::from_varbuilder(VarBuilder::from_varmap(
-            &varmap,
-            candle_core::DType::F32,
-            device,
-        ))?;
+        let model = Self::from_varbuilder_for(
+            input,
+            VarBuilder::from_varmap(&varmap, candle_core::DType::F32, device),
+        )?;
         Ok((model, varmap))
     }
 
-    /// Builds the layers from existing parameters (all of [`param_specs`] must be present).
+    /// Builds the RGB layers from existing parameters (all of [`param_specs`] must be present).
     pub fn from_varbuilder(vb: VarBuilder) -> Result<Self> {
+        Self::from_varbuilder_for(ModelInput::Rgb, vb)
+    }
+
+    /// What the network sees.
+    pub fn input(&self) -> ModelInput {
+        self.input
+    }
+
+    /// Builds the layers of the network that sees `input` from existing parameters.
+    pub fn from_varbuilder_for(input: ModelInput, vb: VarBuilder) -> Result<Self> {
         let same = Conv2dConfig {
             padding: 1,
             ..Default::default()
@@ -86,7 +115,8 @@ impl MiniUNet {
             ..Default::default()
         };
         Ok(Self {
-            inc: candle_nn::conv2d(3, 64, 3, same, vb.pp("inc.0"))?,
+            input,
+            inc: candle_nn::conv2d(input.channels(), 64, 3, same, vb.pp(FIRST_LAYER))?,
             down1: candle_nn::conv2d(64, 128, 3, same, vb.pp("down1.1"))?,
             down2: candle_nn::conv2d(128, 256, 3, same, vb.pp("down2.1"))?,
             upconv1: candle_nn::conv_transpose2d(256, 128, 2, up, vb.pp("upconv1"))?,
@@ -174,16 +204,24 @@ impl MiniUNet {
     }
 }
 
-/// RGB images (u8) as a float batch `N x 3 x H x W` in [0, 1].
-pub fn images_to_tensor(images: &[&image::RgbImage], device: &Device) -> Result<Tensor> {
+/// 8-bit images (RGB, or RGB plus height) as a float batch `N x C x H x W` in [0, 1].
+pub fn images_to_tensor<P: image::Pixel<Subpixel = u8>>(
+    images: &[&image::ImageBuffer<P, Vec<u8>>],
+    device: &Device,
+) -> Result<Tensor> {
+    let channels = P::CHANNEL_COUNT as usize;
     let (w, h) = images.first().map(|i| i.dimensions()).unwrap_or((0, 0));
-    let mut data = Vec::with_capacity(images.len() * 3 * (w * h) as usize);
+    let mut data = Vec::with_capacity(images.len() * channels * (w * h) as usize);
     for img in images {
-        for c in 0..3 {
-            data.extend(img.pixels().map(|p| p[c] as f32 / 255.0));
+        for c in 0..channels {
+            data.extend(img.pixels().map(|p| p.channels()[c] as f32 / 255.0));
         }
     }
-    Tensor::from_vec(data, (images.len(), 3, h as usize, w as usize), device)
+    Tensor::from_vec(
+        data,
+        (images.len(), channels, h as usize, w as usize),
+        device,
+    )
 }
 
 #[cfg(test)]

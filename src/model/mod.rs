@@ -7,6 +7,7 @@ pub mod fast_conv;
 pub mod fast_pool;
 pub mod fast_upconv;
 pub mod init;
+pub mod input;
 pub mod loss;
 pub mod mini_unet;
 pub mod op_profile;
@@ -22,6 +23,7 @@ use candle_nn::VarMap;
 
 use action_regression::ActionRegression;
 use init::ParamSpec;
+use input::ModelInput;
 use mini_unet::MiniUNet;
 
 /// The homework's optimiser: Adam (candle's AdamW with no weight decay) at `learning_rate`.
@@ -72,6 +74,19 @@ impl ModelKind {
             Self::ActionRegression => action_regression::param_specs(),
         }
     }
+
+    /// The parameters of this kind of network seeing `input` (the regression baseline sees RGB only).
+    pub fn param_specs_for(self, input: ModelInput) -> BTreeMap<String, ParamSpec> {
+        match self {
+            Self::Affordance => mini_unet::param_specs_for(input),
+            Self::ActionRegression => action_regression::param_specs(),
+        }
+    }
+
+    /// Whether this kind of network can see `input`.
+    pub fn takes(self, input: ModelInput) -> bool {
+        self == Self::Affordance || input == ModelInput::Rgb
+    }
 }
 
 /// The affordance network trained on the clutter labels (`pickmap collect`), kept in its own folder.
@@ -109,15 +124,28 @@ pub enum Net {
 }
 
 impl Net {
-    /// Seeded weights (sorted-name ChaCha8 draw), held in the returned `VarMap`.
+    /// Seeded weights (sorted-name ChaCha8 draw) of an RGB network, held in the returned `VarMap`.
     pub fn new_seeded(
         kind: ModelKind,
         seed: u64,
         device: &Device,
     ) -> candle_core::Result<(Self, VarMap)> {
+        Self::new_seeded_for(kind, ModelInput::Rgb, seed, device)
+    }
+
+    /// [`Net::new_seeded`] for a network that sees `input`.
+    pub fn new_seeded_for(
+        kind: ModelKind,
+        input: ModelInput,
+        seed: u64,
+        device: &Device,
+    ) -> candle_core::Result<(Self, VarMap)> {
+        if !kind.takes(input) {
+            candle_core::bail!("{} sees RGB only, not {input}", kind.name());
+        }
         Ok(match kind {
             ModelKind::Affordance => {
-                let (m, v) = MiniUNet::new_seeded(seed, device)?;
+                let (m, v) = MiniUNet::new_seeded_for(input, seed, device)?;
                 (Self::Affordance(m), v)
             }
             ModelKind::ActionRegression => {
@@ -127,15 +155,49 @@ impl Net {
         })
     }
 
-    /// A network of `kind` with the weights of checkpoint `path` (every tensor and shape checked).
+    /// A network of `kind` with the weights of checkpoint `path` (every tensor and shape checked),
+    /// seeing the input its sidecar records ([`checkpoint::recorded_input`]).
     pub fn load(
         kind: ModelKind,
         path: &Path,
         device: &Device,
     ) -> Result<(Self, VarMap), ModelError> {
-        let tensors = checkpoint::load(path, &kind.param_specs(), device)?;
-        let (net, varmap) = Self::new_seeded(kind, 0, device)?;
+        let input = checkpoint::recorded_input(path)?;
+        let specs = kind.param_specs_for(input);
+        let tensors = checkpoint::load(path, &specs, device).map_err(|e| match e {
+            // The first layer's width is the input's channel count: say so, not just "wrong shape".
+            ModelError::WrongShape {
+                path, name, found, ..
+            } if name == format!("{}.weight", mini_unet::FIRST_LAYER) && found.len() == 4 => {
+                ModelError::WrongInput {
+                    path,
+                    recorded: input,
+                    found_channels: found[1],
+                }
+            }
+            other => other,
+        })?;
+        let (net, varmap) = Self::new_seeded_for(kind, input, 0, device)?;
         checkpoint::assign(&varmap, &tensors)?;
+        Ok((net, varmap))
+    }
+
+    /// [`Net::load`], refusing a checkpoint that sees another input than `expected` (e.g. an RGB
+    /// checkpoint to start an RGB-and-height training from).
+    pub fn load_expecting(
+        kind: ModelKind,
+        expected: ModelInput,
+        path: &Path,
+        device: &Device,
+    ) -> Result<(Self, VarMap), ModelError> {
+        let (net, varmap) = Self::load(kind, path, device)?;
+        if net.input() != expected {
+            return Err(ModelError::InputMismatch {
+                path: path.to_path_buf(),
+                found: net.input(),
+                expected,
+            });
+        }
         Ok((net, varmap))
     }
 
@@ -143,6 +205,14 @@ impl Net {
         match self {
             Self::Affordance(_) => ModelKind::Affordance,
             Self::ActionRegression(_) => ModelKind::ActionRegression,
+        }
+    }
+
+    /// What the network sees.
+    pub fn input(&self) -> ModelInput {
+        match self {
+            Self::Affordance(m) => m.input(),
+            Self::ActionRegression(_) => ModelInput::Rgb,
         }
     }
 }
@@ -170,6 +240,24 @@ pub enum ModelError {
         name: String,
         found: Vec<usize>,
         expected: Vec<usize>,
+    },
+    #[error(
+        "checkpoint {path}: its first layer takes {found_channels} input channels, but its sidecar records input '{recorded}' ({} channels); the sidecar belongs to another checkpoint or was edited",
+        recorded.channels()
+    )]
+    WrongInput {
+        path: std::path::PathBuf,
+        recorded: ModelInput,
+        found_channels: usize,
+    },
+    #[error(
+        "checkpoint {path} sees input '{found}', and this needs '{expected}' ({} channels)",
+        expected.channels()
+    )]
+    InputMismatch {
+        path: std::path::PathBuf,
+        found: ModelInput,
+        expected: ModelInput,
     },
     #[error(
         "checkpoint {path}: tensor '{name}' has {bad} of {total} values that are NaN or infinite (a diverged or damaged training run)"

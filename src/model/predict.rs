@@ -8,13 +8,14 @@ use image::{Rgb, RgbImage};
 
 use super::Net;
 use super::action_regression::ActionRegression;
+use super::input::{Frame, ModelInput, rgb_part};
 use super::mini_unet::{MiniUNet, images_to_tensor};
 use crate::dataset::transforms::recover_action;
 use crate::grasp::{ImageGrasp, ROTATION_BINS, bin_angle_deg, nearest_bin};
 use crate::vision::colormap::viridis_image;
 use crate::vision::draw::draw_grasp;
 use crate::vision::gaussian::gaussian_map;
-use crate::vision::warp::{rotate_image, rotate_point};
+use crate::vision::warp::{Image8, WarpPixel, rotate_image, rotate_point};
 
 /// Spread of the Gaussian subtracted around a past attempt (px).
 pub const SUPPRESSION_SIGMA_PX: f64 = 4.0;
@@ -40,19 +41,26 @@ pub struct AffordancePrediction {
     pub height: u32,
 }
 
-/// Runs the affordance model on `image`; `past_attempts` (most recent last) are suppressed in their
-/// bins before the argmax.
+/// Runs the affordance model on `frame` (its height image is needed when the model sees height);
+/// `past_attempts` (most recent last) are suppressed in their bins before the argmax.
 pub fn predict_affordance(
     model: &MiniUNet,
-    image: &RgbImage,
+    frame: Frame,
     past_attempts: &[ImageGrasp],
 ) -> candle_core::Result<AffordancePrediction> {
-    let (w, h) = image.dimensions();
-    let rotated: Vec<RgbImage> = (0..ROTATION_BINS)
-        .map(|k| rotate_image(image, -bin_angle_deg(k)))
-        .collect();
-    let refs: Vec<&RgbImage> = rotated.iter().collect();
-    let x = images_to_tensor(&refs, &Device::Cpu)?;
+    let (w, h) = frame.rgb.dimensions();
+    let (x, rotated) = match model.input() {
+        ModelInput::Rgb => {
+            let rotated = rotations(frame.rgb);
+            (tensor_of(&rotated)?, rotated)
+        }
+        ModelInput::RgbHeight => {
+            let both = frame.rgb_height().map_err(candle_core::Error::Msg)?;
+            let rotated = rotations(&both);
+            let x = tensor_of(&rotated)?;
+            (x, rotated.iter().map(rgb_part).collect())
+        }
+    };
     let probabilities = candle_nn::ops::sigmoid(&model.forward_fast(&x)?)?;
     let heatmaps: Vec<Vec<f32>> = (0..ROTATION_BINS)
         .map(|k| probabilities.get(k)?.flatten_all()?.to_vec1::<f32>())
@@ -63,6 +71,18 @@ pub fn predict_affordance(
         (w, h),
         past_attempts,
     ))
+}
+
+/// The image rotated by minus each bin's angle.
+fn rotations<P: WarpPixel>(image: &Image8<P>) -> Vec<Image8<P>> {
+    (0..ROTATION_BINS)
+        .map(|k| rotate_image(image, -bin_angle_deg(k)))
+        .collect()
+}
+
+fn tensor_of<P: WarpPixel>(images: &[Image8<P>]) -> candle_core::Result<candle_core::Tensor> {
+    let refs: Vec<&Image8<P>> = images.iter().collect();
+    images_to_tensor(&refs, &Device::Cpu)
 }
 
 impl AffordancePrediction {
@@ -183,12 +203,13 @@ pub struct Prediction {
 /// Predicts with whichever network `net` is.
 pub fn predict(
     net: &Net,
-    image: &RgbImage,
+    frame: Frame,
     past_attempts: &[ImageGrasp],
 ) -> candle_core::Result<Prediction> {
+    let image = frame.rgb;
     Ok(match net {
         Net::Affordance(m) => {
-            let p = predict_affordance(m, image, past_attempts)?;
+            let p = predict_affordance(m, frame, past_attempts)?;
             Prediction {
                 grasp: p.grasp,
                 affordance: Some(p.affordance),

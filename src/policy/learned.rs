@@ -1,10 +1,13 @@
 //! A trained network as a policy, with the rules a bin picker needs on top of the argmax: failure
-//! suppression over the last attempts, and passing over picks the arm cannot make.
+//! suppression over the last attempts, no retry of a failed grasp on an unchanged scene (where
+//! enabled), and passing over picks the arm cannot make.
 
 use std::path::{Path, PathBuf};
 
+use super::failure_memory::FailureMemory;
 use super::{Choice, Explanation, Policy, PolicyError, PolicyView};
 use crate::model::Net;
+use crate::model::input::{Frame, ModelInput};
 use crate::model::predict::{predict_action, predict_affordance};
 use crate::sim::task::Task;
 
@@ -17,6 +20,9 @@ pub struct LearnedPolicy {
     name: String,
     /// Failure suppression: the last K attempts of the bin are suppressed in the affordance maps.
     n_past_actions: usize,
+    /// Failed grasps of the bin, suppressed while the scene around them is unchanged (None: the
+    /// homework's plain argmax).
+    memory: Option<FailureMemory>,
     checkpoint: Option<PathBuf>,
 }
 
@@ -32,8 +38,19 @@ impl LearnedPolicy {
             net,
             name: name.into(),
             n_past_actions,
+            memory: None,
             checkpoint,
         }
+    }
+
+    /// Never retries a failed grasp while the scene around it is unchanged ([`FailureMemory`]).
+    pub fn with_failure_memory(mut self) -> Self {
+        self.memory = Some(FailureMemory::default());
+        self
+    }
+
+    pub fn remembers_failures(&self) -> bool {
+        self.memory.is_some()
     }
 
     /// Where the network's weights came from, if from a file.
@@ -49,14 +66,24 @@ impl Policy for LearnedPolicy {
 
     fn choose(&mut self, view: &PolicyView) -> Result<Option<Choice>, PolicyError> {
         let rgb = view.observation.rgb_image();
+        // Only a network that sees height needs the height image.
+        let height_mm = (self.net.input() == ModelInput::RgbHeight)
+            .then(|| view.observation.height_image(view.camera));
+        let frame = Frame {
+            rgb: &rgb,
+            height_mm: height_mm.as_ref(),
+        };
         let failed = |source| PolicyError::Model {
             policy: self.name.clone(),
             source,
         };
         let choice = match &self.net {
             Net::Affordance(model) => {
-                let past = view.recent_grasps(self.n_past_actions);
-                let mut maps = predict_affordance(model, &rgb, &past).map_err(failed)?;
+                let mut past = view.recent_grasps(self.n_past_actions);
+                if let Some(memory) = &mut self.memory {
+                    past.extend(memory.suppressed(view.history, view.observation));
+                }
+                let mut maps = predict_affordance(model, frame, &past).map_err(failed)?;
                 // Like any bin picker, pass over picks the arm cannot reach (or whose pixel has no
                 // depth), taking the next best: otherwise a static scene repeats the same dead pick.
                 let mut planned = None;
@@ -69,6 +96,9 @@ impl Policy for LearnedPolicy {
                 });
                 if !rejected.is_empty() {
                     tracing::debug!(?rejected, "passed over picks the arm cannot make");
+                }
+                if let Some(memory) = &mut self.memory {
+                    memory.chose(maps.grasp, view.history, view.observation);
                 }
                 Choice {
                     grasp: maps.grasp,

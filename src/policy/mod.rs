@@ -1,6 +1,7 @@
 //! Who chooses the grasps: one [`Policy`] trait for the oracle, the random baseline and the trained
 //! networks, and [`PolicySpec`], a policy as the command line names it.
 
+mod failure_memory;
 mod learned;
 mod oracle;
 mod random;
@@ -8,6 +9,7 @@ mod spec;
 
 use image::RgbImage;
 
+pub use failure_memory::FailureMemory;
 pub use learned::{LearnedPolicy, MAX_SKIPPED_PICKS};
 pub use oracle::OraclePolicy;
 pub use random::RandomPolicy;

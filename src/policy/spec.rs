@@ -111,7 +111,9 @@ impl PolicySpec {
     }
 
     /// A fresh policy. `seed` seeds the random baseline (which [`Policy::begin_bin`] reseeds);
-    /// `n_past_actions` is the learned policies' failure suppression.
+    /// `n_past_actions` is the learned policies' failure suppression of the last attempts. Every
+    /// network but the homework's `affordance` also remembers its failed grasps
+    /// ([`LearnedPolicy::with_failure_memory`]).
     pub fn build(
         &self,
         n_past_actions: usize,
@@ -133,12 +135,18 @@ impl PolicySpec {
                             source: Box::new(source),
                         }
                     })?;
-                Box::new(LearnedPolicy::new(
+                let policy = LearnedPolicy::new(
                     net,
                     label.clone(),
                     n_past_actions,
                     Some(checkpoint.clone()),
-                ))
+                );
+                // The homework's model keeps its plain argmax; every other network never retries a
+                // failed grasp on an unchanged scene.
+                match label == ModelKind::Affordance.name() {
+                    true => Box::new(policy),
+                    false => Box::new(policy.with_failure_memory()),
+                }
             }
         })
     }

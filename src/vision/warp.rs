@@ -4,8 +4,15 @@
 //! on screen (x right, y down). imageproc warps with the same conventions, so the maths on keypoints
 //! here and the pixels imageproc moves agree (pinned by tests).
 
-use image::{Rgb, RgbImage};
+use image::{ImageBuffer, Pixel};
 use imageproc::geometric_transformations::{Interpolation, Projection, warp};
+
+/// An 8-bit image of any channel count (RGB, or RGB plus height) that the warps move.
+pub type Image8<P> = ImageBuffer<P, Vec<u8>>;
+
+/// The pixel types the warps take: 8-bit channels.
+pub trait WarpPixel: Pixel<Subpixel = u8> + Send + Sync {}
+impl<P: Pixel<Subpixel = u8> + Send + Sync> WarpPixel for P {}
 
 /// The point images rotate about: imageproc's centre `(w/2, h/2)`, pixel (64, 64) for 128 x 128.
 pub fn rotation_centre(width: u32, height: u32) -> (f64, f64) {
@@ -80,19 +87,21 @@ impl Affine2 {
         .expect("rotations and translations are invertible")
     }
 
-    /// Warps `image` so that the content at `p` moves to `self.apply(p)`; bilinear, black outside.
-    pub fn warp(&self, image: &RgbImage) -> RgbImage {
+    /// Warps `image` so that the content at `p` moves to `self.apply(p)`; bilinear, 0 outside (black,
+    /// and for a height channel the floor).
+    pub fn warp<P: WarpPixel>(&self, image: &Image8<P>) -> Image8<P> {
+        let zero = *P::from_slice(&[0u8; 4][..P::CHANNEL_COUNT as usize]);
         warp(
             image,
             self.projection(),
             Interpolation::Bilinear,
-            imageproc::geometric_transformations::Border::Constant(Rgb([0, 0, 0])),
+            imageproc::geometric_transformations::Border::Constant(zero),
         )
     }
 }
 
 /// The image rotated by `angle_deg` clockwise on screen about its centre (bilinear, black corners).
-pub fn rotate_image(image: &RgbImage, angle_deg: f64) -> RgbImage {
+pub fn rotate_image<P: WarpPixel>(image: &Image8<P>, angle_deg: f64) -> Image8<P> {
     let (w, h) = image.dimensions();
     Affine2::rotation_about(rotation_centre(w, h), angle_deg).warp(image)
 }
@@ -105,6 +114,7 @@ pub fn rotate_point(p: (f64, f64), angle_deg: f64, width: u32, height: u32) -> (
 #[cfg(test)]
 mod tests {
     use super::*;
+    use image::{Rgb, RgbImage};
 
     /// Brightness-weighted centroid of an image.
     fn centroid(img: &RgbImage) -> (f64, f64) {
