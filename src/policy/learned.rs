@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 
 use super::failure_memory::FailureMemory;
 use super::{Choice, Explanation, Policy, PolicyError, PolicyView};
+use crate::grasp::ImageGrasp;
 use crate::model::Net;
 use crate::model::input::{Frame, ModelInput};
 use crate::model::predict::{predict_action, predict_affordance};
@@ -13,6 +14,10 @@ use crate::sim::task::Task;
 
 /// At most this many unreachable picks are passed over in one attempt (then the last one is tried).
 pub const MAX_SKIPPED_PICKS: usize = 16;
+/// With the clearance check, at most this many picks whose fingers or palm would come down on
+/// something the depth image shows are passed over; when all of them are, the picks are taken
+/// again with the reach check alone.
+pub const MAX_BLOCKED_PICKS: usize = 64;
 
 /// A network of either kind.
 pub struct LearnedPolicy {
@@ -23,6 +28,9 @@ pub struct LearnedPolicy {
     /// Failed grasps of the bin, suppressed while the scene around them is unchanged (None: the
     /// homework's plain argmax).
     memory: Option<FailureMemory>,
+    /// Pass over picks whose descending gripper would land on something the depth image shows
+    /// ([`crate::oracle::clear_of_gripper`], depth only).
+    check_clearance: bool,
     checkpoint: Option<PathBuf>,
 }
 
@@ -39,6 +47,7 @@ impl LearnedPolicy {
             name: name.into(),
             n_past_actions,
             memory: None,
+            check_clearance: false,
             checkpoint,
         }
     }
@@ -51,6 +60,14 @@ impl LearnedPolicy {
 
     pub fn remembers_failures(&self) -> bool {
         self.memory.is_some()
+    }
+
+    /// Passes over picks whose open fingers or palm would come down on something the depth image
+    /// shows (a neighbour, a wall, the target's own top under a pad), as a bin picker checks its
+    /// point cloud: the same depth-only test the oracle uses, no ground truth.
+    pub fn with_clearance_check(mut self) -> Self {
+        self.check_clearance = true;
+        self
     }
 
     /// Where the network's weights came from, if from a file.
@@ -86,14 +103,25 @@ impl Policy for LearnedPolicy {
                 let mut maps = predict_affordance(model, frame, &past).map_err(failed)?;
                 // Like any bin picker, pass over picks the arm cannot reach (or whose pixel has no
                 // depth), taking the next best: otherwise a static scene repeats the same dead pick.
+                let plan = |g: &ImageGrasp| {
+                    (view.observation.world_grasp(view.camera, g).ok())
+                        .and_then(|w| Task::grasp(view.sim, &w).ok())
+                };
                 let mut planned = None;
-                let rejected = maps.pick_executable(&past, MAX_SKIPPED_PICKS, |g| {
-                    let task = (view.observation.world_grasp(view.camera, g).ok())
-                        .and_then(|w| Task::grasp(view.sim, &w).ok());
-                    let executable = task.is_some();
-                    planned = task;
-                    executable
-                });
+                let mut rejected = Vec::new();
+                if self.check_clearance {
+                    rejected = maps.pick_executable(&past, MAX_BLOCKED_PICKS, |g| {
+                        planned = clear_in_depth(view, g).then(|| plan(g)).flatten();
+                        planned.is_some()
+                    });
+                }
+                if planned.is_none() {
+                    maps.pick(&past);
+                    rejected = maps.pick_executable(&past, MAX_SKIPPED_PICKS, |g| {
+                        planned = plan(g);
+                        planned.is_some()
+                    });
+                }
                 if !rejected.is_empty() {
                     tracing::debug!(?rejected, "passed over picks the arm cannot make");
                 }
@@ -120,4 +148,18 @@ impl Policy for LearnedPolicy {
         };
         Ok(Some(choice))
     }
+}
+
+/// Whether the gripper coming down on `grasp` clears what the depth image shows.
+fn clear_in_depth(view: &PolicyView, grasp: &ImageGrasp) -> bool {
+    let (x, y) = (grasp.x.round() as i64, grasp.y.round() as i64);
+    view.observation.depth_at(x, y).is_ok_and(|depth_m| {
+        crate::oracle::clear_of_gripper(
+            view.observation,
+            view.camera,
+            (grasp.x, grasp.y),
+            grasp.angle_deg,
+            depth_m as f64,
+        )
+    })
 }

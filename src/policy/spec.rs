@@ -142,10 +142,10 @@ impl PolicySpec {
                     Some(checkpoint.clone()),
                 );
                 // The homework's model keeps its plain argmax; every other network never retries a
-                // failed grasp on an unchanged scene.
+                // failed grasp on an unchanged scene and checks its picks against the depth image.
                 match label == ModelKind::Affordance.name() {
                     true => Box::new(policy),
-                    false => Box::new(policy.with_failure_memory()),
+                    false => Box::new(policy.with_failure_memory().with_clearance_check()),
                 }
             }
         })
