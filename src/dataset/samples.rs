@@ -138,31 +138,14 @@ fn load_list(
                     index,
                 });
             }
-            let decoded = image::open(&path).map_err(|e| DatasetError::BadImage {
-                path: path.clone(),
-                message: e.to_string(),
-            })?;
             // A grey or 16-bit picture under an _rgb.png name is not a camera image of ours.
             use image::ColorType::{Rgb8, Rgba8};
-            if !matches!(decoded.color(), Rgb8 | Rgba8) {
-                return Err(DatasetError::BadImage {
-                    path: path.clone(),
-                    message: format!(
-                        "its pixels are {:?}; expected 8-bit RGB or RGBA, as the camera writes",
-                        decoded.color()
-                    ),
-                });
-            }
-            let image = decoded.to_rgb8();
-            if image.dimensions() != (IMAGE_SIZE, IMAGE_SIZE) {
-                let (width, height) = image.dimensions();
-                return Err(DatasetError::WrongSize {
-                    path,
-                    width,
-                    height,
-                    expected: IMAGE_SIZE,
-                });
-            }
+            let image = open_camera_sized(
+                &path,
+                &[Rgb8, Rgba8],
+                "8-bit RGB or RGBA, as the camera writes",
+            )?
+            .to_rgb8();
             let height_mm = match height_path.is_file() {
                 true => Some(load_height(&height_path)?),
                 false => None,
@@ -183,28 +166,34 @@ fn load_list(
 
 /// A height image: 8-bit grey of the camera's size.
 fn load_height(path: &Path) -> Result<image::GrayImage, DatasetError> {
+    let what = "8-bit grey (1 mm a level), as a height image is";
+    Ok(open_camera_sized(path, &[image::ColorType::L8], what)?.to_luma8())
+}
+
+/// The image at `path`, decoded, with one of the `accepted` pixel types (`what` names them) and the
+/// camera's size.
+fn open_camera_sized(
+    path: &Path,
+    accepted: &[image::ColorType],
+    what: &str,
+) -> Result<image::DynamicImage, DatasetError> {
     let decoded = image::open(path).map_err(|e| DatasetError::BadImage {
         path: path.to_path_buf(),
         message: e.to_string(),
     })?;
-    if decoded.color() != image::ColorType::L8 {
+    if !accepted.contains(&decoded.color()) {
         return Err(DatasetError::BadImage {
             path: path.to_path_buf(),
-            message: format!(
-                "its pixels are {:?}; a height image is 8-bit grey (1 mm a level)",
-                decoded.color()
-            ),
+            message: format!("its pixels are {:?}; expected {what}", decoded.color()),
         });
     }
-    let height = decoded.to_luma8();
-    if height.dimensions() != (IMAGE_SIZE, IMAGE_SIZE) {
-        let (width, height) = height.dimensions();
+    if (decoded.width(), decoded.height()) != (IMAGE_SIZE, IMAGE_SIZE) {
         return Err(DatasetError::WrongSize {
             path: path.to_path_buf(),
-            width,
-            height,
+            width: decoded.width(),
+            height: decoded.height(),
             expected: IMAGE_SIZE,
         });
     }
-    Ok(height)
+    Ok(decoded)
 }
