@@ -881,6 +881,7 @@ fn collect(args: CollectArgs) -> Result<()> {
                     args.n_past_actions,
                     Some(path.clone()),
                 )
+                // No clearance check here: the grasps it would pass over are negatives worth collecting.
                 .with_failure_memory(),
             )
         }

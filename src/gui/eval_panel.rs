@@ -19,7 +19,7 @@ use crate::background::spawn_low_priority;
 use crate::eval::{
     AttemptRecord, EMPTY_BIN_SEED, EvalConfig, EvalObserver, EvalReport, EvalTask, run_eval,
 };
-use crate::model::{IMPROVED_MODEL, ModelKind, Net, named_model};
+use crate::model::{IMPROVED_MODEL, Net, named_model};
 use crate::policy::{LearnedPolicy, Policy, RandomPolicy};
 use crate::render::{Gpu, Renderer};
 use crate::scene::object_set::Split;
@@ -206,12 +206,9 @@ impl EvalPanel {
                     let path = chosen_checkpoint(&checkpoint_choice, folder, &data_dir);
                     let (net, _) = Net::load(kind, &path, &candle_core::Device::Cpu)
                         .map_err(|e| e.to_string())?;
-                    let policy = LearnedPolicy::new(net, model.clone(), n_past, Some(path.clone()));
-                    // As on the command line: only the homework's model keeps its plain argmax.
-                    match model == ModelKind::Affordance.name() {
-                        true => (Box::new(policy), Some(path)),
-                        false => (Box::new(policy.with_failure_memory()), Some(path)),
-                    }
+                    let policy = LearnedPolicy::new(net, model.clone(), n_past, Some(path.clone()))
+                        .with_bin_picking_rules();
+                    (Box::new(policy), Some(path))
                 };
                 let models = objects
                     .iter()

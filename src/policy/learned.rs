@@ -58,8 +58,13 @@ impl LearnedPolicy {
         self
     }
 
-    pub fn remembers_failures(&self) -> bool {
-        self.memory.is_some()
+    /// The rules a network gets as a bin-picking policy: the homework's `affordance` keeps its plain
+    /// argmax; every other network also gets the failure memory and the clearance check.
+    pub fn with_bin_picking_rules(self) -> Self {
+        match self.name == crate::model::ModelKind::Affordance.name() {
+            true => self,
+            false => self.with_failure_memory().with_clearance_check(),
+        }
     }
 
     /// Passes over picks whose open fingers or palm would come down on something the depth image
@@ -116,7 +121,9 @@ impl Policy for LearnedPolicy {
                     });
                 }
                 if planned.is_none() {
-                    maps.pick(&past);
+                    if self.check_clearance {
+                        maps.pick(&past); // back to the argmax the blocked picks were passed over from
+                    }
                     rejected = maps.pick_executable(&past, MAX_SKIPPED_PICKS, |g| {
                         planned = plan(g);
                         planned.is_some()

@@ -74,7 +74,7 @@ impl PolicySpec {
         if !path.is_file() {
             return Err(PolicySpecError::Missing { path });
         }
-        let sidecar = path.with_extension("json");
+        let sidecar = crate::model::checkpoint::sidecar_path(&path);
         let sidecar_err = |message: String| PolicySpecError::Sidecar {
             path: path.clone(),
             sidecar: sidecar.clone(),
@@ -111,9 +111,8 @@ impl PolicySpec {
     }
 
     /// A fresh policy. `seed` seeds the random baseline (which [`Policy::begin_bin`] reseeds);
-    /// `n_past_actions` is the learned policies' failure suppression of the last attempts. Every
-    /// network but the homework's `affordance` also remembers its failed grasps
-    /// ([`LearnedPolicy::with_failure_memory`]).
+    /// `n_past_actions` is the learned policies' failure suppression of the last attempts; they get
+    /// [`LearnedPolicy::with_bin_picking_rules`].
     pub fn build(
         &self,
         n_past_actions: usize,
