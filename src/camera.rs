@@ -315,11 +315,76 @@ impl OrbitCamera {
         };
         Camera::look_at(intrinsics, self.eye(), self.target_m, Vector3::z())
     }
+
+    /// Where the ray through `pixel` of a `size_px` view meets the horizontal plane through the
+    /// target (None when it runs parallel to it or away from it).
+    pub fn point_on_target_plane(
+        &self,
+        pixel: Point2<f64>,
+        size_px: (u32, u32),
+    ) -> Option<Point3<f64>> {
+        let camera = self.camera(size_px.0, size_px.1);
+        let eye = self.eye();
+        let direction = camera.unproject(pixel, 1.0) - eye;
+        let s = (self.target_m.z - eye.z) / direction.z;
+        (direction.z.abs() > 1e-9 && s > 0.0).then(|| eye + s * direction)
+    }
+
+    /// Zooms by `factor` (below 1 comes closer) towards the point on the target plane under `pixel`,
+    /// so that point stays under the pointer; `distance_range_m` bounds the distance.
+    pub fn zoom_towards(
+        &mut self,
+        pixel: Point2<f64>,
+        size_px: (u32, u32),
+        factor: f64,
+        distance_range_m: (f64, f64),
+    ) {
+        let distance = (self.distance_m * factor).clamp(distance_range_m.0, distance_range_m.1);
+        if let Some(p) = self.point_on_target_plane(pixel, size_px) {
+            // The eye moves along the line to `p` in proportion, so `p` keeps its place in the view.
+            let k = 1.0 - distance / self.distance_m;
+            self.target_m += k * (p - self.target_m);
+        }
+        self.distance_m = distance;
+    }
+
+    /// Pans so that the point on the target plane under `from_px` ends under `to_px` (the scene
+    /// follows the pointer, as when grabbing it).
+    pub fn pan_grab(&mut self, from_px: Point2<f64>, to_px: Point2<f64>, size_px: (u32, u32)) {
+        if let (Some(a), Some(b)) = (
+            self.point_on_target_plane(from_px, size_px),
+            self.point_on_target_plane(to_px, size_px),
+        ) {
+            self.target_m += a - b;
+        }
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn grab_pan_and_zoom_keep_the_point_under_the_pointer() {
+        let size = (800, 500);
+        let mut orbit = OrbitCamera::default();
+        let from = Point2::new(300.0, 320.0);
+        let grabbed = orbit.point_on_target_plane(from, size).unwrap();
+        let to = Point2::new(420.0, 250.0);
+        orbit.pan_grab(from, to, size);
+        let (seen, _) = orbit.camera(size.0, size.1).project(&grabbed).unwrap();
+        assert!((seen - to).norm() < 1e-6, "{seen:?} against {to:?}");
+
+        let under = orbit.point_on_target_plane(to, size).unwrap();
+        let before = orbit.distance_m;
+        orbit.zoom_towards(to, size, 0.5, (0.5, 8.0));
+        assert!((orbit.distance_m - before * 0.5).abs() < 1e-12);
+        let (seen, _) = orbit.camera(size.0, size.1).project(&under).unwrap();
+        assert!((seen - to).norm() < 1e-6, "{seen:?} against {to:?}");
+        // Bounded: no zoom through the target.
+        orbit.zoom_towards(to, size, 1e-6, (0.5, 8.0));
+        assert_eq!(orbit.distance_m, 0.5);
+    }
 
     fn close(a: f64, b: f64, tol: f64) -> bool {
         (a - b).abs() <= tol

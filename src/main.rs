@@ -130,7 +130,7 @@ struct TrainArgs {
 
 #[derive(Args, Default)]
 struct GuiArgs {
-    /// The panel to open: label, train or eval.
+    /// The panel to open: label, train, eval or dataset.
     #[arg(long, default_value = "label")]
     mode: String,
     /// Labels folder (homework format).
@@ -152,6 +152,30 @@ struct GuiArgs {
     /// Start training at once (train mode), e.g. to measure the frame time while it runs.
     #[arg(long)]
     start_training: bool,
+    /// Start the evaluation at once (eval mode, with the panel's defaults).
+    #[arg(long)]
+    start_eval: bool,
+    /// Predict on the first label scene at once (label mode: heat maps and their overlay).
+    #[arg(long)]
+    predict: bool,
+    /// The window's size in points, WIDTHxHEIGHT (default: the size it had when last closed, else
+    /// 1280x800).
+    #[arg(long, value_parser = parse_window_size)]
+    window_size: Option<[f32; 2]>,
+}
+
+fn parse_window_size(s: &str) -> std::result::Result<[f32; 2], String> {
+    let (w, h) = s
+        .split_once(['x', 'X'])
+        .ok_or_else(|| format!("expected WIDTHxHEIGHT such as 1920x1080, not '{s}'"))?;
+    let parse = |v: &str| {
+        v.trim()
+            .parse::<f32>()
+            .ok()
+            .filter(|v| v.is_finite() && (200.0..=10000.0).contains(v))
+            .ok_or_else(|| format!("'{v}' in '{s}' is not a size from 200 to 10000"))
+    };
+    Ok([parse(w)?, parse(h)?])
 }
 
 #[derive(Args)]
@@ -1215,15 +1239,19 @@ fn check_peaks(
 fn gui(args: GuiArgs) -> Result<()> {
     use pickmap::gui::{AppOptions, Tab};
     let tab: Tab = args.mode.parse().map_err(anyhow::Error::msg)?;
+    // A scripted run (screenshot or frame times) neither reads nor changes the remembered layout.
+    let scripted = args.screenshot.is_some() || args.frame_times.is_some();
     pickmap::gui::run(AppOptions {
-        tab,
-        labels_dir: args.labels,
-        data_dir: args.data,
         object_set: args.set.object_set,
         screenshot: args.screenshot,
         screenshot_after_frames: args.frames,
         frame_times: args.frame_times,
         start_training: args.start_training,
+        start_eval: args.start_eval,
+        predict_on_start: args.predict,
+        window_size: args.window_size,
+        state_file: (!scripted).then(pickmap::gui::window_state_path).flatten(),
+        ..AppOptions::new(tab, args.labels, args.data)
     })
     .map_err(|e| anyhow::anyhow!("the desktop app failed: {e} (no display? use --headless subcommands, or run under xvfb-run)"))
 }

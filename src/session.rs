@@ -34,15 +34,29 @@ pub enum LabelCommand {
     Undo,
     /// Finish a running grasp at once (no animation).
     Skip,
+    /// Label object `index` (of the session's list) next; refused while it has all its labels.
+    ChooseObject { index: usize },
 }
 
 /// What a command or a tick led to.
 #[derive(Debug, Clone, PartialEq)]
 pub enum LabelEvent {
     Started,
-    Saved { object: String, index: usize },
-    Failed { reason: String },
-    Undone { object: String, index: usize },
+    Saved {
+        object: String,
+        index: usize,
+    },
+    Failed {
+        reason: String,
+    },
+    Undone {
+        object: String,
+        index: usize,
+    },
+    /// The person chose which object to label next; its next scene is shown.
+    Chosen {
+        object: String,
+    },
     AllDone,
 }
 
@@ -69,6 +83,12 @@ pub struct LabelSession {
     observation: Observation,
     pending: Option<ImageGrasp>,
     running: Option<(Task, ImageGrasp)>,
+    /// Objects (positions) of the labels saved in this session, newest last: an undo removes the
+    /// newest, whichever object the person chose to label.
+    saved_order: Vec<usize>,
+    /// The scene as the last successful grasp ended (the object held at home), before the next
+    /// scene replaced it: the app shows it a moment so the lift is seen.
+    lifted_scene: Option<SceneSnapshot>,
     /// The last thing that happened, for the status line.
     pub message: String,
 }
@@ -104,6 +124,8 @@ impl LabelSession {
             observation,
             pending: None,
             running: None,
+            saved_order: Vec::new(),
+            lifted_scene: None,
             message: String::new(),
         };
         s.advance_to_open_object();
@@ -111,12 +133,46 @@ impl LabelSession {
         Ok(s)
     }
 
+    /// Moves to the first object from the current one on (wrapping round to the start, since a
+    /// person may have chosen to label a later object first) that still misses labels; past the
+    /// end when none does.
     fn advance_to_open_object(&mut self) {
-        while self.object_index < self.objects.len()
-            && self.labels.count(&self.objects[self.object_index]) >= self.per_object
-        {
-            self.object_index += 1;
+        let n = self.objects.len();
+        let start = self.object_index.min(n);
+        self.object_index = (0..n)
+            .map(|k| (start + k) % n)
+            .find(|&k| self.labels.count(&self.objects[k]) < self.per_object)
+            .unwrap_or(n);
+    }
+
+    /// Reads labels.json again (another view removed a label) and shows the first scene still
+    /// missing labels from the current object on; a running grasp is finished first.
+    pub fn reload_labels(&mut self) -> Result<(), SessionError> {
+        if let Some((task, _)) = self.running.take() {
+            task.run(&mut self.sim);
         }
+        self.labels = Labels::load(&self.out_dir)?;
+        self.saved_order.clear();
+        self.pending = None;
+        self.advance_to_open_object();
+        self.load_scene()?;
+        self.message = format!("labels reloaded: {}", self.labels.total());
+        Ok(())
+    }
+
+    /// The folder the labels are saved in.
+    pub fn out_dir(&self) -> &std::path::Path {
+        &self.out_dir
+    }
+
+    /// The objects to label, in the session's order.
+    pub fn objects(&self) -> &[String] {
+        &self.objects
+    }
+
+    /// How many labels each object gets.
+    pub fn per_object(&self) -> usize {
+        self.per_object
     }
 
     /// The object being labeled (None when all are done).
@@ -189,6 +245,11 @@ impl LabelSession {
         self.sim.snapshot(true)
     }
 
+    /// The scene at the end of the last successful grasp (taken once: later calls give None).
+    pub fn take_lifted_scene(&mut self) -> Option<SceneSnapshot> {
+        self.lifted_scene.take()
+    }
+
     pub fn renderer_mut(&mut self) -> &mut Renderer {
         &mut self.renderer
     }
@@ -229,7 +290,26 @@ impl LabelSession {
             LabelCommand::Confirm => self.confirm(),
             LabelCommand::Undo => self.undo(),
             LabelCommand::Skip => Ok(None),
+            LabelCommand::ChooseObject { index } => self.choose_object(index),
         }
+    }
+
+    fn choose_object(&mut self, index: usize) -> Result<Option<LabelEvent>, SessionError> {
+        let Some(name) = self.objects.get(index).cloned() else {
+            return Ok(None);
+        };
+        if index == self.object_index {
+            return Ok(None);
+        }
+        if self.labels.count(&name) >= self.per_object {
+            self.message = format!("{name} has all its {} labels", self.per_object);
+            return Ok(None);
+        }
+        self.object_index = index;
+        self.pending = None;
+        self.load_scene()?;
+        self.message = format!("labeling {name} next");
+        Ok(Some(LabelEvent::Chosen { object: name }))
     }
 
     fn confirm(&mut self) -> Result<Option<LabelEvent>, SessionError> {
@@ -305,6 +385,8 @@ impl LabelSession {
                 .or_default()
                 .push(grasp);
             self.labels.save(&self.out_dir)?;
+            self.saved_order.push(self.object_index);
+            self.lifted_scene = Some(self.sim.snapshot(true));
             self.message = format!("saved {name} label {}", index + 1);
             self.pending = None;
             self.advance_to_open_object();
@@ -335,6 +417,12 @@ impl LabelSession {
 
     /// [`Self::undo_target`] as (object position, label index).
     fn undo_position(&self) -> Option<(usize, usize)> {
+        if let Some(&k) = self.saved_order.last() {
+            let n = self.labels.count(&self.objects[k]);
+            if n > 0 {
+                return Some((k, n - 1));
+            }
+        }
         let last = self.objects.len().checked_sub(1)?;
         (0..=self.object_index.min(last)).rev().find_map(|k| {
             let n = self.labels.count(&self.objects[k]);
@@ -347,6 +435,9 @@ impl LabelSession {
             return Ok(None);
         };
         let name = self.objects[k].clone();
+        if self.saved_order.last() == Some(&k) {
+            self.saved_order.pop();
+        }
         if let Some(list) = self.labels.by_object.get_mut(&name) {
             list.pop();
             if list.is_empty() {

@@ -87,6 +87,8 @@ pub struct HeatmapPreview {
     pub height: u32,
     /// Sigmoid, row-major; map `k` in the frame of the image rotated by `-a_k`.
     pub heatmaps: Vec<Vec<f32>>,
+    /// The test image itself, with its label's grasp drawn (shown beside the strip).
+    pub image: image::RgbImage,
 }
 
 /// What a running training reports.
@@ -475,6 +477,11 @@ pub fn train_with_preview(
                 width,
                 height,
                 heatmaps: p.heatmaps,
+                image: {
+                    let mut image = sample.image.clone();
+                    crate::vision::draw::draw_grasp(&mut image, &sample.grasp, [255, 60, 60]);
+                    image
+                },
             }));
         }
     }

@@ -96,6 +96,7 @@ fn one_epoch_writes_checkpoint_sidecar_vis_and_history() {
         width: 128,
         height: 128,
         heatmaps,
+        ..
     } = previews[0]
     else {
         panic!("{:?}", previews[0]);

@@ -11,14 +11,15 @@ use crate::vision::draw::DRAWN_FINGER_HALF_WIDTH_PX;
 pub const CAMERA_VIEW_LABEL: &str = "camera view";
 
 /// Draws `texture` (an image of `size_px`) at `zoom` screen points per pixel with `grasps` on top
-/// (each in its colour, later ones over earlier ones). Returns the pixel clicked, if any.
+/// (each in its colour, later ones over earlier ones). Returns the pixel clicked and the pixel
+/// under the pointer, if any.
 pub fn camera_view(
     ui: &mut egui::Ui,
     texture: &egui::TextureHandle,
     size_px: [u32; 2],
     zoom: f32,
     grasps: &[(ImageGrasp, Color32)],
-) -> Option<(u32, u32)> {
+) -> CameraViewResponse {
     let size = Vec2::new(size_px[0] as f32 * zoom, size_px[1] as f32 * zoom);
     let (rect, response) = ui.allocate_exact_size(size, Sense::click());
     response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Image, true, CAMERA_VIEW_LABEL));
@@ -35,8 +36,19 @@ pub fn camera_view(
     let clicked = response
         .clicked()
         .then(|| response.interact_pointer_pos())
-        .flatten()?;
-    pixel_at(rect.min, zoom, clicked, size_px)
+        .flatten()
+        .and_then(|p| pixel_at(rect.min, zoom, p, size_px));
+    let hovered = response
+        .hover_pos()
+        .and_then(|p| pixel_at(rect.min, zoom, p, size_px));
+    CameraViewResponse { clicked, hovered }
+}
+
+/// What the pointer did on the camera view this frame.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct CameraViewResponse {
+    pub clicked: Option<(u32, u32)>,
+    pub hovered: Option<(u32, u32)>,
 }
 
 /// The image pixel under screen position `pos` (pixel centres at integer coordinates).

@@ -119,6 +119,10 @@ pub struct EvalPanel {
     scene: Option<SceneSnapshot>,
     scene_view: SceneView,
     renderer: Renderer,
+    /// Width of the attempts list (points), kept between runs.
+    pub side_width: f32,
+    /// A new attempt arrived: scroll the list to it.
+    scroll_to_newest: bool,
 }
 
 impl EvalPanel {
@@ -146,6 +150,8 @@ impl EvalPanel {
             scene: None,
             scene_view: SceneView::default(),
             renderer: Renderer::new((*gpu).clone()),
+            side_width: 460.0,
+            scroll_to_newest: false,
         }
     }
 
@@ -277,6 +283,7 @@ impl EvalPanel {
                     self.objects_left = Some(left);
                     self.selected = Some(self.attempts.len());
                     self.attempts.push(a);
+                    self.scroll_to_newest = true;
                     self.scene = Some(*scene);
                 }
                 Message::Done(r) => done = Some(r),
@@ -359,31 +366,56 @@ impl EvalPanel {
                 }
             }
         });
-        ui.horizontal_top(|ui| {
-            ui.vertical(|ui| {
-                ui.set_width(420.0);
+        let style = ui.style().clone();
+        let bare = |frame: egui::Frame| frame.fill(egui::Color32::TRANSPARENT);
+        let newest = self.scroll_to_newest;
+        self.scroll_to_newest = false;
+        let side = egui::Panel::left("eval attempts")
+            .resizable(true)
+            .default_size(self.side_width)
+            .size_range(300.0..=1000.0)
+            .frame(bare(egui::Frame::side_top_panel(&style)))
+            .show(ui, |ui| {
+                ui.label(format!(
+                    "attempts ({}), newest at the bottom",
+                    self.attempts.len()
+                ));
                 egui::ScrollArea::vertical()
-                    .max_height(520.0)
+                    .id_salt("eval attempts scroll")
+                    .auto_shrink([false, false])
                     .show(ui, |ui| {
                         for (i, a) in self.attempts.iter().enumerate() {
-                            let text = a.summary_line();
-                            if ui
-                                .selectable_label(
-                                    self.selected == Some(i),
-                                    egui::RichText::new(text).monospace(),
-                                )
-                                .clicked()
-                            {
+                            // Successes green, failures red: the list reads at a glance.
+                            let colour = if a.success {
+                                egui::Color32::from_rgb(110, 210, 120)
+                            } else {
+                                egui::Color32::from_rgb(240, 110, 100)
+                            };
+                            let text = egui::RichText::new(a.summary_line())
+                                .monospace()
+                                .color(colour);
+                            let row = ui.selectable_label(self.selected == Some(i), text);
+                            if row.clicked() {
                                 self.selected = Some(i);
+                            }
+                            if newest && i + 1 == self.attempts.len() {
+                                row.scroll_to_me(Some(egui::Align::BOTTOM));
                             }
                         }
                     });
             });
-            ui.vertical(|ui| {
+        self.side_width = side.response.rect.width();
+        egui::CentralPanel::default()
+            .frame(bare(egui::Frame::central_panel(&style)))
+            .show(ui, |ui| {
+                let picture_height = if self.selected.is_some() { 0.42 } else { 0.0 };
                 if let Some(scene) = &self.scene {
-                    let w = ui.available_width().clamp(200.0, 520.0);
+                    let w = ui.available_width().max(200.0);
+                    let h = (ui.available_height() * (1.0 - picture_height) - 8.0)
+                        .min(w * 0.75)
+                        .max(160.0);
                     self.scene_view
-                        .ui(ui, &mut self.renderer, scene, Vec2::new(w, w * 0.6));
+                        .ui(ui, &mut self.renderer, scene, Vec2::new(w, h), &[]);
                 }
                 if let Some(i) = self.selected
                     && let Some(a) = self.attempts.get(i)
@@ -394,17 +426,20 @@ impl EvalPanel {
                         self.vis.set_rgb(ui.ctx(), "eval vis", &img.to_rgb8(), true);
                         self.vis_shown = Some(i);
                     }
+                    ui.label(format!("attempt {}: {}", i + 1, a.summary_line()));
                     if let Some(t) = self.vis.get() {
+                        // The attempt's picture grid at its own size (up to 2x), scrollable both ways.
                         let size = t.size_vec2();
-                        let scale = (ui.available_width() / size.x).min(560.0 / size.y).min(2.0);
-                        ui.add(egui::Image::new((
-                            t.id(),
-                            Vec2::new(size.x * scale, size.y * scale),
-                        )));
+                        let scale = (ui.available_width() / size.x).clamp(0.5, 2.0);
+                        egui::ScrollArea::both()
+                            .id_salt("eval picture")
+                            .auto_shrink([false, false])
+                            .show(ui, |ui| {
+                                ui.add(egui::Image::new((t.id(), size * scale)));
+                            });
                     }
                 }
             });
-        });
     }
 }
 

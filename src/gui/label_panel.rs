@@ -8,6 +8,7 @@ use egui::{Color32, Vec2};
 
 use super::camera_view::{camera_key_commands, camera_view};
 use super::checkpoint_field::{checkpoint_field, chosen_checkpoint};
+use super::colour_bar::colour_bar;
 use super::scene_view::SceneView;
 use super::texture::TextureSlot;
 use crate::background::spawn_low_priority;
@@ -20,6 +21,7 @@ use crate::scene::{ObjectSet, Workcell};
 use crate::session::{LabelCommand, LabelEvent, LabelSession};
 use crate::sim::Sim;
 use crate::vision::colormap::{strip_maximum, viridis_image};
+use crate::vision::overlay::{heatmap_in_camera_frame, heatmap_over_camera};
 
 /// Which image the camera view shows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -59,6 +61,21 @@ pub struct LabelPanel {
     confirm_undo: Option<(String, usize)>,
     /// A prediction running on its worker.
     predicting: Option<PredictionJob>,
+    /// Width of the controls panel (points), kept between runs; None: 40 % of the window.
+    pub side_width: Option<f32>,
+    /// The camera image takes the controls panel's width (else `zoom`).
+    pub fit_camera: bool,
+    /// The chosen heat map blended over the RGB camera image, and how strongly.
+    pub overlay: bool,
+    pub overlay_alpha: f32,
+    /// The rotation bin shown over the camera image (None: the winning bin).
+    overlay_bin: Option<usize>,
+    /// The shown overlay's values in the camera frame, for the readout under the pointer.
+    overlay_values: Option<Vec<Option<f32>>>,
+    /// The scene at the end of the last lift and when it ended: shown a moment before the next.
+    lifted: Option<(crate::scene::SceneSnapshot, std::time::Instant)>,
+    /// The camera pixel clicked this frame.
+    clicked: Option<(u32, u32)>,
 }
 
 /// A prediction on its worker: where the result comes, the checkpoint, and the scene it is for.
@@ -110,6 +127,14 @@ impl LabelPanel {
             confirm_undo: None,
             predicting: None,
             failures_on_scene: 0,
+            side_width: None,
+            fit_camera: true,
+            overlay: true,
+            overlay_alpha: 0.7,
+            overlay_bin: None,
+            overlay_values: None,
+            lifted: None,
+            clicked: None,
         }
     }
 
@@ -174,7 +199,7 @@ impl LabelPanel {
             LabelEvent::Undone { object, index } => {
                 Some((format!("removed label {object} {}", index + 1), true))
             }
-            LabelEvent::Started => None,
+            LabelEvent::Chosen { .. } | LabelEvent::Started => None,
         }
     }
 
@@ -240,6 +265,33 @@ impl LabelPanel {
         self.predicting.is_some()
     }
 
+    /// Asks for a prediction of the current scene (it starts with the next frame).
+    pub fn request_prediction(&mut self) {
+        self.pending_predict = true;
+    }
+
+    /// Reloads the session's labels when they live in `dir` (the dataset view removed one there),
+    /// so a later save cannot write back the removed label.
+    pub fn reload_labels_from(&mut self, dir: &std::path::Path) {
+        let Some(session) = self.session.as_mut() else {
+            return;
+        };
+        let same = match (dir.canonicalize(), session.out_dir().canonicalize()) {
+            (Ok(a), Ok(b)) => a == b,
+            _ => dir == session.out_dir(),
+        };
+        if !same {
+            return;
+        }
+        self.confirm_undo = None;
+        self.prediction = None;
+        self.predicted = None;
+        self.camera_dirty = true;
+        if let Err(e) = session.reload_labels() {
+            self.error = Some(e.to_string());
+        }
+    }
+
     /// Starts a prediction of the current scene on a worker thread (the window keeps drawing).
     fn start_prediction(&mut self) {
         let Some(session) = &self.session else { return };
@@ -295,6 +347,7 @@ impl LabelPanel {
                 self.session_message(format!("predicted with {}", job.path.display()));
                 self.predicted = Some(p.grasp);
                 self.prediction = p.heatmaps.map(|h| (h, job.path.display().to_string()));
+                self.overlay_bin = None;
                 self.heatmaps_dirty = true;
                 self.camera_dirty = true;
             }
@@ -324,116 +377,41 @@ impl LabelPanel {
         for command in camera_key_commands(ui.ctx()) {
             self.apply(command);
         }
-        let banner = self.outcome_banner();
-        let Some(session) = self.session.as_mut() else {
-            return;
-        };
-        if self.camera_dirty {
-            let obs = session.observation();
-            let img = match self.image {
-                CameraImage::Rgb => obs.rgb_image(),
-                CameraImage::Depth => obs.depth_image(),
-                CameraImage::Mask => obs.mask_color_image(),
-            };
-            self.camera_texture.set_rgb(ui.ctx(), "camera", &img, true);
-            self.camera_dirty = false;
+        if let Some(scene) = self
+            .session
+            .as_mut()
+            .and_then(LabelSession::take_lifted_scene)
+        {
+            self.lifted = Some((scene, std::time::Instant::now()));
         }
-        let (w, h) = (session.observation().width, session.observation().height);
-        let pending = session.pending();
-        let progress = session.progress();
-        let mut clicked = None;
-        ui.horizontal_top(|ui| {
-            ui.vertical(|ui| {
-                ui.heading(&progress);
-                // The last attempt's outcome, unmistakable: green for a saved label, red for a
-                // failure, numbered so a repeated failure reads as a new attempt.
-                let (text, fill) = match &banner {
-                    Some((text, true)) => (text.clone(), Color32::from_rgb(30, 120, 50)),
-                    Some((text, false)) => (text.clone(), Color32::from_rgb(150, 35, 35)),
-                    None if session.is_running() => ("the robot is trying the grasp".into(), Color32::from_gray(60)),
-                    None => ("place a grasp and press Q or Enter".into(), Color32::from_gray(60)),
-                };
-                egui::Frame::new().fill(fill).inner_margin(6.0).corner_radius(4.0).show(ui, |ui| {
-                    ui.colored_label(Color32::WHITE, egui::RichText::new(text).strong());
-                });
-                if let Some(t) = self.camera_texture.get() {
-                    // The prediction in green under the grasp being placed in red: both stay visible.
-                    let shown: Vec<_> = (self.predicted.map(|g| (g, Color32::GREEN)).into_iter())
-                        .chain(pending.map(|g| (g, Color32::from_rgb(255, 60, 60))))
-                        .collect();
-                    clicked = camera_view(ui, t, [w, h], self.zoom, &shown);
-                }
-                match pending {
-                    Some(g) => ui.monospace(format!("grasp pixel ({:.0}, {:.0}), angle {:.1} deg", g.x, g.y, g.angle_deg)),
-                    None => ui.monospace("click the image to place a grasp"),
-                };
-                ui.label("Keys: click = grasp point | A = 22.5 deg counter-clockwise | D = clockwise | Q / Enter = try it | Esc = clear | Backspace = undo (asks first) | S = skip animation");
-                ui.horizontal(|ui| {
-                    ui.add(egui::Slider::new(&mut self.zoom, 4.0..=8.0).text("zoom"));
-                    let before = self.image;
-                    ui.selectable_value(&mut self.image, CameraImage::Rgb, "RGB");
-                    ui.selectable_value(&mut self.image, CameraImage::Depth, "depth");
-                    ui.selectable_value(&mut self.image, CameraImage::Mask, "mask");
-                    if before != self.image {
-                        self.camera_dirty = true;
-                    }
-                });
-                ui.horizontal(|ui| {
-                    ui.checkbox(&mut self.animate, "animate");
-                    ui.add(egui::Slider::new(&mut self.speed, 0.25..=8.0).logarithmic(true).text("speed"));
-                });
+        if let Some((_, since)) = &self.lifted {
+            if since.elapsed() > LIFT_SHOWN_FOR {
+                self.lifted = None;
+            } else {
+                ui.ctx().request_repaint_after(LIFT_SHOWN_FOR);
+            }
+        }
+        let style = ui.style().clone();
+        let bare = |frame: egui::Frame| frame.fill(Color32::TRANSPARENT);
+        let side = egui::Panel::left("label controls")
+            .resizable(true)
+            .default_size(
+                self.side_width
+                    .unwrap_or(0.4 * ui.available_width())
+                    .max(320.0),
+            )
+            .size_range(320.0..=1200.0)
+            .frame(bare(egui::Frame::side_top_panel(&style)))
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical()
+                    .id_salt("label controls scroll")
+                    .show(ui, |ui| self.controls_ui(ui));
             });
-            ui.vertical(|ui| {
-                let size = Vec2::new((ui.available_width() - 8.0).max(200.0), 420.0);
-                let snapshot = session.scene_snapshot();
-                self.scene.ui(ui, session.renderer_mut(), &snapshot, size);
-                ui.horizontal_wrapped(|ui| {
-                    if ui.button("reset view").clicked() {
-                        self.scene.reset();
-                    }
-                    if ui.button("confirm (Enter)").clicked() {
-                        clicked = None;
-                        self.pending_command = Some(LabelCommand::Confirm);
-                    }
-                    if ui.button("skip animation (S)").clicked() {
-                        self.pending_command = Some(LabelCommand::Skip);
-                    }
-                    if ui.button("undo (Backspace)").clicked() {
-                        self.pending_command = Some(LabelCommand::Undo);
-                    }
-                });
-                if let Some((object, index)) = self.confirm_undo.clone() {
-                    ui.horizontal(|ui| {
-                        ui.colored_label(
-                            Color32::from_rgb(255, 170, 40),
-                            format!("Remove the saved label {object} {} and its image? Backspace again removes it; any other labeling key keeps it.", index + 1),
-                        );
-                        if ui.button("remove it").clicked() {
-                            self.pending_command = Some(LabelCommand::Undo);
-                        }
-                        if ui.button("keep it").clicked() {
-                            self.confirm_undo = None;
-                        }
-                    });
-                }
-                ui.separator();
-                ui.horizontal(|ui| {
-                    ui.label("predict with");
-                    ui.selectable_value(&mut self.model_kind, ModelKind::Affordance, "affordance");
-                    ui.selectable_value(&mut self.model_kind, ModelKind::ActionRegression, "action regression");
-                    if ui.button("predict").clicked() {
-                        self.pending_predict = true;
-                    }
-                    if let Some(g) = self.predicted
-                        && ui.button("try prediction").on_hover_text("the robot executes the predicted grasp (green)").clicked()
-                    {
-                        self.pending_use = Some(g);
-                    }
-                });
-                checkpoint_field(ui, &mut self.checkpoint, 300.0);
-            });
-        });
-        if let Some((x, y)) = clicked {
+        self.side_width = Some(side.response.rect.width());
+        egui::CentralPanel::default()
+            .frame(bare(egui::Frame::central_panel(&style)))
+            .show(ui, |ui| self.scene_ui(ui));
+        if let Some((x, y)) = self.clicked.take() {
             self.apply(LabelCommand::SetPixel { x, y });
         }
         if let Some(c) = self.pending_command.take() {
@@ -453,6 +431,282 @@ impl LabelPanel {
             }
             self.apply(LabelCommand::Confirm);
         }
+    }
+
+    /// The rotation bin the overlay shows: the one chosen in the strip, else the winning one.
+    pub fn overlay_bin(&self) -> Option<usize> {
+        let (p, _) = self.prediction.as_ref()?;
+        Some(self.overlay_bin.unwrap_or(p.bin))
+    }
+
+    /// The camera image as shown: RGB, depth or mask, with the chosen heat map blended over RGB.
+    fn camera_image(&mut self) -> Option<image::RgbImage> {
+        let session = self.session.as_ref()?;
+        let obs = session.observation();
+        Some(match self.image {
+            CameraImage::Rgb => {
+                let rgb = obs.rgb_image();
+                match (&self.prediction, self.overlay_bin()) {
+                    (Some((p, _)), Some(bin)) if self.overlay => {
+                        let top = strip_maximum(&p.heatmaps);
+                        let angle = bin_angle_deg(bin);
+                        self.overlay_values = Some(heatmap_in_camera_frame(
+                            &p.heatmaps[bin],
+                            p.width,
+                            p.height,
+                            angle,
+                            top,
+                        ));
+                        heatmap_over_camera(&rgb, &p.heatmaps[bin], angle, top, self.overlay_alpha)
+                    }
+                    _ => {
+                        self.overlay_values = None;
+                        rgb
+                    }
+                }
+            }
+            CameraImage::Depth => obs.depth_image(),
+            CameraImage::Mask => obs.mask_color_image(),
+        })
+    }
+
+    /// The left side: progress, the outcome banner, the camera view (fitted to the panel), the
+    /// readout and key legend, the view controls, the object to label next and the prediction tools.
+    fn controls_ui(&mut self, ui: &mut egui::Ui) {
+        let banner = self.outcome_banner();
+        if self.camera_dirty {
+            if let Some(img) = self.camera_image() {
+                self.camera_texture.set_rgb(ui.ctx(), "camera", &img, true);
+            }
+            self.camera_dirty = false;
+        }
+        let Some(session) = self.session.as_ref() else {
+            return;
+        };
+        let (w, h) = (session.observation().width, session.observation().height);
+        let pending = session.pending();
+        let running = session.is_running();
+        ui.heading(session.progress());
+        // The last attempt's outcome, unmistakable: green for a saved label, red for a failure,
+        // numbered so a repeated failure reads as a new attempt.
+        let (text, fill) = match &banner {
+            Some((text, true)) => (text.clone(), Color32::from_rgb(30, 120, 50)),
+            Some((text, false)) => (text.clone(), Color32::from_rgb(150, 35, 35)),
+            None if running => (
+                "the robot is trying the grasp".into(),
+                Color32::from_gray(60),
+            ),
+            None => (
+                "place a grasp and press Q or Enter".into(),
+                Color32::from_gray(60),
+            ),
+        };
+        egui::Frame::new()
+            .fill(fill)
+            .inner_margin(6.0)
+            .corner_radius(4.0)
+            .show(ui, |ui| {
+                ui.colored_label(Color32::WHITE, egui::RichText::new(text).strong());
+            });
+        // The camera view takes the panel's width (whole screen points per pixel, 2 to 8), or the
+        // zoom chosen by hand.
+        let fit = ((ui.available_width() - 4.0) / w as f32)
+            .floor()
+            .clamp(2.0, 8.0);
+        let zoom = if self.fit_camera { fit } else { self.zoom };
+        let mut hovered = None;
+        if let Some(t) = self.camera_texture.get() {
+            // The prediction in green under the grasp being placed in red: both stay visible.
+            let shown: Vec<_> = (self.predicted.map(|g| (g, Color32::GREEN)).into_iter())
+                .chain(pending.map(|g| (g, Color32::from_rgb(255, 60, 60))))
+                .collect();
+            let r = camera_view(ui, t, [w, h], zoom, &shown);
+            self.clicked = r.clicked;
+            hovered = r.hovered;
+        }
+        match pending {
+            Some(g) => ui.monospace(format!(
+                "grasp pixel ({:.0}, {:.0}), angle {:.1} deg",
+                g.x, g.y, g.angle_deg
+            )),
+            None => ui.monospace("click the image to place a grasp"),
+        };
+        if let (Some((x, y)), Some(values)) = (hovered, &self.overlay_values) {
+            let v = values.get((y * w + x) as usize).copied().flatten();
+            ui.monospace(match v {
+                Some(v) => format!("heat map {v:.3} at ({x}, {y})"),
+                None => format!("({x}, {y}) is outside this rotation's image"),
+            });
+        }
+        ui.label(
+            "Keys: click = grasp point | A = 22.5 deg counter-clockwise | D = clockwise | \
+             Q / Enter = try it | Esc = clear | Backspace = undo (asks first) | S = skip animation",
+        );
+        ui.horizontal_wrapped(|ui| {
+            ui.checkbox(&mut self.fit_camera, "fit")
+                .on_hover_text("the camera image takes the panel's width");
+            ui.add_enabled(
+                !self.fit_camera,
+                egui::Slider::new(&mut self.zoom, 2.0..=8.0).text("zoom"),
+            );
+            let before = self.image;
+            ui.selectable_value(&mut self.image, CameraImage::Rgb, "RGB");
+            ui.selectable_value(&mut self.image, CameraImage::Depth, "depth");
+            ui.selectable_value(&mut self.image, CameraImage::Mask, "mask");
+            if before != self.image {
+                self.camera_dirty = true;
+            }
+        });
+        ui.horizontal_wrapped(|ui| {
+            ui.checkbox(&mut self.animate, "animate");
+            ui.add(
+                egui::Slider::new(&mut self.speed, 0.25..=8.0)
+                    .logarithmic(true)
+                    .text("speed"),
+            );
+        });
+        self.object_chooser(ui);
+        if let Some((object, index)) = self.confirm_undo.clone() {
+            ui.colored_label(
+                Color32::from_rgb(255, 170, 40),
+                format!(
+                    "Remove the saved label {object} {} and its image? Backspace again removes \
+                     it; any other labeling key keeps it.",
+                    index + 1
+                ),
+            );
+            ui.horizontal(|ui| {
+                if ui.button("remove it").clicked() {
+                    self.pending_command = Some(LabelCommand::Undo);
+                }
+                if ui.button("keep it").clicked() {
+                    self.confirm_undo = None;
+                }
+            });
+        }
+        ui.separator();
+        ui.horizontal_wrapped(|ui| {
+            ui.label("predict with");
+            ui.selectable_value(&mut self.model_kind, ModelKind::Affordance, "affordance");
+            ui.selectable_value(
+                &mut self.model_kind,
+                ModelKind::ActionRegression,
+                "action regression",
+            );
+            if ui.button("predict").clicked() {
+                self.pending_predict = true;
+            }
+            if let Some(g) = self.predicted
+                && ui
+                    .button("try prediction")
+                    .on_hover_text("the robot executes the predicted grasp (green)")
+                    .clicked()
+            {
+                self.pending_use = Some(g);
+            }
+        });
+        checkpoint_field(
+            ui,
+            &mut self.checkpoint,
+            (ui.available_width() - 90.0).max(120.0),
+        );
+        if self.prediction.is_some() {
+            ui.horizontal_wrapped(|ui| {
+                let before = (self.overlay, self.overlay_alpha);
+                ui.checkbox(&mut self.overlay, "heat map over the camera image");
+                ui.add(egui::Slider::new(&mut self.overlay_alpha, 0.1..=1.0).text("opacity"));
+                if before != (self.overlay, self.overlay_alpha) {
+                    self.camera_dirty = true;
+                }
+            });
+        }
+    }
+
+    /// "label next": every object with its count; a click moves to that object's next scene.
+    fn object_chooser(&mut self, ui: &mut egui::Ui) {
+        let Some(session) = self.session.as_ref() else {
+            return;
+        };
+        let current = session.current_object().map(str::to_string);
+        let per_object = session.per_object();
+        let choices: Vec<(usize, String, usize)> = (session.objects().iter().enumerate())
+            .map(|(k, name)| (k, name.clone(), session.labels().count(name)))
+            .collect();
+        let running = session.is_running();
+        ui.horizontal_wrapped(|ui| {
+            ui.label("label next:");
+            for (k, name, count) in choices {
+                let text = format!("{name} {count}/{per_object}");
+                let chosen = current.as_deref() == Some(name.as_str());
+                let open = count < per_object && !running;
+                if ui
+                    .add_enabled(open || chosen, egui::Button::selectable(chosen, text))
+                    .clicked()
+                    && !chosen
+                {
+                    self.pending_command = Some(LabelCommand::ChooseObject { index: k });
+                }
+            }
+        });
+    }
+
+    /// The right side: the scene view filling the space (the planned or running grasp drawn in
+    /// it), its buttons, and the prediction's heat maps.
+    fn scene_ui(&mut self, ui: &mut egui::Ui) {
+        let strip_height = if self.prediction.is_some() {
+            190.0
+        } else {
+            0.0
+        };
+        let Some(session) = self.session.as_mut() else {
+            return;
+        };
+        let size = Vec2::new(
+            ui.available_width().max(200.0),
+            (ui.available_height() - 40.0 - strip_height).max(200.0),
+        );
+        let grasps: Vec<_> = (self.predicted.into_iter().map(|g| (g, Color32::GREEN)))
+            .chain(
+                session
+                    .pending()
+                    .map(|g| (g, Color32::from_rgb(255, 60, 60))),
+            )
+            .filter_map(|(g, c)| {
+                let world = session
+                    .observation()
+                    .world_grasp(session.camera(), &g)
+                    .ok()?;
+                Some((world, c))
+            })
+            .collect();
+        // Just after a lift the scene at its end (the object held at home) stays a moment.
+        let snapshot = match &self.lifted {
+            Some((scene, _)) => scene.clone(),
+            None => session.scene_snapshot(),
+        };
+        let grasps = if session.is_running() || self.lifted.is_some() {
+            Vec::new()
+        } else {
+            grasps
+        };
+        self.scene
+            .ui(ui, session.renderer_mut(), &snapshot, size, &grasps);
+        ui.horizontal_wrapped(|ui| {
+            if ui.button("reset view").clicked() {
+                self.scene.reset();
+            }
+            if ui.button("confirm (Enter)").clicked() {
+                self.clicked = None;
+                self.pending_command = Some(LabelCommand::Confirm);
+            }
+            if ui.button("skip animation (S)").clicked() {
+                self.pending_command = Some(LabelCommand::Skip);
+            }
+            if ui.button("undo (Backspace)").clicked() {
+                self.pending_command = Some(LabelCommand::Undo);
+            }
+            ui.label("drag: orbit | right-drag: pan | scroll: zoom at the pointer");
+        });
         self.heatmap_strip(ui);
     }
 
@@ -462,41 +716,86 @@ impl LabelPanel {
         };
         ui.separator();
         let top = strip_maximum(&p.heatmaps);
+        let shown_bin = self.overlay_bin.unwrap_or(p.bin);
         ui.label(format!(
-            "affordance maps of {source}: best bin {} ({} deg), value {:.3}; colours span 0 to the \
-             maps' maximum, {top:.3}",
+            "affordance maps of {source}: best bin {} ({} deg), value {:.3}; click a map to show it \
+             over the camera image",
             p.bin,
             bin_angle_deg(p.bin),
             p.affordance
         ));
         let hover = ui.ctx().pointer_hover_pos();
         let upload = std::mem::take(&mut self.heatmaps_dirty);
-        ui.horizontal(|ui| {
-            for k in 0..ROTATION_BINS {
-                if upload {
-                    let img = viridis_image(&p.heatmaps[k], p.width, p.height, 0.0, top);
-                    self.heatmap_textures[k].set_rgb(ui.ctx(), &format!("heatmap {k}"), &img, true);
-                }
-                if let Some(t) = self.heatmap_textures[k].get() {
-                    ui.vertical(|ui| {
-                        let r = ui.add(egui::Image::new((t.id(), Vec2::splat(96.0))));
-                        let mark = if k == p.bin { " (best)" } else { "" };
-                        ui.label(format!("{} deg{mark}", bin_angle_deg(k)));
-                        if let Some(pos) = hover.filter(|pos| r.rect.contains(*pos)) {
-                            let x = ((pos.x - r.rect.min.x) / 96.0 * p.width as f32) as u32;
-                            let y = ((pos.y - r.rect.min.y) / 96.0 * p.height as f32) as u32;
-                            let v = p.heatmaps[k]
-                                .get((y * p.width + x) as usize)
-                                .copied()
-                                .unwrap_or(0.0);
-                            ui.label(format!("{v:.3} at ({x}, {y})"));
+        let tile = ((ui.available_width() - 8.0 * 10.0) / 8.0).clamp(64.0, 128.0);
+        let mut chosen = None;
+        egui::ScrollArea::horizontal()
+            .id_salt("label heat maps")
+            .show(ui, |ui| {
+                ui.horizontal(|ui| {
+                    for k in 0..ROTATION_BINS {
+                        if upload {
+                            let img = viridis_image(&p.heatmaps[k], p.width, p.height, 0.0, top);
+                            self.heatmap_textures[k].set_rgb(
+                                ui.ctx(),
+                                &format!("heatmap {k}"),
+                                &img,
+                                true,
+                            );
                         }
-                    });
-                }
-            }
-        });
+                        let Some(t) = self.heatmap_textures[k].get() else {
+                            continue;
+                        };
+                        ui.vertical(|ui| {
+                            let r = ui.add(
+                                egui::Image::new((t.id(), Vec2::splat(tile)))
+                                    .sense(egui::Sense::click()),
+                            );
+                            if k == p.bin {
+                                // The winning bin is framed in white, the one shown over the camera
+                                // image (when another) in orange.
+                                ui.painter().rect_stroke(
+                                    r.rect.expand(2.0),
+                                    0.0,
+                                    egui::Stroke::new(2.0, Color32::WHITE),
+                                    egui::StrokeKind::Outside,
+                                );
+                            } else if k == shown_bin {
+                                ui.painter().rect_stroke(
+                                    r.rect.expand(2.0),
+                                    0.0,
+                                    egui::Stroke::new(2.0, Color32::from_rgb(255, 160, 40)),
+                                    egui::StrokeKind::Outside,
+                                );
+                            }
+                            if r.clicked() {
+                                chosen = Some(k);
+                            }
+                            let mark = if k == p.bin { " best" } else { "" };
+                            ui.label(format!("{} deg{mark}", bin_angle_deg(k)));
+                            if let Some(pos) = hover.filter(|pos| r.rect.contains(*pos)) {
+                                let x = ((pos.x - r.rect.min.x) / tile * p.width as f32) as u32;
+                                let y = ((pos.y - r.rect.min.y) / tile * p.height as f32) as u32;
+                                let v = p.heatmaps[k]
+                                    .get((y * p.width + x) as usize)
+                                    .copied()
+                                    .unwrap_or(0.0);
+                                ui.label(format!("{v:.3} at ({x}, {y})"));
+                            }
+                        });
+                    }
+                });
+            });
+        colour_bar(ui, top, (tile * 4.0).min(400.0));
+        if let Some(k) = chosen {
+            self.overlay_bin = Some(k);
+            self.overlay = true;
+            self.camera_dirty = true;
+        }
     }
 }
+
+/// How long the scene at the end of a successful lift stays in the scene view.
+const LIFT_SHOWN_FOR: std::time::Duration = std::time::Duration::from_millis(1200);
 
 fn open_session(
     gpu: &Gpu,

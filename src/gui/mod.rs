@@ -3,18 +3,23 @@
 
 mod camera_view;
 mod checkpoint_field;
+mod colour_bar;
+mod dataset_panel;
 mod eval_panel;
 mod label_panel;
 mod message_log;
 mod scene_view;
 mod texture;
 mod train_panel;
+mod window_state;
 
 pub use camera_view::{CAMERA_VIEW_LABEL, camera_key_commands};
+pub use dataset_panel::DatasetPanel;
 pub use eval_panel::EvalPanel;
 pub use label_panel::LabelPanel;
 pub use message_log::{Entry, Level, MessageLog};
 pub use train_panel::TrainPanel;
+pub use window_state::{WindowState, default_path as window_state_path};
 
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -27,6 +32,7 @@ pub enum Tab {
     Label,
     Train,
     Eval,
+    Dataset,
 }
 
 impl Tab {
@@ -36,6 +42,7 @@ impl Tab {
             Self::Label => "label",
             Self::Train => "train",
             Self::Eval => "eval",
+            Self::Dataset => "dataset",
         }
     }
 }
@@ -47,8 +54,9 @@ impl std::str::FromStr for Tab {
             "label" => Ok(Self::Label),
             "train" => Ok(Self::Train),
             "eval" => Ok(Self::Eval),
+            "dataset" => Ok(Self::Dataset),
             other => Err(format!(
-                "unknown mode '{other}' (expected label, train or eval)"
+                "unknown mode '{other}' (expected label, train, eval or dataset)"
             )),
         }
     }
@@ -68,6 +76,34 @@ pub struct AppOptions {
     pub frame_times: Option<PathBuf>,
     /// Start training as soon as the window opens (train mode).
     pub start_training: bool,
+    /// Start the evaluation as soon as the window opens (eval mode).
+    pub start_eval: bool,
+    /// Predict on the first label scene as soon as the window opens (label mode).
+    pub predict_on_start: bool,
+    /// The window's inner size (points); None: the remembered size, else 1280 x 800.
+    pub window_size: Option<[f32; 2]>,
+    /// Where the window remembers its size, tab and panel layout; None: nothing is remembered.
+    pub state_file: Option<PathBuf>,
+}
+
+impl AppOptions {
+    /// Options for `tab` over `labels_dir` and `data_dir`, with nothing else asked for.
+    pub fn new(tab: Tab, labels_dir: PathBuf, data_dir: PathBuf) -> Self {
+        Self {
+            tab,
+            labels_dir,
+            data_dir,
+            object_set: None,
+            screenshot: None,
+            screenshot_after_frames: 30,
+            frame_times: None,
+            start_training: false,
+            start_eval: false,
+            predict_on_start: false,
+            window_size: None,
+            state_file: None,
+        }
+    }
 }
 
 /// The window's state: one panel per tab and a status line.
@@ -76,7 +112,10 @@ pub struct App {
     pub label: LabelPanel,
     pub train: TrainPanel,
     pub eval: EvalPanel,
+    pub dataset: DatasetPanel,
     options: AppOptions,
+    /// What is remembered between runs (updated each frame, written on exit).
+    state: WindowState,
     frames: u32,
     screenshot_requested: bool,
     frame_times_ms: Vec<f64>,
@@ -86,11 +125,14 @@ pub struct App {
     /// Every status the panels reported, newest last.
     pub log: MessageLog,
     show_log: bool,
+    /// The tab drawn last frame (a switch to the dataset view reloads it).
+    shown_tab: Tab,
 }
 
 impl App {
     pub fn new(gpu: Gpu, options: AppOptions) -> Self {
         let gpu = Arc::new(gpu);
+        let tab = options.tab;
         let mut app = Self {
             tab: options.tab,
             label: LabelPanel::new(
@@ -101,6 +143,8 @@ impl App {
             ),
             train: TrainPanel::new(options.labels_dir.clone(), options.data_dir.clone()),
             eval: EvalPanel::new(gpu, options.data_dir.clone(), options.object_set.clone()),
+            dataset: DatasetPanel::new(options.labels_dir.clone()),
+            state: WindowState::default(),
             options,
             frames: 0,
             screenshot_requested: false,
@@ -109,11 +153,63 @@ impl App {
             last_frame_start: None,
             log: MessageLog::default(),
             show_log: false,
+            shown_tab: tab,
         };
+        if let Some(path) = app.options.state_file.clone() {
+            let (state, note) = WindowState::load(&path);
+            if let Some(note) = note {
+                app.log
+                    .observe("app", &format!("error: {note}"), message_log::now_utc_s());
+            }
+            app.apply_state(state);
+        }
         if app.options.start_training {
             app.train.start();
         }
+        if app.options.start_eval {
+            app.eval.start();
+        }
+        if app.options.predict_on_start {
+            app.label.request_prediction();
+        }
         app
+    }
+
+    /// Takes the remembered layout (the tab comes from the command line).
+    fn apply_state(&mut self, state: WindowState) {
+        if let Some(w) = state.label_side_width {
+            self.label.side_width = Some(w);
+        }
+        if let Some(fit) = state.label_fit_camera {
+            self.label.fit_camera = fit;
+        }
+        if let Some(z) = state.label_zoom {
+            self.label.zoom = z.clamp(2.0, 8.0);
+        }
+        if let Some(s) = state.label_speed {
+            self.label.speed = s.clamp(0.25, 8.0);
+        }
+        if let Some(a) = state.overlay_alpha {
+            self.label.overlay_alpha = a.clamp(0.1, 1.0);
+        }
+        if let Some(w) = state.eval_side_width {
+            self.eval.side_width = w;
+        }
+        self.state = state;
+    }
+
+    /// The layout as it stands, to remember.
+    pub fn current_state(&self) -> WindowState {
+        WindowState {
+            size: self.state.size,
+            tab: Some(self.tab.source().to_string()),
+            label_side_width: self.label.side_width,
+            label_fit_camera: Some(self.label.fit_camera),
+            label_zoom: Some(self.label.zoom),
+            label_speed: Some(self.label.speed),
+            overlay_alpha: Some(self.label.overlay_alpha),
+            eval_side_width: Some(self.eval.side_width),
+        }
     }
 
     pub fn tab(&self) -> Tab {
@@ -140,8 +236,20 @@ impl App {
                     ui.selectable_value(&mut self.tab, Tab::Label, "Label");
                     ui.selectable_value(&mut self.tab, Tab::Train, "Train");
                     ui.selectable_value(&mut self.tab, Tab::Eval, "Evaluate");
+                    ui.selectable_value(&mut self.tab, Tab::Dataset, "Dataset");
                 });
             });
+        if self.tab != self.shown_tab {
+            // The dataset view reads the folder afresh each time it is opened: the label panel may
+            // have saved or removed labels meanwhile.
+            if self.tab == Tab::Dataset {
+                self.dataset.reload();
+            }
+            self.shown_tab = self.tab;
+        }
+        if let Some(rect) = ui.ctx().input(|i| i.viewport().inner_rect) {
+            self.state.size = Some([rect.width(), rect.height()]);
+        }
         let now = message_log::now_utc_s();
         self.log
             .observe(Tab::Label.source(), &self.label.status(), now);
@@ -149,6 +257,8 @@ impl App {
             .observe(Tab::Train.source(), &self.train.status(), now);
         self.log
             .observe(Tab::Eval.source(), &self.eval.status(), now);
+        self.log
+            .observe(Tab::Dataset.source(), &self.dataset.status(), now);
         egui::Panel::bottom("status")
             .frame(bare(egui::Frame::side_top_panel(&style)))
             .show(ui, |ui| {
@@ -177,7 +287,11 @@ impl App {
                 Tab::Label => self.label.ui(ui),
                 Tab::Train => self.train.ui(ui),
                 Tab::Eval => self.eval.ui(ui),
+                Tab::Dataset => self.dataset.ui(ui),
             });
+        if self.dataset.take_changed() {
+            self.label.reload_labels_from(&self.dataset.folder_path());
+        }
         self.frames += 1;
         // The UI thread's own work per frame (what makes a window feel stuck), not the idle wait.
         self.frame_times_ms
@@ -245,6 +359,11 @@ impl eframe::App for App {
     }
 
     fn on_exit(&mut self) {
+        if let Some(path) = &self.options.state_file
+            && let Err(e) = self.current_state().save(path)
+        {
+            eprintln!("window layout not remembered in {}: {e}", path.display());
+        }
         if let Some(path) = &self.options.frame_times {
             // work_ms: the UI thread's own work in `draw`; interval_ms: since the previous frame began
             // (empty for the first frame).
@@ -266,9 +385,16 @@ impl eframe::App for App {
 
 /// Opens the window (blocks until it closes).
 pub fn run(options: AppOptions) -> Result<(), String> {
+    let remembered = (options.state_file.as_deref())
+        .and_then(|p| WindowState::load(p).0.size)
+        .filter(|[w, h]| w.is_finite() && h.is_finite() && *w >= 400.0 && *h >= 300.0);
+    let size = options
+        .window_size
+        .or(remembered)
+        .unwrap_or([1280.0, 800.0]);
     let native = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
-            .with_inner_size([1280.0, 800.0])
+            .with_inner_size(size)
             .with_title("pickmap"),
         ..Default::default()
     };

@@ -1,12 +1,20 @@
 //! The 3D scene view: the project's renderer draws the workcell with the robot from an orbit camera
-//! into a texture; drag orbits, right-drag pans, scroll zooms.
+//! into a texture; drag orbits, right- or middle-drag grabs and pans, scroll zooms towards the
+//! pointer, and a planned grasp is drawn on top (open pads and the approach line).
 
-use egui::{Color32, Rect, Sense, Vec2, pos2};
+use egui::{Color32, Pos2, Rect, Sense, Stroke, Vec2, pos2};
+use nalgebra::{Point2, Point3, Vector3};
 
 use super::texture::TextureSlot;
 use crate::camera::OrbitCamera;
+use crate::grasp::WorldGrasp;
+use crate::oracle::{FINGER_INNER_M, FINGER_WIDTH_M};
 use crate::render::Renderer;
 use crate::scene::SceneSnapshot;
+use crate::sim::task::{APPROACH_HEIGHT_M, PAD_HALF_HEIGHT_M, tool_tip_z};
+
+/// How close and how far the orbit camera may get (m).
+const DISTANCE_RANGE_M: (f64, f64) = (0.3, 8.0);
 
 #[derive(Default)]
 pub struct SceneView {
@@ -18,41 +26,50 @@ pub struct SceneView {
 }
 
 impl SceneView {
-    /// Renders `snapshot` at the panel's size and shows it; input moves the orbit camera.
+    /// Renders `snapshot` at the panel's size and shows it with `grasps` drawn over it; input moves
+    /// the orbit camera.
     pub fn ui(
         &mut self,
         ui: &mut egui::Ui,
         renderer: &mut Renderer,
         snapshot: &SceneSnapshot,
         size: Vec2,
+        grasps: &[(WorldGrasp, Color32)],
     ) {
         let (rect, response) = ui.allocate_exact_size(size, Sense::click_and_drag());
+        let (w, h) = (
+            rect.width().max(16.0) as u32,
+            rect.height().max(16.0) as u32,
+        );
+        let local = |p: Pos2| Point2::new((p.x - rect.min.x) as f64, (p.y - rect.min.y) as f64);
         if response.dragged_by(egui::PointerButton::Primary) {
             let d = response.drag_delta();
             self.orbit.yaw_rad -= d.x as f64 * 0.01;
             self.orbit.pitch_rad = (self.orbit.pitch_rad + d.y as f64 * 0.01).clamp(0.05, 1.5);
         }
-        if response.dragged_by(egui::PointerButton::Secondary) {
-            let d = response.drag_delta();
-            let (s, c) = self.orbit.yaw_rad.sin_cos();
-            let k = 0.002 * self.orbit.distance_m;
-            self.orbit.target_m.x += k * (d.x as f64 * s - d.y as f64 * c);
-            self.orbit.target_m.y += k * (-d.x as f64 * c - d.y as f64 * s);
+        if (response.dragged_by(egui::PointerButton::Secondary)
+            || response.dragged_by(egui::PointerButton::Middle))
+            && let Some(now) = response.interact_pointer_pos()
+        {
+            let before = now - response.drag_delta();
+            self.orbit.pan_grab(local(before), local(now), (w, h));
         }
         if response.hovered() {
             let scroll = ui.input(|i| i.smooth_scroll_delta.y);
-            self.orbit.distance_m =
-                (self.orbit.distance_m * (1.0 - scroll as f64 * 0.002)).clamp(0.5, 8.0);
+            if scroll != 0.0
+                && let Some(pointer) = response.hover_pos()
+            {
+                let factor = (1.0 - scroll as f64 * 0.002).clamp(0.5, 2.0);
+                self.orbit
+                    .zoom_towards(local(pointer), (w, h), factor, DISTANCE_RANGE_M);
+            }
         }
-        let (w, h) = (
-            rect.width().max(16.0) as u32,
-            rect.height().max(16.0) as u32,
-        );
         let unchanged = self.shown.as_ref().is_some_and(|(shown, orbit, sw, sh)| {
             (*sw, *sh) == (w, h) && *orbit == self.orbit && shown.same_poses_as(snapshot)
         });
+        let camera = self.orbit.camera(w, h);
         if !unchanged {
-            match renderer.render_view(snapshot, &self.orbit.camera(w, h)) {
+            match renderer.render_view(snapshot, &camera) {
                 Ok(image) => {
                     self.texture.set_rgba(ui.ctx(), "scene view", &image);
                     self.error = None;
@@ -64,18 +81,80 @@ impl SceneView {
                 }
             }
         }
+        let painter = ui.painter_at(rect);
         if let Some(t) = self.texture.get() {
-            ui.painter_at(rect).image(
+            painter.image(
                 t.id(),
                 rect,
                 Rect::from_min_max(pos2(0.0, 0.0), pos2(1.0, 1.0)),
                 Color32::WHITE,
             );
         }
+        for (g, color) in grasps {
+            for segment in grasp_segments(g) {
+                if let (Ok((a, _)), Ok((b, _))) =
+                    (camera.project(&segment[0]), camera.project(&segment[1]))
+                {
+                    let to_screen =
+                        |p: Point2<f64>| pos2(rect.min.x + p.x as f32, rect.min.y + p.y as f32);
+                    painter.line_segment([to_screen(a), to_screen(b)], Stroke::new(2.0, *color));
+                }
+            }
+        }
         response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Image, true, "scene view"));
     }
 
     pub fn reset(&mut self) {
         self.orbit = OrbitCamera::default();
+    }
+}
+
+/// The line segments (world, m) that draw a planned grasp: the outline of each open pad's inner
+/// face where the tool tip will stop, the closing line between them, and the approach from 0.3 m
+/// above.
+pub fn grasp_segments(g: &WorldGrasp) -> Vec<[Point3<f64>; 2]> {
+    let mut tip = g.position_m;
+    tip.z = tool_tip_z(tip.z);
+    let across = g.closing_direction();
+    let along = Vector3::new(-across.y, across.x, 0.0) * (FINGER_WIDTH_M / 2.0);
+    let up = Vector3::z() * PAD_HALF_HEIGHT_M;
+    let mut segments = Vec::new();
+    for side in [-1.0, 1.0] {
+        let face = tip + across * (side * FINGER_INNER_M);
+        let corners = [
+            face - along - up,
+            face + along - up,
+            face + along + up,
+            face - along + up,
+        ];
+        for k in 0..4 {
+            segments.push([corners[k], corners[(k + 1) % 4]]);
+        }
+    }
+    segments.push([tip - across * FINGER_INNER_M, tip + across * FINGER_INNER_M]);
+    segments.push([tip + Vector3::z() * APPROACH_HEIGHT_M, tip]);
+    segments
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_grasp_is_drawn_as_two_open_pads_and_its_approach() {
+        let g = WorldGrasp {
+            position_m: Point3::new(0.5, 0.0, 0.1),
+            yaw_rad: 0.0,
+        };
+        let s = grasp_segments(&g);
+        assert_eq!(s.len(), 10);
+        // The closing line spans the open jaw, 0.085 m, along x.
+        let closing = s[8];
+        assert!(((closing[1] - closing[0]).norm() - 2.0 * FINGER_INNER_M).abs() < 1e-12);
+        assert!((closing[1] - closing[0]).y.abs() < 1e-12);
+        // The approach comes straight down from 0.3 m above the tool tip.
+        let approach = s[9];
+        assert!((approach[0].z - approach[1].z - APPROACH_HEIGHT_M).abs() < 1e-12);
+        assert_eq!(approach[1].z, tool_tip_z(0.1));
     }
 }

@@ -12,6 +12,7 @@ use std::thread::JoinHandle;
 use egui::Vec2;
 use egui_plot::{Legend, Line, Plot, Points, uniform_grid_spacer};
 
+use super::colour_bar::colour_bar;
 use super::texture::TextureSlot;
 use crate::background::spawn_low_priority;
 use crate::model::ModelKind;
@@ -41,6 +42,9 @@ pub struct TrainPanel {
     pub best: Option<(usize, f64)>,
     total_epochs: usize,
     heatmap: TextureSlot,
+    /// The previewed test image with its label.
+    test_image: TextureSlot,
+    preview_image_dirty: bool,
     /// Test image whose 8 heat maps the worker sends after each epoch (shared with it).
     pub preview_index: Arc<AtomicUsize>,
     /// The last heat maps received.
@@ -95,6 +99,8 @@ impl TrainPanel {
             best: None,
             total_epochs: 0,
             heatmap: TextureSlot::default(),
+            test_image: TextureSlot::default(),
+            preview_image_dirty: false,
             preview_index: Arc::new(AtomicUsize::new(0)),
             preview: None,
             preview_dirty: false,
@@ -231,6 +237,7 @@ impl TrainPanel {
             TrainEvent::Preview(p) => {
                 self.preview = Some(p);
                 self.preview_dirty = true;
+                self.preview_image_dirty = true;
             }
             TrainEvent::Finished {
                 best_epoch,
@@ -472,15 +479,37 @@ impl TrainPanel {
             self.heatmap.set_rgb(ui.ctx(), "train preview", &img, true);
             self.preview_dirty = false;
         }
-        if let Some(t) = self.heatmap.get() {
-            let [w, h] = t.size();
-            // 96 px tiles: readable, and a software rasteriser shades about half the pixels of 128.
-            let scale = (ui.available_width() / w as f32).min(0.75);
-            ui.add(egui::Image::new((
-                t.id(),
-                Vec2::new(w as f32, h as f32) * scale,
-            )));
+        if self.preview_image_dirty
+            && let Some(p) = &self.preview
+        {
+            self.test_image
+                .set_rgb(ui.ctx(), "train preview image", &p.image, true);
+            self.preview_image_dirty = false;
         }
+        let top = self.preview.as_ref().map(|p| strip_maximum(&p.heatmaps));
+        ui.horizontal_top(|ui| {
+            // The test image (its label drawn) beside the strip, at the strip's tile size.
+            if let Some(t) = self.test_image.get() {
+                ui.vertical(|ui| {
+                    ui.add(egui::Image::new((t.id(), Vec2::splat(96.0))));
+                    ui.small("test image, label in red");
+                });
+            }
+            if let Some(t) = self.heatmap.get() {
+                let [w, h] = t.size();
+                // 96 px tiles: readable, and a software rasteriser shades about half the pixels of 128.
+                let scale = (ui.available_width() / w as f32).min(0.75);
+                ui.vertical(|ui| {
+                    ui.add(egui::Image::new((
+                        t.id(),
+                        Vec2::new(w as f32, h as f32) * scale,
+                    )));
+                    if let Some(top) = top {
+                        colour_bar(ui, top, (w as f32 * scale).min(320.0));
+                    }
+                });
+            }
+        });
     }
 }
 
@@ -600,6 +629,7 @@ mod tests {
             width: w,
             height: h,
             heatmaps: heatmaps.clone(),
+            image: image::RgbImage::new(1, 1),
         });
         assert_eq!(strip.dimensions(), (8 * (w + 4) + 4, h + 8));
         for k in 0..8u32 {
@@ -657,6 +687,7 @@ mod tests {
             width: 2,
             height: 2,
             heatmaps: heatmaps.clone(),
+            image: image::RgbImage::new(1, 1),
         });
         // The map that reaches the maximum gets the top colour of the scale.
         let top = viridis_image(&[1.0], 1, 1, 0.0, 1.0);

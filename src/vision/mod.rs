@@ -3,5 +3,6 @@
 pub mod colormap;
 pub mod draw;
 pub mod gaussian;
+pub mod overlay;
 pub mod plot;
 pub mod warp;

@@ -15,23 +15,15 @@ pub fn app_with_data(tab: Tab, labels: &std::path::Path, data: &std::path::Path)
     let gpu = pickmap::render::Gpu::headless().expect("a Vulkan adapter (lavapipe in CI)");
     App::new(
         gpu,
-        AppOptions {
-            tab,
-            labels_dir: labels.to_path_buf(),
-            data_dir: data.to_path_buf(),
-            object_set: None,
-            screenshot: None,
-            screenshot_after_frames: 0,
-            frame_times: None,
-            start_training: false,
-        },
+        AppOptions::new(tab, labels.to_path_buf(), data.to_path_buf()),
     )
 }
 
 /// Clicks image pixel `(x, y)` of the camera view.
 pub fn click_pixel(h: &mut Harness<'static, App>, x: u32, y: u32) {
     let rect = h.get_by_label(CAMERA_VIEW_LABEL).rect();
-    let zoom = h.state().label.zoom;
+    // The view is fitted to its panel: screen points per image pixel from its drawn width.
+    let zoom = rect.width() / 128.0;
     let pos = Pos2::new(
         rect.min.x + (x as f32 + 0.5) * zoom,
         rect.min.y + (y as f32 + 0.5) * zoom,
