@@ -158,6 +158,10 @@ struct GuiArgs {
     /// Predict on the first label scene at once (label mode: heat maps and their overlay).
     #[arg(long)]
     predict: bool,
+    /// Let the robot try the oracle's best grasp on the first label scene at once (label mode: to
+    /// watch, or to time, the animation; a success saves the label like any other).
+    #[arg(long)]
+    oracle_grasp: bool,
     /// The window's size in points, WIDTHxHEIGHT (default: the size it had when last closed, else
     /// 1280x800).
     #[arg(long, value_parser = parse_window_size)]
@@ -1249,6 +1253,7 @@ fn gui(args: GuiArgs) -> Result<()> {
         start_training: args.start_training,
         start_eval: args.start_eval,
         predict_on_start: args.predict,
+        oracle_grasp_on_start: args.oracle_grasp,
         window_size: args.window_size,
         state_file: (!scripted).then(pickmap::gui::window_state_path).flatten(),
         ..AppOptions::new(tab, args.labels, args.data)

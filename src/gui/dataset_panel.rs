@@ -160,8 +160,10 @@ impl DatasetPanel {
 
     pub fn ui(&mut self, ui: &mut egui::Ui) {
         ui.horizontal(|ui| {
-            ui.label("labels folder");
-            let r = ui.add(egui::TextEdit::singleline(&mut self.folder).desired_width(360.0));
+            let label = ui.label("labels folder");
+            let r = ui
+                .add(egui::TextEdit::singleline(&mut self.folder).desired_width(360.0))
+                .labelled_by(label.id);
             if ui.button("open").clicked()
                 || (r.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter)))
             {

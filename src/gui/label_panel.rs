@@ -265,6 +265,22 @@ impl LabelPanel {
         self.predicting.is_some()
     }
 
+    /// Places the oracle's best grasp on the current scene and confirms it (the robot tries it, with
+    /// the animation when it is on): a demonstration, and a way to time the animation.
+    pub fn try_oracle_grasp(&mut self) {
+        let Some(session) = self.session.as_ref() else {
+            return;
+        };
+        let Some(best) = crate::oracle::candidates(session.observation(), session.camera(), 1)
+            .first()
+            .map(|c| c.grasp)
+        else {
+            self.error = Some("the oracle finds no grasp on this scene".into());
+            return;
+        };
+        self.pending_use = Some(best);
+    }
+
     /// Asks for a prediction of the current scene (it starts with the next frame).
     pub fn request_prediction(&mut self) {
         self.pending_predict = true;
@@ -531,11 +547,15 @@ impl LabelPanel {
             )),
             None => ui.monospace("click the image to place a grasp"),
         };
-        if let (Some((x, y)), Some(values)) = (hovered, &self.overlay_values) {
-            let v = values.get((y * w + x) as usize).copied().flatten();
-            ui.monospace(match v {
-                Some(v) => format!("heat map {v:.3} at ({x}, {y})"),
-                None => format!("({x}, {y}) is outside this rotation's image"),
+        // The line is always there while an overlay is shown, so the controls below do not jump
+        // as the pointer enters and leaves the image.
+        if let Some(values) = &self.overlay_values {
+            ui.monospace(match hovered {
+                Some((x, y)) => match values.get((y * w + x) as usize).copied().flatten() {
+                    Some(v) => format!("heat map {v:.3} at ({x}, {y})"),
+                    None => format!("({x}, {y}) is outside this rotation's image"),
+                },
+                None => "point at the image to read the heat map".to_string(),
             });
         }
         ui.label(

@@ -80,6 +80,8 @@ pub struct AppOptions {
     pub start_eval: bool,
     /// Predict on the first label scene as soon as the window opens (label mode).
     pub predict_on_start: bool,
+    /// Let the robot try the oracle's best grasp on the first label scene at once (label mode).
+    pub oracle_grasp_on_start: bool,
     /// The window's inner size (points); None: the remembered size, else 1280 x 800.
     pub window_size: Option<[f32; 2]>,
     /// Where the window remembers its size, tab and panel layout; None: nothing is remembered.
@@ -100,6 +102,7 @@ impl AppOptions {
             start_training: false,
             start_eval: false,
             predict_on_start: false,
+            oracle_grasp_on_start: false,
             window_size: None,
             state_file: None,
         }
@@ -171,6 +174,9 @@ impl App {
         }
         if app.options.predict_on_start {
             app.label.request_prediction();
+        }
+        if app.options.oracle_grasp_on_start {
+            app.label.try_oracle_grasp();
         }
         app
     }
