@@ -13,7 +13,7 @@ use std::time::{Duration, Instant};
 use egui::Vec2;
 
 use super::checkpoint_field::{checkpoint_field, chosen_checkpoint};
-use super::scene_view::SceneView;
+use super::scene_view::{SOFTWARE_VIEW_PIXELS, SceneView, budgeted_size};
 use super::texture::TextureSlot;
 use crate::background::spawn_low_priority;
 use crate::eval::{
@@ -119,8 +119,8 @@ pub struct EvalPanel {
     scene: Option<SceneSnapshot>,
     scene_view: SceneView,
     renderer: Renderer,
-    /// Width of the attempts list (points), kept between runs.
-    pub side_width: f32,
+    /// Width of the attempts list (points), kept between runs; None: 42 % of the window.
+    pub side_width: Option<f32>,
     /// A new attempt arrived: scroll the list to it.
     scroll_to_newest: bool,
 }
@@ -150,7 +150,7 @@ impl EvalPanel {
             scene: None,
             scene_view: SceneView::default(),
             renderer: Renderer::new((*gpu).clone()),
-            side_width: 460.0,
+            side_width: None,
             scroll_to_newest: false,
         }
     }
@@ -372,7 +372,11 @@ impl EvalPanel {
         self.scroll_to_newest = false;
         let side = egui::Panel::left("eval attempts")
             .resizable(true)
-            .default_size(self.side_width)
+            .default_size(
+                self.side_width
+                    .unwrap_or(0.42 * ui.available_width())
+                    .max(300.0),
+            )
             .size_range(300.0..=1000.0)
             .frame(bare(egui::Frame::side_top_panel(&style)))
             .show(ui, |ui| {
@@ -404,7 +408,7 @@ impl EvalPanel {
                         }
                     });
             });
-        self.side_width = side.response.rect.width();
+        self.side_width = Some(side.response.rect.width());
         egui::CentralPanel::default()
             .frame(bare(egui::Frame::central_panel(&style)))
             .show(ui, |ui| {
@@ -414,8 +418,10 @@ impl EvalPanel {
                     let h = (ui.available_height() * (1.0 - picture_height) - 8.0)
                         .min(w * 0.75)
                         .max(160.0);
-                    self.scene_view
-                        .ui(ui, &mut self.renderer, scene, Vec2::new(w, h), &[]);
+                    // On a software renderer the live view paints a bounded number of pixels.
+                    let budget = self.gpu.is_software().then_some(SOFTWARE_VIEW_PIXELS);
+                    let size = budgeted_size(Vec2::new(w, h), budget);
+                    self.scene_view.ui(ui, &mut self.renderer, scene, size, &[]);
                 }
                 if let Some(i) = self.selected
                     && let Some(a) = self.attempts.get(i)

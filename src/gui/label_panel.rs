@@ -9,7 +9,7 @@ use egui::{Color32, Vec2};
 use super::camera_view::{camera_key_commands, camera_view};
 use super::checkpoint_field::{checkpoint_field, chosen_checkpoint};
 use super::colour_bar::colour_bar;
-use super::scene_view::SceneView;
+use super::scene_view::{SOFTWARE_VIEW_PIXELS, SceneView, budgeted_size};
 use super::texture::TextureSlot;
 use crate::background::spawn_low_priority;
 use crate::grasp::{ImageGrasp, ROTATION_BINS, bin_angle_deg};
@@ -65,6 +65,9 @@ pub struct LabelPanel {
     pub side_width: Option<f32>,
     /// The camera image takes the controls panel's width (else `zoom`).
     pub fit_camera: bool,
+    /// The scene and camera views take all their room; off by default on a software renderer,
+    /// which then paints at most [`SOFTWARE_VIEW_PIXELS`] of scene view and a 4x camera image.
+    pub full_size_views: bool,
     /// The chosen heat map blended over the RGB camera image, and how strongly.
     pub overlay: bool,
     pub overlay_alpha: f32,
@@ -129,6 +132,7 @@ impl LabelPanel {
             failures_on_scene: 0,
             side_width: None,
             fit_camera: true,
+            full_size_views: !gpu.is_software(),
             overlay: true,
             overlay_alpha: 0.7,
             overlay_bin: None,
@@ -524,12 +528,17 @@ impl LabelPanel {
             .show(ui, |ui| {
                 ui.colored_label(Color32::WHITE, egui::RichText::new(text).strong());
             });
-        // The camera view takes the panel's width (whole screen points per pixel, 2 to 8), or the
-        // zoom chosen by hand.
+        // The camera view takes the panel's width (whole screen points per pixel, 2 to 8; on a
+        // software renderer at most 4, since every painted pixel costs), or the zoom chosen by hand.
+        let most = if self.full_size_views { 8.0 } else { 4.0 };
         let fit = ((ui.available_width() - 4.0) / w as f32)
             .floor()
-            .clamp(2.0, 8.0);
-        let zoom = if self.fit_camera { fit } else { self.zoom };
+            .clamp(2.0, most);
+        if self.fit_camera {
+            // The slider shows the fitted zoom, so unticking "fit" starts from what is on screen.
+            self.zoom = fit;
+        }
+        let zoom = self.zoom;
         let mut hovered = None;
         if let Some(t) = self.camera_texture.get() {
             // The prediction in green under the grasp being placed in red: both stay visible.
@@ -578,6 +587,12 @@ impl LabelPanel {
             }
         });
         ui.horizontal_wrapped(|ui| {
+            ui.checkbox(&mut self.full_size_views, "full-size views")
+                .on_hover_text(
+                    "the scene and camera views take all the room they have; off by default on a \
+                 software renderer, where every painted pixel costs CPU time (about 0.1 s a \
+                 frame per million pixels on a 2-core machine)",
+                );
             ui.checkbox(&mut self.animate, "animate");
             ui.add(
                 egui::Slider::new(&mut self.speed, 0.25..=8.0)
@@ -681,9 +696,13 @@ impl LabelPanel {
         let Some(session) = self.session.as_mut() else {
             return;
         };
-        let size = Vec2::new(
+        let wanted = Vec2::new(
             ui.available_width().max(200.0),
             (ui.available_height() - 40.0 - strip_height).max(200.0),
+        );
+        let size = budgeted_size(
+            wanted,
+            (!self.full_size_views).then_some(SOFTWARE_VIEW_PIXELS),
         );
         let grasps: Vec<_> = (self.predicted.into_iter().map(|g| (g, Color32::GREEN)))
             .chain(

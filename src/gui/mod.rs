@@ -18,6 +18,7 @@ pub use dataset_panel::DatasetPanel;
 pub use eval_panel::EvalPanel;
 pub use label_panel::LabelPanel;
 pub use message_log::{Entry, Level, MessageLog};
+pub use scene_view::SOFTWARE_VIEW_PIXELS;
 pub use train_panel::TrainPanel;
 pub use window_state::{WindowState, default_path as window_state_path};
 
@@ -189,6 +190,9 @@ impl App {
         if let Some(fit) = state.label_fit_camera {
             self.label.fit_camera = fit;
         }
+        if let Some(full) = state.label_full_size_views {
+            self.label.full_size_views = full;
+        }
         if let Some(z) = state.label_zoom {
             self.label.zoom = z.clamp(2.0, 8.0);
         }
@@ -199,7 +203,7 @@ impl App {
             self.label.overlay_alpha = a.clamp(0.1, 1.0);
         }
         if let Some(w) = state.eval_side_width {
-            self.eval.side_width = w;
+            self.eval.side_width = Some(w);
         }
         self.state = state;
     }
@@ -211,10 +215,11 @@ impl App {
             tab: Some(self.tab.source().to_string()),
             label_side_width: self.label.side_width,
             label_fit_camera: Some(self.label.fit_camera),
+            label_full_size_views: Some(self.label.full_size_views),
             label_zoom: Some(self.label.zoom),
             label_speed: Some(self.label.speed),
             overlay_alpha: Some(self.label.overlay_alpha),
-            eval_side_width: Some(self.eval.side_width),
+            eval_side_width: self.eval.side_width,
         }
     }
 

@@ -16,6 +16,18 @@ use crate::sim::task::{APPROACH_HEIGHT_M, PAD_HALF_HEIGHT_M, tool_tip_z};
 /// How close and how far the orbit camera may get (m).
 const DISTANCE_RANGE_M: (f64, f64) = (0.3, 8.0);
 
+/// The most pixels the scene view paints on a software renderer (where every painted pixel is
+/// shaded on the CPU: about 0.1 s per million pixels on the 2-core development VM).
+pub const SOFTWARE_VIEW_PIXELS: f32 = 300_000.0;
+
+/// `wanted` scaled down (keeping its aspect) to at most `max_pixels`, when given.
+pub fn budgeted_size(wanted: Vec2, max_pixels: Option<f32>) -> Vec2 {
+    match max_pixels {
+        Some(max) if wanted.x * wanted.y > max => wanted * (max / (wanted.x * wanted.y)).sqrt(),
+        _ => wanted,
+    }
+}
+
 #[derive(Default)]
 pub struct SceneView {
     pub orbit: OrbitCamera,
@@ -139,6 +151,21 @@ pub fn grasp_segments(g: &WorldGrasp) -> Vec<[Point3<f64>; 2]> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_budget_keeps_the_aspect_and_the_pixel_count() {
+        let s = budgeted_size(Vec2::new(1200.0, 800.0), Some(300_000.0));
+        assert!((s.x * s.y - 300_000.0).abs() < 1.0);
+        assert!((s.x / s.y - 1.5).abs() < 1e-4);
+        assert_eq!(
+            budgeted_size(Vec2::new(400.0, 300.0), Some(300_000.0)),
+            Vec2::new(400.0, 300.0)
+        );
+        assert_eq!(
+            budgeted_size(Vec2::new(1200.0, 800.0), None),
+            Vec2::new(1200.0, 800.0)
+        );
+    }
 
     #[test]
     fn a_grasp_is_drawn_as_two_open_pads_and_its_approach() {

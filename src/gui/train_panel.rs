@@ -406,6 +406,10 @@ impl TrainPanel {
             });
         }
         let width = ui.available_width().max(300.0);
+        // The plots share the height left above the strip (about 200 points), so a large window
+        // gets larger plots instead of empty space.
+        let room = (ui.available_height() - 230.0).max(300.0);
+        let (loss_height, rate_height) = ((room * 0.68).min(640.0), (room * 0.28).min(260.0));
         let log_series = |f: fn(&HistoryPoint) -> f64| -> Vec<[f64; 2]> {
             (self.history.iter())
                 .filter(|p| f(p) > 0.0)
@@ -418,7 +422,7 @@ impl TrainPanel {
         let (train_colour, test_colour) = (colour(TRAIN_COLOR), colour(TEST_COLOR));
         // Both plots share the epoch axis; points as well as lines, so a single epoch shows.
         let epochs = egui::Id::unique("train panel epochs");
-        epoch_plot("loss curves", "log10 loss", epochs, width, 240.0)
+        epoch_plot("loss curves", "log10 loss", epochs, width, loss_height)
             .legend(Legend::default())
             .show(ui, |plot| {
                 plot.line(Line::new("train loss", train.clone()).color(train_colour));
@@ -434,7 +438,7 @@ impl TrainPanel {
                         .radius(3.0),
                 );
             });
-        epoch_plot("learning rate", "log10 rate", epochs, width, 110.0).show(ui, |plot| {
+        epoch_plot("learning rate", "log10 rate", epochs, width, rate_height).show(ui, |plot| {
             plot.line(Line::new("learning rate", rate.clone()));
             plot.points(Points::new("learning rate", rate).radius(3.0));
         });
@@ -487,18 +491,25 @@ impl TrainPanel {
             self.preview_image_dirty = false;
         }
         let top = self.preview.as_ref().map(|p| strip_maximum(&p.heatmaps));
+        // 96-point tiles up to a 1600-point wide window, 128 beyond (a software rasteriser shades
+        // every pixel, so small windows keep the smaller tiles).
+        let tile = if ui.available_width() > 1600.0 {
+            128.0
+        } else {
+            96.0
+        };
         ui.horizontal_top(|ui| {
             // The test image (its label drawn) beside the strip, at the strip's tile size.
             if let Some(t) = self.test_image.get() {
                 ui.vertical(|ui| {
-                    ui.add(egui::Image::new((t.id(), Vec2::splat(96.0))));
+                    ui.add(egui::Image::new((t.id(), Vec2::splat(tile))));
                     ui.small("test image, label in red");
                 });
             }
             if let Some(t) = self.heatmap.get() {
                 let [w, h] = t.size();
                 // 96 px tiles: readable, and a software rasteriser shades about half the pixels of 128.
-                let scale = (ui.available_width() / w as f32).min(0.75);
+                let scale = (ui.available_width() / w as f32).min(tile / 128.0);
                 ui.vertical(|ui| {
                     ui.add(egui::Image::new((
                         t.id(),

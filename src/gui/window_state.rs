@@ -15,6 +15,7 @@ pub struct WindowState {
     pub tab: Option<String>,
     pub label_side_width: Option<f32>,
     pub label_fit_camera: Option<bool>,
+    pub label_full_size_views: Option<bool>,
     pub label_zoom: Option<f32>,
     pub label_speed: Option<f32>,
     pub overlay_alpha: Option<f32>,
