@@ -59,9 +59,4 @@ fn label_and_train_windows_draw_content() {
         colours(&train, 0, 0, train.width(), train.height()) > 20,
         "train window looks blank"
     );
-    if std::env::var_os("PICKMAP_SCREENSHOTS").is_some() {
-        let docs = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs");
-        label.save(docs.join("gui_label.png")).unwrap();
-        train.save(docs.join("gui_train.png")).unwrap();
-    }
 }

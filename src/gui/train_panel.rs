@@ -491,13 +491,8 @@ impl TrainPanel {
             self.preview_image_dirty = false;
         }
         let top = self.preview.as_ref().map(|p| strip_maximum(&p.heatmaps));
-        // 96-point tiles up to a 1600-point wide window, 128 beyond (a software rasteriser shades
-        // every pixel, so small windows keep the smaller tiles).
-        let tile = if ui.available_width() > 1600.0 {
-            128.0
-        } else {
-            96.0
-        };
+        // 96-point tiles: readable, and a software rasteriser shades about half the pixels of 128.
+        let tile = 96.0;
         ui.horizontal_top(|ui| {
             // The test image (its label drawn) beside the strip, at the strip's tile size.
             if let Some(t) = self.test_image.get() {
@@ -508,7 +503,6 @@ impl TrainPanel {
             }
             if let Some(t) = self.heatmap.get() {
                 let [w, h] = t.size();
-                // 96 px tiles: readable, and a software rasteriser shades about half the pixels of 128.
                 let scale = (ui.available_width() / w as f32).min(tile / 128.0);
                 ui.vertical(|ui| {
                     ui.add(egui::Image::new((
