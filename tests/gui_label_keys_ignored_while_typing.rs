@@ -27,10 +27,7 @@ fn key(h: &mut Harness<'static, App>, key: Key, text: Option<&str>) {
 
 #[test]
 fn keys_typed_into_the_checkpoint_field_do_not_label() {
-    let labels = common::temp_dir("gui-label-typing");
-    let mut app = common::gui::label_app(labels.path());
-    app.label.animate = false;
-    let mut h = common::gui::app_harness(app);
+    let (labels, mut h) = common::gui::instant_label_harness("gui-label-typing");
     common::gui::click_pixel(&mut h, 40, 40);
     let pending = |h: &Harness<'static, App>| h.state().label.session.as_ref().unwrap().pending();
     assert_eq!(pending(&h), Some(ImageGrasp::new(40.0, 40.0, 0.0)));

@@ -7,10 +7,7 @@ use egui_kittest::kittest::Queryable;
 
 #[test]
 fn a_click_on_an_object_labels_it_next() {
-    let labels = common::temp_dir("gui-label-order");
-    let mut app = common::gui::label_app(labels.path());
-    app.label.animate = false;
-    let mut h = common::gui::app_harness(app);
+    let (_labels, mut h) = common::gui::instant_label_harness("gui-label-order");
     let session = |h: &egui_kittest::Harness<'static, pickmap::gui::App>| {
         let s = h.state().label.session.as_ref().unwrap();
         (s.current_object().map(str::to_string), s.scene_seed())

@@ -21,10 +21,7 @@ fn saved(h: &Harness<'static, App>) -> usize {
 
 #[test]
 fn backspace_asks_before_it_removes_a_saved_label() {
-    let labels = common::temp_dir("gui-label-undo");
-    let mut app = common::gui::label_app(labels.path());
-    app.label.animate = false;
-    let mut h = common::gui::app_harness(app);
+    let (labels, mut h) = common::gui::instant_label_harness("gui-label-undo");
     // Save a label: the oracle's best grasp on the first scene, turned to its angle with D.
     let obs = (h.state().label.session.as_ref().unwrap().observation()).clone();
     let camera = pickmap::camera::Camera::homework_top_down();

@@ -62,7 +62,9 @@ pub enum RemovalError {
 /// is not taken yet; each later image of the same key is renamed one index down, so the folder stays
 /// in the homework's format; then the JSON is rewritten atomically. Returns where the RGB image went.
 ///
-/// The images move before the JSON changes: an interrupted removal leaves every image on disk.
+/// The images move before the JSON changes: an interrupted removal leaves every image on disk, and
+/// a JSON that lists one entry more than there are images, which loading the folder reports (its
+/// last image is missing) instead of pairing grasps with the wrong images.
 pub fn remove_entry(
     dir: &Path,
     list: EntryList,

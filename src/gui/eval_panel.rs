@@ -13,6 +13,7 @@ use std::time::{Duration, Instant};
 use egui::Vec2;
 
 use super::checkpoint_field::{checkpoint_field, chosen_checkpoint};
+use super::layout::{bare, side_panel};
 use super::scene_view::{SOFTWARE_VIEW_PIXELS, SceneView, budgeted_size};
 use super::texture::TextureSlot;
 use crate::background::spawn_low_priority;
@@ -366,20 +367,11 @@ impl EvalPanel {
                 }
             }
         });
-        let style = ui.style().clone();
-        let bare = |frame: egui::Frame| frame.fill(egui::Color32::TRANSPARENT);
         let newest = self.scroll_to_newest;
         self.scroll_to_newest = false;
-        let side = egui::Panel::left("eval attempts")
-            .resizable(true)
-            .default_size(
-                self.side_width
-                    .unwrap_or(0.42 * ui.available_width())
-                    .max(300.0),
-            )
-            .size_range(300.0..=1000.0)
-            .frame(bare(egui::Frame::side_top_panel(&style)))
-            .show(ui, |ui| {
+        let side = side_panel("eval attempts", ui, self.side_width, 0.42, (300.0, 1000.0)).show(
+            ui,
+            |ui| {
                 ui.label(format!(
                     "attempts ({}), newest at the bottom",
                     self.attempts.len()
@@ -407,10 +399,11 @@ impl EvalPanel {
                             }
                         }
                     });
-            });
+            },
+        );
         self.side_width = Some(side.response.rect.width());
         egui::CentralPanel::default()
-            .frame(bare(egui::Frame::central_panel(&style)))
+            .frame(bare(egui::Frame::central_panel(ui.style())))
             .show(ui, |ui| {
                 let picture_height = if self.selected.is_some() { 0.42 } else { 0.0 };
                 if let Some(scene) = &self.scene {

@@ -9,6 +9,7 @@ use egui::{Color32, Vec2};
 use super::camera_view::{camera_key_commands, camera_view};
 use super::checkpoint_field::{checkpoint_field, chosen_checkpoint};
 use super::colour_bar::colour_bar;
+use super::layout::{bare, side_panel};
 use super::scene_view::{SOFTWARE_VIEW_PIXELS, SceneView, budgeted_size};
 use super::texture::TextureSlot;
 use crate::background::spawn_low_priority;
@@ -411,25 +412,17 @@ impl LabelPanel {
                 ui.ctx().request_repaint_after(LIFT_SHOWN_FOR);
             }
         }
-        let style = ui.style().clone();
-        let bare = |frame: egui::Frame| frame.fill(Color32::TRANSPARENT);
-        let side = egui::Panel::left("label controls")
-            .resizable(true)
-            .default_size(
-                self.side_width
-                    .unwrap_or(0.4 * ui.available_width())
-                    .max(320.0),
-            )
-            .size_range(320.0..=1200.0)
-            .frame(bare(egui::Frame::side_top_panel(&style)))
-            .show(ui, |ui| {
+        let side = side_panel("label controls", ui, self.side_width, 0.4, (320.0, 1200.0)).show(
+            ui,
+            |ui| {
                 egui::ScrollArea::vertical()
                     .id_salt("label controls scroll")
                     .show(ui, |ui| self.controls_ui(ui));
-            });
+            },
+        );
         self.side_width = Some(side.response.rect.width());
         egui::CentralPanel::default()
-            .frame(bare(egui::Frame::central_panel(&style)))
+            .frame(bare(egui::Frame::central_panel(ui.style())))
             .show(ui, |ui| self.scene_ui(ui));
         if let Some((x, y)) = self.clicked.take() {
             self.apply(LabelCommand::SetPixel { x, y });

@@ -7,6 +7,7 @@ mod colour_bar;
 mod dataset_panel;
 mod eval_panel;
 mod label_panel;
+mod layout;
 mod message_log;
 mod scene_view;
 mod texture;
@@ -237,7 +238,7 @@ impl App {
         // The panels leave their background to the window's clear colour (the same grey): on a software
         // rasteriser every filled pixel is shaded, and a full-window fill is most of a frame's cost.
         let style = ui.style().clone();
-        let bare = |frame: egui::Frame| frame.fill(egui::Color32::TRANSPARENT);
+        let bare = layout::bare;
         egui::Panel::top("tabs")
             .frame(bare(egui::Frame::side_top_panel(&style)))
             .show(ui, |ui| {

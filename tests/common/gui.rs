@@ -65,6 +65,15 @@ pub fn app_harness(app: App) -> Harness<'static, App> {
     h
 }
 
+/// A label-mode window over a fresh labels folder named after `name`, the animation off (grasps
+/// end within the frame that confirms them), in the 1400 x 900 harness.
+pub fn instant_label_harness(name: &str) -> (tempfile::TempDir, Harness<'static, App>) {
+    let labels = super::temp_dir(name);
+    let mut app = label_app(labels.path());
+    app.label.animate = false;
+    (labels, app_harness(app))
+}
+
 /// Copies the shipped affordance model into `<data>/affordance/`.
 pub fn copy_shipped_affordance(data: &std::path::Path) {
     let to = data.join("affordance");
