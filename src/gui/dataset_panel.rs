@@ -217,7 +217,8 @@ impl DatasetPanel {
         let dir = self.folder_path();
         if let Some(i) = self.selected.filter(|&i| i < grasps.len()) {
             let g = grasps[i];
-            ui.horizontal(|ui| {
+            ui.horizontal_top(|ui| {
+                self.thumbnail(ui, (self.list, &key, i), &g, 2.0 * THUMBNAIL);
                 ui.label(format!(
                     "{key} {} of {}: pixel ({:.1}, {:.1}), angle {:.1} deg, {}",
                     i + 1,
@@ -253,36 +254,21 @@ impl DatasetPanel {
             });
         }
         let list = self.list;
+        // Rows of as many thumbnails as fit the width (a wrapping layout would not wrap groups).
+        let spacing = ui.spacing().item_spacing.x;
+        let per_row =
+            (((ui.available_width() + spacing) / (THUMBNAIL + spacing)).floor() as usize).max(1);
         egui::ScrollArea::vertical()
             .id_salt("dataset thumbnails")
             .auto_shrink([false, false])
             .show(ui, |ui| {
-                ui.horizontal_wrapped(|ui| {
-                    for (i, g) in grasps.iter().enumerate() {
-                        let slot = self
-                            .thumbnails
-                            .entry((list, key.clone(), i))
-                            .or_insert_with(|| {
-                                let mut slot = TextureSlot::default();
-                                let path = dir.join(list.image_name(&key, i));
-                                if let Ok(img) = image::open(&path) {
-                                    let mut rgb = img.to_rgb8();
-                                    draw_grasp(&mut rgb, g, [255, 60, 60]);
-                                    slot.set_rgb(ui.ctx(), &path.display().to_string(), &rgb, true);
-                                }
-                                slot
-                            });
-                        ui.vertical(|ui| {
-                            let chosen = self.selected == Some(i);
-                            let size =
-                                Vec2::splat(if chosen { 2.0 * THUMBNAIL } else { THUMBNAIL });
-                            match slot.get() {
-                                Some(t) => {
-                                    let r = ui.add(
-                                        egui::Image::new((t.id(), size))
-                                            .sense(egui::Sense::click()),
-                                    );
-                                    if chosen {
+                for row in (0..grasps.len()).collect::<Vec<_>>().chunks(per_row) {
+                    ui.horizontal_top(|ui| {
+                        for &i in row {
+                            ui.vertical(|ui| {
+                                let g = &grasps[i];
+                                if let Some(r) = self.thumbnail(ui, (list, &key, i), g, THUMBNAIL) {
+                                    if self.selected == Some(i) {
                                         ui.painter().rect_stroke(
                                             r.rect.expand(2.0),
                                             0.0,
@@ -294,23 +280,53 @@ impl DatasetPanel {
                                         self.selected = Some(i);
                                     }
                                 }
-                                None => {
-                                    ui.colored_label(
-                                        Color32::from_rgb(255, 110, 90),
-                                        format!("{} missing", list.image_name(&key, i)),
-                                    );
-                                }
-                            }
-                            ui.small(format!(
-                                "{} ({:.0}, {:.0}) {:.1} deg",
-                                i + 1,
-                                g.x,
-                                g.y,
-                                g.angle_deg
-                            ));
-                        });
-                    }
-                });
+                                ui.small(format!(
+                                    "{} ({:.0}, {:.0}) {:.1} deg",
+                                    i + 1,
+                                    g.x,
+                                    g.y,
+                                    g.angle_deg
+                                ));
+                            });
+                        }
+                    });
+                }
             });
+    }
+
+    /// Draws entry `i` of `key` in `list` (its image with the grasp drawn, loaded once) at `size`
+    /// points; a missing image is named instead.
+    fn thumbnail(
+        &mut self,
+        ui: &mut egui::Ui,
+        (list, key, i): (EntryList, &str, usize),
+        g: &ImageGrasp,
+        size: f32,
+    ) -> Option<egui::Response> {
+        let path = self.folder_path().join(list.image_name(key, i));
+        let slot = self
+            .thumbnails
+            .entry((list, key.to_string(), i))
+            .or_insert_with(|| {
+                let mut slot = TextureSlot::default();
+                if let Ok(img) = image::open(&path) {
+                    let mut rgb = img.to_rgb8();
+                    draw_grasp(&mut rgb, g, [255, 60, 60]);
+                    slot.set_rgb(ui.ctx(), &path.display().to_string(), &rgb, true);
+                }
+                slot
+            });
+        match slot.get() {
+            Some(t) => Some(
+                ui.add(egui::Image::new((t.id(), Vec2::splat(size))).sense(egui::Sense::click())),
+            ),
+            None => {
+                ui.colored_label(
+                    Color32::from_rgb(255, 110, 90),
+                    format!("{} missing", list.image_name(key, i)),
+                );
+                None
+            }
+        }
     }
 }
