@@ -28,6 +28,10 @@ for name in small:
     for i in range(2):
         shutil.copy(f'data/labels/{name}_{i}_rgb.png', f'{out}/{name}_{i}_rgb.png')
 PY
+# The evaluate tab writes its results under its data folder: a copy of the shipped models.
+mkdir -p "$work/models"
+cp -r data/affordance data/affordance_improved data/action_regression "$work/models/"
+rm -rf "$work"/models/*/eval_*
 for size in 1280x800 1920x1080; do
   fresh="$work/fresh-$size" && mkdir -p "$fresh"
   xvfb --mode label --labels "$fresh" --data data --predict --frames 80 --window-size "$size" \
@@ -35,7 +39,7 @@ for size in 1280x800 1920x1080; do
   runs="$work/data-$size" && mkdir -p "$runs"
   xvfb --mode train --labels "$work/labels10" --data "$runs" --start-training --frames "$TRAIN_FRAMES" \
     --window-size "$size" --frame-times "$OUT/train_frames_$size.csv" --screenshot "$OUT/train_$size.png"
-  xvfb --mode eval --labels "$fresh" --data data --start-eval --frames "$EVAL_FRAMES" \
+  xvfb --mode eval --labels "$fresh" --data "$work/models" --start-eval --frames "$EVAL_FRAMES" \
     --window-size "$size" --screenshot "$OUT/eval_$size.png"
   anim="$work/anim-$size" && mkdir -p "$anim"
   xvfb --mode label --labels "$anim" --data data --oracle-grasp --frames 150 --window-size "$size" \

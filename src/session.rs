@@ -146,13 +146,13 @@ impl LabelSession {
     }
 
     /// Reads labels.json again (another view removed a label) and shows the first scene still
-    /// missing labels from the current object on; a running grasp is finished first.
+    /// missing labels from the current object on; a running grasp is finished (and a success
+    /// saved) after the reload.
     pub fn reload_labels(&mut self) -> Result<(), SessionError> {
-        if let Some((task, _)) = self.running.take() {
-            task.run(&mut self.sim);
-        }
         self.labels = Labels::load(&self.out_dir)?;
         self.saved_order.clear();
+        // A grasp still running ends now; a success is saved after the reloaded labels.
+        self.finish_running()?;
         self.pending = None;
         self.advance_to_open_object();
         self.load_scene()?;

@@ -58,6 +58,8 @@ fn a_label_is_removed_only_when_confirmed() {
     h.run_steps(1);
     h.get_by_label("remove...").click();
     h.run_steps(1);
+    // A path typed meanwhile, not opened, changes nothing: the removal is in the loaded folder.
+    h.state_mut().dataset.folder = "somewhere/else".into();
     h.get_by_label("yes, remove it").click();
     h.run_steps(2);
     let now = Labels::load(d).unwrap();

@@ -1,5 +1,6 @@
 //! The label tab lets a person choose which object to label next: a click on "YcbMediumClamp 0/12"
-//! shows that object's first homework scene (seed 100) without finishing the hammer's twelve.
+//! shows that object's first homework scene (seed 100) without finishing the hammer's twelve, and
+//! an undo then offers the label just saved on it.
 
 mod common;
 
@@ -28,4 +29,17 @@ fn a_click_on_an_object_labels_it_next() {
     let r = s.apply(pickmap::session::LabelCommand::ChooseObject { index: 99 });
     assert!(matches!(r, Ok(None)));
     assert_eq!(session(&h), (Some("YcbMediumClamp".into()), Some(100)));
+
+    // A label saved on the chosen object is the one an undo offers to remove, not the hammer's.
+    let s = h.state().label.session.as_ref().unwrap();
+    let best = pickmap::oracle::candidates(s.observation(), s.camera(), 1)[0].grasp;
+    h.state_mut().label.try_oracle_grasp();
+    h.run_steps(2);
+    let saved = h.state().label.session.as_ref().unwrap().labels().clone();
+    // The simulation is deterministic: the oracle's best grasp on this scene lifts the clamp.
+    assert_eq!(saved.count("YcbMediumClamp"), 1, "{saved:?}");
+    assert_eq!(saved.total(), 1);
+    assert_eq!(saved.by_object["YcbMediumClamp"][0].x, best.x.round());
+    let s = h.state().label.session.as_ref().unwrap();
+    assert_eq!(s.undo_target(), Some(("YcbMediumClamp".to_string(), 0)));
 }

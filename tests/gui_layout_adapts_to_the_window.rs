@@ -1,7 +1,7 @@
 //! The label tab uses the window it has: the camera view is fitted to its side panel (larger in a
 //! larger window, whole screen points per pixel), stays inside the window at 1000 x 650, and the
 //! key legend stays reachable by scrolling there; the scene view takes the rest of the width with
-//! "full-size views", and on the software renderer by default at most its pixel budget.
+//! "full-size views", and without them (the default on a software renderer) at most its budget.
 
 mod common;
 

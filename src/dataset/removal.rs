@@ -114,13 +114,16 @@ pub fn remove_entry(
             &dir.join(height_image_name(&to)),
         )?;
     }
-    if let Some(v) = entries.by_object.get_mut(key) {
+    // `entries` changes only once the JSON on disk does, so memory never runs ahead of the file.
+    let mut after = entries.clone();
+    if let Some(v) = after.by_object.get_mut(key) {
         v.remove(index);
         if v.is_empty() {
-            entries.by_object.remove(key);
+            after.by_object.remove(key);
         }
     }
-    entries.save_file(dir, list.file())?;
+    after.save_file(dir, list.file())?;
+    *entries = after;
     Ok(moved_rgb)
 }
 

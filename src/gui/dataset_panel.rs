@@ -17,8 +17,11 @@ use crate::vision::draw::draw_grasp;
 const THUMBNAIL: f32 = 128.0;
 
 pub struct DatasetPanel {
-    /// The labels folder shown (typed in, or the app's `--labels`).
+    /// The labels folder as typed (the app's `--labels` at first); it is read on "open".
     pub folder: String,
+    /// The folder whose labels are loaded: removals and thumbnails use this one, never a path
+    /// typed since.
+    loaded: PathBuf,
     labels: Labels,
     failures: Labels,
     /// Which list is shown, and which of its keys.
@@ -37,6 +40,7 @@ impl DatasetPanel {
     pub fn new(labels_dir: PathBuf) -> Self {
         let mut panel = Self {
             folder: labels_dir.display().to_string(),
+            loaded: labels_dir.clone(),
             labels: Labels::default(),
             failures: Labels::default(),
             list: EntryList::Labels,
@@ -51,13 +55,15 @@ impl DatasetPanel {
         panel
     }
 
+    /// The folder whose labels are shown.
     pub fn folder_path(&self) -> PathBuf {
-        PathBuf::from(self.folder.trim())
+        self.loaded.clone()
     }
 
-    /// Reads labels.json and failures.json of the folder again (both may be missing: empty).
+    /// Reads labels.json and failures.json of the typed folder (both may be missing: empty).
     pub fn reload(&mut self) {
-        let dir = self.folder_path();
+        let dir = PathBuf::from(self.folder.trim());
+        self.loaded = dir.clone();
         self.thumbnails.clear();
         self.confirm_remove = None;
         self.message.clear();
@@ -132,7 +138,10 @@ impl DatasetPanel {
             EntryList::Labels => &mut self.labels,
             EntryList::Failures => &mut self.failures,
         };
-        match remove_entry(&dir, list, entries, &key, index) {
+        let result = remove_entry(&dir, list, entries, &key, index);
+        // Only a removed label concerns the label tab's session (a failure is not its data).
+        self.changed = list == EntryList::Labels;
+        match result {
             Ok(moved) => {
                 self.message = format!(
                     "removed {key} {} from {}; its image is kept as {}",
@@ -140,11 +149,14 @@ impl DatasetPanel {
                     list.file(),
                     moved.display()
                 );
-                self.changed = true;
                 self.thumbnails.clear();
                 self.selected = None;
             }
-            Err(e) => self.message = format!("error: {e}"),
+            Err(e) => {
+                // Show the folder as it now is on disk (the images may have moved).
+                self.reload();
+                self.message = format!("error: {e}");
+            }
         }
     }
 
@@ -239,7 +251,8 @@ impl DatasetPanel {
                     Color32::from_rgb(255, 170, 40),
                     format!(
                         "Remove {k} {} from {}? Its image moves to {}/ and the later images \
-                         are renumbered.",
+                         are renumbered (so the next label of {k} is made on the scene of its \
+                         present last one).",
                         i + 1,
                         list.file(),
                         dir.join(REMOVED_DIR).display()

@@ -178,6 +178,13 @@ impl LabelPanel {
 
     /// Keeps the last event and counts failed attempts on the scene shown.
     fn record(&mut self, event: LabelEvent) {
+        // Whatever happened, an undo asked for before names a label that may no longer be the
+        // newest: it must be asked for again.
+        self.confirm_undo = None;
+        if matches!(event, LabelEvent::Started) {
+            // A new grasp plays: the last lift's scene gives way to it.
+            self.lifted = None;
+        }
         match &event {
             LabelEvent::Failed { .. } => self.failures_on_scene += 1,
             LabelEvent::Started => {}
@@ -478,8 +485,14 @@ impl LabelPanel {
                     }
                 }
             }
-            CameraImage::Depth => obs.depth_image(),
-            CameraImage::Mask => obs.mask_color_image(),
+            CameraImage::Depth => {
+                self.overlay_values = None;
+                obs.depth_image()
+            }
+            CameraImage::Mask => {
+                self.overlay_values = None;
+                obs.mask_color_image()
+            }
         })
     }
 
@@ -805,8 +818,10 @@ impl LabelPanel {
                             let mark = if k == p.bin { " best" } else { "" };
                             ui.label(format!("{} deg{mark}", bin_angle_deg(k)));
                             if let Some(pos) = hover.filter(|pos| r.rect.contains(*pos)) {
-                                let x = ((pos.x - r.rect.min.x) / tile * p.width as f32) as u32;
-                                let y = ((pos.y - r.rect.min.y) / tile * p.height as f32) as u32;
+                                let x = (((pos.x - r.rect.min.x) / tile * p.width as f32) as u32)
+                                    .min(p.width - 1);
+                                let y = (((pos.y - r.rect.min.y) / tile * p.height as f32) as u32)
+                                    .min(p.height - 1);
                                 let v = p.heatmaps[k]
                                     .get((y * p.width + x) as usize)
                                     .copied()
