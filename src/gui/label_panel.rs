@@ -454,7 +454,7 @@ impl LabelPanel {
     }
 
     /// The rotation bin the overlay shows: the one chosen in the strip, else the winning one.
-    pub fn overlay_bin(&self) -> Option<usize> {
+    fn overlay_bin(&self) -> Option<usize> {
         let (p, _) = self.prediction.as_ref()?;
         Some(self.overlay_bin.unwrap_or(p.bin))
     }
@@ -469,15 +469,17 @@ impl LabelPanel {
                 match (&self.prediction, self.overlay_bin()) {
                     (Some((p, _)), Some(bin)) if self.overlay => {
                         let top = strip_maximum(&p.heatmaps);
-                        let angle = bin_angle_deg(bin);
-                        self.overlay_values = Some(heatmap_in_camera_frame(
+                        let in_camera = heatmap_in_camera_frame(
                             &p.heatmaps[bin],
                             p.width,
                             p.height,
-                            angle,
+                            bin_angle_deg(bin),
                             top,
-                        ));
-                        heatmap_over_camera(&rgb, &p.heatmaps[bin], angle, top, self.overlay_alpha)
+                        );
+                        let blended =
+                            heatmap_over_camera(&rgb, &in_camera, top, self.overlay_alpha);
+                        self.overlay_values = Some(in_camera);
+                        blended
                     }
                     _ => {
                         self.overlay_values = None;
@@ -710,12 +712,20 @@ impl LabelPanel {
             wanted,
             (!self.full_size_views).then_some(SOFTWARE_VIEW_PIXELS),
         );
+        // Just after a lift the scene at its end (the object held at home) stays a moment; the
+        // planned grasps are drawn only while nothing moves.
+        let snapshot = match &self.lifted {
+            Some((scene, _)) => scene.clone(),
+            None => session.scene_snapshot(),
+        };
+        let still = !session.is_running() && self.lifted.is_none();
         let grasps: Vec<_> = (self.predicted.into_iter().map(|g| (g, Color32::GREEN)))
             .chain(
                 session
                     .pending()
                     .map(|g| (g, Color32::from_rgb(255, 60, 60))),
             )
+            .filter(|_| still)
             .filter_map(|(g, c)| {
                 let world = session
                     .observation()
@@ -724,16 +734,6 @@ impl LabelPanel {
                 Some((world, c))
             })
             .collect();
-        // Just after a lift the scene at its end (the object held at home) stays a moment.
-        let snapshot = match &self.lifted {
-            Some((scene, _)) => scene.clone(),
-            None => session.scene_snapshot(),
-        };
-        let grasps = if session.is_running() || self.lifted.is_some() {
-            Vec::new()
-        } else {
-            grasps
-        };
         self.scene
             .ui(ui, session.renderer_mut(), &snapshot, size, &grasps);
         ui.horizontal_wrapped(|ui| {
@@ -761,7 +761,7 @@ impl LabelPanel {
         };
         ui.separator();
         let top = strip_maximum(&p.heatmaps);
-        let shown_bin = self.overlay_bin.unwrap_or(p.bin);
+        let shown_bin = self.overlay_bin().unwrap_or(p.bin);
         ui.label(format!(
             "affordance maps of {source}: best bin {} ({} deg), value {:.3}; click a map to show it \
              over the camera image",

@@ -183,7 +183,7 @@ impl App {
         app
     }
 
-    /// Takes the remembered layout (the tab comes from the command line).
+    /// Takes the remembered layout.
     fn apply_state(&mut self, state: WindowState) {
         if let Some(w) = state.label_side_width {
             self.label.side_width = Some(w);
@@ -213,7 +213,6 @@ impl App {
     pub fn current_state(&self) -> WindowState {
         WindowState {
             size: self.state.size,
-            tab: Some(self.tab.source().to_string()),
             label_side_width: self.label.side_width,
             label_fit_camera: Some(self.label.fit_camera),
             label_full_size_views: Some(self.label.full_size_views),

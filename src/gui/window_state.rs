@@ -1,4 +1,4 @@
-//! What the window remembers between runs (its size, the open tab, the panels' widths and view
+//! What the window remembers between runs (its size, the panels' widths and view
 //! choices), in a small JSON file under the user's config folder.
 
 use std::path::{Path, PathBuf};
@@ -11,8 +11,6 @@ use serde::{Deserialize, Serialize};
 pub struct WindowState {
     /// Inner size of the window (points).
     pub size: Option<[f32; 2]>,
-    /// "label", "train", "eval" or "dataset".
-    pub tab: Option<String>,
     pub label_side_width: Option<f32>,
     pub label_fit_camera: Option<bool>,
     pub label_full_size_views: Option<bool>,
@@ -68,7 +66,6 @@ mod tests {
         assert_eq!(WindowState::load(&path), (WindowState::default(), None));
         let state = WindowState {
             size: Some([1920.0, 1080.0]),
-            tab: Some("eval".into()),
             label_side_width: Some(700.0),
             ..Default::default()
         };

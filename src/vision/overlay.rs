@@ -7,37 +7,8 @@ use super::colormap::viridis;
 use super::warp::rotate_image;
 
 /// The heat map `values` (`width x height`, in the frame of the image rotated by `-angle_deg`, as the
-/// model sees rotation bins) over `camera`: each pixel blends viridis(t), t = value / `top`, with the
-/// camera's colour at `alpha` x (0.25 + 0.75 t), so where the model sees no grasp the camera image
-/// stays readable and its peaks stand out. Pixels the rotated image did not cover (its corners) keep
-/// the camera's colour.
-pub fn heatmap_over_camera(
-    camera: &RgbImage,
-    values: &[f32],
-    angle_deg: f64,
-    top: f32,
-    alpha: f32,
-) -> RgbImage {
-    let (w, h) = camera.dimensions();
-    let back = levels_in_camera_frame(values, w, h, angle_deg, top);
-    let alpha = alpha.clamp(0.0, 1.0);
-    RgbImage::from_fn(w, h, |x, y| {
-        let c = camera.get_pixel(x, y).0;
-        let level = back.get_pixel(x, y)[0];
-        if level == 0 {
-            return image::Rgb(c);
-        }
-        let t = (level - 1) as f32 / 254.0;
-        let m = viridis(t as f64);
-        let a = alpha * (0.25 + 0.75 * t);
-        image::Rgb(std::array::from_fn(|i| {
-            (a * m[i] as f32 + (1.0 - a) * c[i] as f32).round() as u8
-        }))
-    })
-}
-
-/// The 8-bit level [`heatmap_over_camera`] draws for camera pixel `(x, y)`, or None where the rotated
-/// image did not reach: the heat map value there relative to `top`, for tests and readouts.
+/// model sees rotation bins) turned back into the camera's frame: the value at each camera pixel
+/// (quantised to 255 levels of `top`), or None where the rotated image did not reach (its corners).
 pub fn heatmap_in_camera_frame(
     values: &[f32],
     width: u32,
@@ -46,22 +17,7 @@ pub fn heatmap_in_camera_frame(
     top: f32,
 ) -> Vec<Option<f32>> {
     let top = top.max(f32::EPSILON);
-    levels_in_camera_frame(values, width, height, angle_deg, top)
-        .pixels()
-        .map(|p| (p[0] > 0).then(|| (p[0] - 1) as f32 / 254.0 * top))
-        .collect()
-}
-
-/// The map as levels 1..=255 (0 to `top`), rotated back by `angle_deg`; 0 marks the pixels the
-/// rotated image did not cover.
-fn levels_in_camera_frame(
-    values: &[f32],
-    width: u32,
-    height: u32,
-    angle_deg: f64,
-    top: f32,
-) -> GrayImage {
-    let top = top.max(f32::EPSILON);
+    // Levels 1..=255 hold the map; 0 marks, after the rotation back, what it did not cover.
     let levels = GrayImage::from_fn(width, height, |x, y| {
         let v = values.get((y * width + x) as usize).copied().unwrap_or(0.0);
         let t = if v.is_finite() {
@@ -72,6 +28,36 @@ fn levels_in_camera_frame(
         Luma([1 + (t * 254.0).round() as u8])
     });
     rotate_image(&levels, angle_deg)
+        .pixels()
+        .map(|p| (p[0] > 0).then(|| (p[0] - 1) as f32 / 254.0 * top))
+        .collect()
+}
+
+/// `in_camera` (from [`heatmap_in_camera_frame`], one entry per pixel of `camera`) over `camera`:
+/// each pixel blends viridis(t), t = value / `top`, with the camera's colour at `alpha` x (0.25 +
+/// 0.75 t), so where the model sees no grasp the camera image stays readable and its peaks stand
+/// out. Pixels the map does not cover keep the camera's colour.
+pub fn heatmap_over_camera(
+    camera: &RgbImage,
+    in_camera: &[Option<f32>],
+    top: f32,
+    alpha: f32,
+) -> RgbImage {
+    let (w, h) = camera.dimensions();
+    let top = top.max(f32::EPSILON);
+    let alpha = alpha.clamp(0.0, 1.0);
+    RgbImage::from_fn(w, h, |x, y| {
+        let c = camera.get_pixel(x, y).0;
+        let Some(v) = in_camera.get((y * w + x) as usize).copied().flatten() else {
+            return image::Rgb(c);
+        };
+        let t = (v / top).clamp(0.0, 1.0);
+        let m = viridis(t as f64);
+        let a = alpha * (0.25 + 0.75 * t);
+        image::Rgb(std::array::from_fn(|i| {
+            (a * m[i] as f32 + (1.0 - a) * c[i] as f32).round() as u8
+        }))
+    })
 }
 
 #[cfg(test)]
@@ -107,18 +93,26 @@ mod tests {
     #[test]
     fn blending_keeps_the_camera_where_alpha_is_zero_and_outside_the_map() {
         let camera = RgbImage::from_pixel(16, 16, image::Rgb([200, 10, 10]));
+        let over = |values: &[f32], angle: f64, alpha: f32| {
+            heatmap_over_camera(
+                &camera,
+                &heatmap_in_camera_frame(values, 16, 16, angle, 1.0),
+                1.0,
+                alpha,
+            )
+        };
         let values = vec![1.0f32; 256];
-        let none = heatmap_over_camera(&camera, &values, 0.0, 1.0, 0.0);
+        let none = over(&values, 0.0, 0.0);
         assert_eq!(none, camera);
-        let full = heatmap_over_camera(&camera, &values, 0.0, 1.0, 1.0);
+        let full = over(&values, 0.0, 1.0);
         assert_eq!(full.get_pixel(8, 8).0, viridis(1.0));
         // A value of 0 tints the camera image by a quarter only.
-        let low = heatmap_over_camera(&camera, &vec![0.0; 256], 0.0, 1.0, 1.0);
+        let low = over(&[0.0; 256], 0.0, 1.0);
         let dark = viridis(0.0);
         let expected = (0.25 * dark[0] as f32 + 0.75 * 200.0).round() as u8;
         assert_eq!(low.get_pixel(8, 8).0[0], expected);
         // At 45 degrees a corner pixel is not covered and stays the camera's.
-        let turned = heatmap_over_camera(&camera, &values, 45.0, 1.0, 1.0);
+        let turned = over(&values, 45.0, 1.0);
         assert_eq!(turned.get_pixel(0, 0).0, [200, 10, 10]);
     }
 }
