@@ -9,7 +9,7 @@ use clap::{Args, Parser, Subcommand};
 use pickmap::camera::{Camera, OrbitCamera};
 use pickmap::grasp::ImageGrasp;
 use pickmap::kinematics::ur5;
-use pickmap::render::{Gpu, Renderer};
+use pickmap::render::{RenderDevice, Renderer, RendererChoice};
 use pickmap::scene::ObjectSet;
 use pickmap::scene::object_set::assets_dir;
 use pickmap::scene_setup::StaticScene;
@@ -25,8 +25,41 @@ struct Cli {
     /// Run without a window (CI and batch work).
     #[arg(long, global = true)]
     headless: bool,
+    /// Who draws the camera images and views: a GPU adapter when there is one (auto), the GPU or
+    /// an error (gpu), or the CPU rasteriser (cpu). Default: $PICKMAP_RENDERER, else auto.
+    #[arg(long, global = true, value_enum)]
+    renderer: Option<RendererArg>,
     #[command(subcommand)]
     command: Option<Command>,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum RendererArg {
+    Auto,
+    Gpu,
+    Cpu,
+}
+
+impl From<RendererArg> for RendererChoice {
+    fn from(arg: RendererArg) -> Self {
+        match arg {
+            RendererArg::Auto => Self::Auto,
+            RendererArg::Gpu => Self::Gpu,
+            RendererArg::Cpu => Self::Cpu,
+        }
+    }
+}
+
+/// The renderer asked for on the command line (set once in `run`).
+static RENDERER_CHOICE: std::sync::OnceLock<Option<RendererChoice>> = std::sync::OnceLock::new();
+
+/// The render device for this run: the command line's choice, else `$PICKMAP_RENDERER`, else auto.
+fn render_device() -> Result<RenderDevice> {
+    let choice = match RENDERER_CHOICE.get().copied().flatten() {
+        Some(choice) => choice,
+        None => RendererChoice::from_env()?,
+    };
+    Ok(RenderDevice::choose(choice)?)
 }
 
 #[derive(Subcommand)]
@@ -547,6 +580,7 @@ fn check_out_dir(out: &Path) -> Result<()> {
 }
 
 fn run(cli: Cli) -> Result<()> {
+    let _ = RENDERER_CHOICE.set(cli.renderer.map(RendererChoice::from));
     match cli.command {
         Some(Command::Render(args)) => render(args),
         Some(Command::Bench(BenchCommand::Render {
@@ -659,7 +693,7 @@ fn render(args: RenderArgs) -> Result<()> {
     let names = object_names(&set, &args.objects)?;
     let scene =
         StaticScene::build(&assets_dir(), &set, &names, args.seed).context("building the scene")?;
-    let mut renderer = Renderer::new(Gpu::headless()?);
+    let mut renderer = Renderer::new(render_device()?);
     let observation = renderer.observe(&scene.camera_snapshot(), &Camera::homework_top_down())?;
     let mut written = observation.save(&args.out)?;
     if let Some((w, h)) = args.view {
@@ -693,7 +727,7 @@ fn bench_render(iterations: usize, seed: u64, set: &ObjectSetArg) -> Result<()> 
     let scene = StaticScene::build(&assets_dir(), &set, &set.names.clone(), seed)?;
     let snapshot = scene.camera_snapshot();
     let camera = Camera::homework_top_down();
-    let mut renderer = Renderer::new(Gpu::headless()?);
+    let mut renderer = Renderer::new(render_device()?);
     renderer.observe(&snapshot, &camera)?; // warm-up: uploads meshes, builds targets
     let mut times_ms = Vec::with_capacity(iterations);
     for _ in 0..iterations.max(1) {
@@ -707,7 +741,7 @@ fn bench_render(iterations: usize, seed: u64, set: &ObjectSetArg) -> Result<()> 
         "observation 128x128 (rgb+depth+mask, {} draw items, {} objects) on {}:",
         snapshot.items.len(),
         scene.objects.len(),
-        renderer.gpu().describe()
+        renderer.device().describe()
     );
     println!(
         "  median {:.3} ms, p10 {:.3} ms, p90 {:.3} ms over {} renders",
@@ -739,14 +773,16 @@ fn info(set: &ObjectSetArg) -> Result<()> {
             model.mass_kg()
         );
     }
-    match Gpu::headless() {
-        Ok(gpu) => println!(
-            "GPU adapter: {}{}",
-            gpu.describe(),
-            if gpu.is_software() { " [software]" } else { "" }
-        ),
-        Err(e) => println!("GPU adapter: none ({e})"),
-    }
+    let device = render_device()?;
+    println!(
+        "renderer: {}{}",
+        device.describe(),
+        if device.is_software() {
+            " [software]"
+        } else {
+            ""
+        }
+    );
     Ok(())
 }
 
@@ -776,7 +812,7 @@ fn grasp(args: GraspArgs) -> Result<()> {
     let report = sim.reset(args.seed, &names)?;
     let spawn_s = start.elapsed().as_secs_f64();
     let camera = Camera::homework_top_down();
-    let mut renderer = Renderer::new(Gpu::headless()?);
+    let mut renderer = Renderer::new(render_device()?);
     let before = renderer.observe(&sim.snapshot(false), &camera)?;
     if let Some(out) = &args.out {
         // Written first, so a scene the oracle cannot grasp can still be looked at.
@@ -882,7 +918,7 @@ fn collect(args: CollectArgs) -> Result<()> {
     }
     let all: Vec<String> = objects.iter().chain(&extra_objects).cloned().collect();
     let mut sim = load_sim(&set, &all)?;
-    let mut renderer = Renderer::new(Gpu::headless()?);
+    let mut renderer = Renderer::new(render_device()?);
     let config = CollectConfig {
         objects,
         extra_objects,
@@ -959,7 +995,7 @@ fn label(args: LabelArgs) -> Result<()> {
     let set = args.set.open()?;
     let objects = requested_or_training(&set, &args.objects)?;
     let mut sim = load_sim(&set, &objects)?;
-    let mut renderer = Renderer::new(Gpu::headless()?);
+    let mut renderer = Renderer::new(render_device()?);
     let config = LabelingConfig {
         objects: objects.clone(),
         per_object: args.per_object,
@@ -1058,7 +1094,7 @@ fn bench_sim(attempts: usize, seed: u64, set: &ObjectSetArg) -> Result<()> {
         rate / 240.0
     );
     let camera = Camera::homework_top_down();
-    let mut renderer = Renderer::new(Gpu::headless()?);
+    let mut renderer = Renderer::new(render_device()?);
     let mut attempt_times = Vec::new();
     let mut cycle_times = Vec::new();
     let mut history = Vec::new();
@@ -1145,7 +1181,7 @@ fn bench_clutter(args: ClutterArgs) -> Result<()> {
     let models = (objects.iter())
         .map(|n| set.load(n))
         .collect::<Result<Vec<_>, _>>()?;
-    let gpu = Gpu::headless()?;
+    let device = render_device()?;
     let total = config.policies.len() * config.seeds.len();
     let interactive = std::io::IsTerminal::is_terminal(&std::io::stderr());
     let bar = if interactive {
@@ -1165,10 +1201,10 @@ fn bench_clutter(args: ClutterArgs) -> Result<()> {
         objects.len(),
         config.attempts,
         config.jobs.min(total),
-        gpu.describe()
+        device.describe()
     );
     let make_sim = || pickmap::sim::Sim::new(workcell.clone(), models.clone());
-    let report = run_clutter(&config, &gpu, &make_sim, &|done| {
+    let report = run_clutter(&config, &device, &make_sim, &|done| {
         let r = done.record;
         let line = format!(
             "[{}/{}] {} seed {}: {} left, {} moved, {} lost, {}/{} successes ({:.1} s)",
@@ -1292,7 +1328,7 @@ fn pipeline(args: PipelineArgs) -> Result<()> {
     use pickmap::pipeline::{PipelineConfig, run_pipeline};
     check_out_dir(&args.out)?;
     let set = args.set.open()?;
-    let mut renderer = Renderer::new(Gpu::headless()?);
+    let mut renderer = Renderer::new(render_device()?);
     let start = Instant::now();
     let report = run_pipeline(
         &assets_dir(),
@@ -1363,7 +1399,7 @@ fn eval(args: EvalArgs) -> Result<()> {
         command_line: std::env::args().collect::<Vec<_>>().join(" "),
     };
     let mut sim = load_sim(&set, &objects)?;
-    let mut renderer = Renderer::new(Gpu::headless()?);
+    let mut renderer = Renderer::new(render_device()?);
     let print_attempt = &mut |a: &pickmap::eval::AttemptRecord, _: &pickmap::sim::Sim| {
         println!("attempt {}", a.summary_line())
     };

@@ -13,7 +13,7 @@ use crate::attempt::BinSpec;
 use crate::attempt::{AttemptError, NoObserver, run_bin};
 use crate::camera::Camera;
 use crate::policy::{PolicySpec, PolicySpecError};
-use crate::render::{Gpu, Renderer};
+use crate::render::{RenderDevice, Renderer};
 use crate::sim::{Sim, SimError};
 
 pub use report::{BinRecord, ClutterReport, PairedDifference, PolicyResult, PolicySummary};
@@ -155,12 +155,12 @@ pub struct BinDone<'a> {
 }
 
 /// Runs every (policy, bin) pair on `config.jobs` worker threads; each worker builds its own
-/// simulator with `make_sim`, its own renderer on a clone of `gpu`, and its own policies. A bin's
+/// simulator with `make_sim`, its own renderer on a clone of `device`, and its own policies. A bin's
 /// record depends only on its seed and policy, never on the worker or the order. Writes
 /// `clutter.json` and `clutter.md` (atomically) into `config.out_dir`.
 pub fn run_clutter(
     config: &ClutterConfig,
-    gpu: &Gpu,
+    device: &RenderDevice,
     make_sim: &(dyn Fn() -> Result<Sim, SimError> + Sync),
     on_bin: &(dyn Fn(&BinDone) + Sync),
 ) -> Result<ClutterReport, ClutterError> {
@@ -190,7 +190,7 @@ pub fn run_clutter(
     let workers = config.jobs.min(total);
     let worker = || -> Result<(), ClutterError> {
         let mut sim = make_sim()?;
-        let mut renderer = Renderer::new(gpu.clone());
+        let mut renderer = Renderer::new(device.clone());
         let mut policies = (config.policies.iter())
             .map(|p| p.build(config.n_past_actions, 0))
             .collect::<Result<Vec<_>, _>>()

@@ -22,7 +22,7 @@ use crate::eval::{
 };
 use crate::model::{IMPROVED_MODEL, Net, named_model};
 use crate::policy::{LearnedPolicy, Policy, RandomPolicy};
-use crate::render::{Gpu, Renderer};
+use crate::render::{RenderDevice, Renderer};
 use crate::scene::object_set::Split;
 use crate::scene::{ObjectSet, SceneSnapshot, Workcell};
 use crate::sim::Sim;
@@ -92,7 +92,7 @@ impl EvalObserver for LiveStream {
 }
 
 pub struct EvalPanel {
-    gpu: Arc<Gpu>,
+    device: Arc<RenderDevice>,
     data_dir: PathBuf,
     object_set: Option<PathBuf>,
     /// "affordance", "affordance_improved", "action_regression" or "random".
@@ -127,9 +127,9 @@ pub struct EvalPanel {
 }
 
 impl EvalPanel {
-    pub fn new(gpu: Arc<Gpu>, data_dir: PathBuf, object_set: Option<PathBuf>) -> Self {
+    pub fn new(device: Arc<RenderDevice>, data_dir: PathBuf, object_set: Option<PathBuf>) -> Self {
         Self {
-            gpu: gpu.clone(),
+            device: device.clone(),
             data_dir,
             object_set,
             model: "affordance".into(),
@@ -150,7 +150,7 @@ impl EvalPanel {
             message: "choose a model and a task, then run".into(),
             scene: None,
             scene_view: SceneView::default(),
-            renderer: Renderer::new((*gpu).clone()),
+            renderer: Renderer::new((*device).clone()),
             side_width: None,
             scroll_to_newest: false,
         }
@@ -180,8 +180,8 @@ impl EvalPanel {
             return;
         }
         let (tx, rx) = std::sync::mpsc::channel();
-        let (gpu, model, task, seed, n_past) = (
-            self.gpu.clone(),
+        let (device, model, task, seed, n_past) = (
+            self.device.clone(),
             self.model.clone(),
             self.task,
             self.seed,
@@ -225,7 +225,7 @@ impl EvalPanel {
                 let workcell = Workcell::load(&crate::scene::object_set::assets_dir())
                     .map_err(|e| e.to_string())?;
                 let mut sim = Sim::new(workcell, models).map_err(|e| e.to_string())?;
-                let mut renderer = Renderer::new((*gpu).clone());
+                let mut renderer = Renderer::new((*device).clone());
                 let config = EvalConfig {
                     task,
                     objects,
@@ -412,7 +412,7 @@ impl EvalPanel {
                         .min(w * 0.75)
                         .max(160.0);
                     // On a software renderer the live view paints a bounded number of pixels.
-                    let budget = self.gpu.is_software().then_some(SOFTWARE_VIEW_PIXELS);
+                    let budget = self.device.is_software().then_some(SOFTWARE_VIEW_PIXELS);
                     let size = budgeted_size(Vec2::new(w, h), budget);
                     self.scene_view.ui(ui, &mut self.renderer, scene, size, &[]);
                 }

@@ -16,7 +16,7 @@ use crate::background::spawn_low_priority;
 use crate::grasp::{ImageGrasp, ROTATION_BINS, bin_angle_deg};
 use crate::model::predict::{AffordancePrediction, Prediction, predict};
 use crate::model::{ModelKind, Net};
-use crate::render::{Gpu, Renderer};
+use crate::render::{RenderDevice, Renderer};
 use crate::scene::object_set::Split;
 use crate::scene::{ObjectSet, Workcell};
 use crate::session::{LabelCommand, LabelEvent, LabelSession};
@@ -98,12 +98,12 @@ impl LabelPanel {
     /// A label panel saving to `labels_dir`; "predict" reads `<data_dir>/<model>/best.safetensors`
     /// unless a checkpoint is typed in.
     pub fn new(
-        gpu: Arc<Gpu>,
+        device: Arc<RenderDevice>,
         labels_dir: PathBuf,
         data_dir: PathBuf,
         object_set: Option<PathBuf>,
     ) -> Self {
-        let (session, error) = match open_session(&gpu, labels_dir, object_set) {
+        let (session, error) = match open_session(&device, labels_dir, object_set) {
             Ok(s) => (Some(s), None),
             Err(e) => (None, Some(e)),
         };
@@ -133,7 +133,7 @@ impl LabelPanel {
             failures_on_scene: 0,
             side_width: None,
             fit_camera: true,
-            full_size_views: !gpu.is_software(),
+            full_size_views: !device.is_software(),
             overlay: true,
             overlay_alpha: 0.7,
             overlay_bin: None,
@@ -845,7 +845,7 @@ impl LabelPanel {
 const LIFT_SHOWN_FOR: std::time::Duration = std::time::Duration::from_millis(1200);
 
 fn open_session(
-    gpu: &Gpu,
+    device: &RenderDevice,
     labels_dir: PathBuf,
     object_set: Option<PathBuf>,
 ) -> Result<LabelSession, String> {
@@ -860,6 +860,6 @@ fn open_session(
     let workcell =
         Workcell::load(&crate::scene::object_set::assets_dir()).map_err(|e| e.to_string())?;
     let sim = Sim::new(workcell, models).map_err(|e| e.to_string())?;
-    let renderer = Renderer::new(gpu.clone());
+    let renderer = Renderer::new(device.clone());
     LabelSession::new(sim, renderer, names, 12, labels_dir).map_err(|e| e.to_string())
 }

@@ -26,7 +26,7 @@ pub use window_state::{WindowState, default_path as window_state_path};
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use crate::render::Gpu;
+use crate::render::{Gpu, RenderDevice};
 
 /// Which panel is shown.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -135,19 +135,21 @@ pub struct App {
 }
 
 impl App {
-    pub fn new(gpu: Gpu, options: AppOptions) -> Self {
-        let gpu = Arc::new(gpu);
+    /// The app drawing its camera images and scene views on `device` (eframe's wgpu device in
+    /// the desktop app; any device in tests).
+    pub fn new(device: impl Into<RenderDevice>, options: AppOptions) -> Self {
+        let device = Arc::new(device.into());
         let tab = options.tab;
         let mut app = Self {
             tab: options.tab,
             label: LabelPanel::new(
-                gpu.clone(),
+                device.clone(),
                 options.labels_dir.clone(),
                 options.data_dir.clone(),
                 options.object_set.clone(),
             ),
             train: TrainPanel::new(options.labels_dir.clone(), options.data_dir.clone()),
-            eval: EvalPanel::new(gpu, options.data_dir.clone(), options.object_set.clone()),
+            eval: EvalPanel::new(device, options.data_dir.clone(), options.object_set.clone()),
             dataset: DatasetPanel::new(options.labels_dir.clone()),
             state: WindowState::default(),
             options,

@@ -6,8 +6,8 @@ use std::sync::Arc;
 #[derive(Debug, thiserror::Error)]
 pub enum RenderError {
     #[error(
-        "no GPU adapter found ({reason}). On a machine without a GPU driver, install Mesa's software Vulkan: \
-         `apt-get install mesa-vulkan-drivers libvulkan1` (Debian/Ubuntu)"
+        "no GPU adapter found ({reason}). `--renderer cpu` draws without one; for a faster software \
+         Vulkan, install Mesa's: `apt-get install mesa-vulkan-drivers libvulkan1` (Debian/Ubuntu)"
     )]
     NoAdapter { reason: String },
     #[error("the GPU adapter '{adapter}' refused a device: {reason}")]
@@ -16,6 +16,8 @@ pub enum RenderError {
     Readback { what: &'static str, reason: String },
     #[error("image size {width}x{height} is not renderable (1 to {max} pixels a side)")]
     BadSize { width: u32, height: u32, max: u32 },
+    #[error("renderer '{given}' is not one of auto, gpu, cpu")]
+    BadChoice { given: String },
 }
 
 /// A device and queue plus what is known of the adapter behind them.
@@ -36,12 +38,13 @@ impl std::fmt::Debug for Gpu {
 }
 
 impl Gpu {
-    /// A headless device: no window, no surface. Vulkan only (wgpu's GL backend cannot render to
-    /// R32Float); `WGPU_ADAPTER_NAME` picks an adapter by name, `WGPU_BACKEND` the backends.
+    /// A headless device: no window, no surface. Vulkan, Metal or DX12, whichever the platform has
+    /// (wgpu's GL backend cannot render to R32Float); `WGPU_ADAPTER_NAME` picks an adapter by name,
+    /// `WGPU_BACKEND` the backends.
     pub fn headless() -> Result<Self, RenderError> {
         let mut descriptor = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
-        // `WGPU_BACKEND` may narrow the choice; otherwise Vulkan, the one backend this build compiles.
-        descriptor.backends = wgpu::Backends::from_env().unwrap_or(wgpu::Backends::VULKAN);
+        // `WGPU_BACKEND` may narrow the choice; otherwise the platform's native backends.
+        descriptor.backends = wgpu::Backends::from_env().unwrap_or(wgpu::Backends::PRIMARY);
         let instance = wgpu::Instance::new(descriptor);
         let options = wgpu::RequestAdapterOptions {
             power_preference: wgpu::PowerPreference::HighPerformance,
