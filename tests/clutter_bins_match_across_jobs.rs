@@ -5,7 +5,6 @@ mod common;
 
 use pickmap::clutter::{ClutterConfig, ClutterReport, run_clutter};
 use pickmap::policy::PolicySpec;
-use pickmap::render::Gpu;
 use pickmap::scene::Workcell;
 use pickmap::sim::Sim;
 
@@ -30,9 +29,9 @@ fn run(jobs: usize, out: &std::path::Path) -> ClutterReport {
         out_dir: out.to_path_buf(),
         command_line: format!("test --jobs {jobs}"),
     };
-    let gpu = Gpu::headless().expect("a Vulkan adapter (install mesa-vulkan-drivers libvulkan1)");
+    let device = common::render_device();
     let make_sim = || Sim::new(workcell.clone(), models.clone());
-    run_clutter(&config, &gpu, &make_sim, &|_| {}).unwrap()
+    run_clutter(&config, &device, &make_sim, &|_| {}).unwrap()
 }
 
 #[test]

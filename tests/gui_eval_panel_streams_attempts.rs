@@ -10,13 +10,12 @@ use egui::Vec2;
 use egui_kittest::Harness;
 use pickmap::eval::EvalTask;
 use pickmap::gui::EvalPanel;
-use pickmap::render::Gpu;
 
 #[test]
 fn a_random_pick_training_run_streams_scenes_and_lists_every_attempt() {
     let data = common::temp_dir("gui-eval-data");
-    let gpu = Arc::new(Gpu::headless().expect("a Vulkan adapter (install mesa-vulkan-drivers)"));
-    let mut panel = EvalPanel::new(gpu, data.path().into(), None);
+    let device = Arc::new(common::render_device());
+    let mut panel = EvalPanel::new(device, data.path().into(), None);
     panel.model = "random".into();
     panel.task = EvalTask::PickTraining;
     panel.set_speed(0.0);

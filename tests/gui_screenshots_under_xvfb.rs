@@ -1,5 +1,7 @@
 //! The real app under Xvfb (`xvfb-run`, installed by .ci/run): label mode and train mode open, draw,
 //! and their screenshots are not blank (the camera and scene views of label mode have content).
+//! The desktop app paints with wgpu, so without a GPU adapter or without `xvfb-run` the test is
+//! skipped with a notice (a display stack is the one thing the tests may need).
 
 mod common;
 
@@ -37,6 +39,14 @@ fn colours(img: &image::RgbaImage, x0: u32, y0: u32, w: u32, h: u32) -> usize {
 
 #[test]
 fn label_and_train_windows_draw_content() {
+    const NAME: &str = "label_and_train_windows_draw_content";
+    if common::gpu_or_skip(NAME).is_none() {
+        return;
+    }
+    if Command::new("xvfb-run").arg("--help").output().is_err() {
+        common::skip(NAME, "no xvfb-run (apt-get install xvfb xauth)");
+        return;
+    }
     let dir = common::temp_dir("xvfb");
     let label = screenshot("label", &dir.path().join("label.png"));
     assert!(

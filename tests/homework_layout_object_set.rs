@@ -6,7 +6,7 @@ mod common;
 
 use common::fixture;
 use pickmap::camera::Camera;
-use pickmap::render::renderer::{AMBIENT, DIFFUSE};
+use pickmap::render::shading::{AMBIENT, DIFFUSE};
 use pickmap::scene::ObjectSet;
 use pickmap::scene::description::Shape;
 use pickmap::scene_setup::StaticScene;

@@ -1,4 +1,5 @@
-//! A small golden image of a seeded scene matches the committed one within a stated tolerance.
+//! A small golden image of a seeded scene matches the committed one within a stated tolerance, drawn
+//! by the CPU rasteriser and by the wgpu renderer (that one skipped, with a notice, without an adapter).
 //!
 //! Tolerance: mean absolute difference at most 1.5 levels per channel, and at most 1% of pixels
 //! differ by more than 32 levels in any channel (rasterisation edges may move between Mesa versions).
@@ -7,13 +8,25 @@
 mod common;
 
 use pickmap::camera::Camera;
+use pickmap::render::Renderer;
 use pickmap::scene::ObjectSet;
 use pickmap::scene_setup::StaticScene;
 
 const GOLDEN: &str = "tests/golden/seed7_five_objects_rgb.png";
 
 #[test]
-fn seeded_scene_matches_golden_rgb() {
+fn cpu_render_matches_golden_rgb() {
+    matches_golden(Renderer::cpu());
+}
+
+#[test]
+fn gpu_render_matches_golden_rgb() {
+    if let Some(gpu) = common::gpu_or_skip("gpu_render_matches_golden_rgb") {
+        matches_golden(Renderer::new(gpu));
+    }
+}
+
+fn matches_golden(mut renderer: Renderer) {
     let set = ObjectSet::open(&common::assets().join("objects")).unwrap();
     let names: Vec<String> = [
         "YcbHammer",
@@ -25,11 +38,11 @@ fn seeded_scene_matches_golden_rgb() {
     .map(String::from)
     .to_vec();
     let scene = StaticScene::build(&common::assets(), &set, &names, 7).unwrap();
-    let obs = common::renderer()
+    let obs = renderer
         .observe(&scene.camera_snapshot(), &Camera::homework_top_down())
         .unwrap();
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(GOLDEN);
-    if std::env::var_os("PICKMAP_BLESS").is_some() {
+    if std::env::var_os("PICKMAP_BLESS").is_some() && renderer.gpu().is_some() {
         std::fs::create_dir_all(path.parent().unwrap()).unwrap();
         obs.rgb_image().save(&path).unwrap();
     }

@@ -5,16 +5,15 @@ use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use pickmap::gui::{App, AppOptions, CAMERA_VIEW_LABEL, Tab};
 
-/// The app in label mode over `labels` (also its data folder), on the machine's adapter.
+/// The app in label mode over `labels` (also its data folder), with the renderer the program would pick here.
 pub fn label_app(labels: &std::path::Path) -> App {
     app_with_data(Tab::Label, labels, labels)
 }
 
-/// The app on `tab` with its labels and data folders, on the machine's adapter.
+/// The app on `tab` with its labels and data folders, with the renderer the program would pick here.
 pub fn app_with_data(tab: Tab, labels: &std::path::Path, data: &std::path::Path) -> App {
-    let gpu = pickmap::render::Gpu::headless().expect("a Vulkan adapter (lavapipe in CI)");
     App::new(
-        gpu,
+        super::render_device(),
         AppOptions::new(tab, labels.to_path_buf(), data.to_path_buf()),
     )
 }

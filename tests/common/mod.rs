@@ -9,7 +9,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use nalgebra::Isometry3;
-use pickmap::render::{Gpu, Renderer};
+use pickmap::render::{Gpu, RenderDevice, Renderer};
 use pickmap::scene::mesh::TriMesh;
 use pickmap::scene::{DrawItem, Material, Workcell};
 
@@ -21,11 +21,39 @@ pub fn workcell() -> Workcell {
     Workcell::load(&assets()).expect("shipped assets load")
 }
 
-/// A renderer on the machine's adapter; in CI that is Mesa's lavapipe. Fails (never skips) without one.
+/// The renderer the program would pick here: `$PICKMAP_RENDERER`, else a GPU adapter when there is
+/// one (lavapipe counts), else the CPU rasteriser.
 pub fn renderer() -> Renderer {
-    Renderer::new(
-        Gpu::headless().expect("a Vulkan adapter (install mesa-vulkan-drivers libvulkan1)"),
-    )
+    Renderer::new(render_device())
+}
+
+/// The render device the program would pick here (see [`renderer`]).
+pub fn render_device() -> RenderDevice {
+    RenderDevice::from_env().expect("PICKMAP_RENDERER is auto, gpu or cpu")
+}
+
+/// Says that `test` of this test binary is skipped, and why, on the process's stderr: the harness
+/// captures `eprintln!` of passing tests, not writes to the stream itself, so the line always shows
+/// (`.ci/run` counts these lines and reruns their binaries where a GPU adapter exists).
+pub fn skip(test: &str, reason: &str) {
+    use std::io::Write;
+    let line = format!("SKIPPED [{}] {test}: {reason}\n", env!("CARGO_CRATE_NAME"));
+    let _ = std::io::stderr().write_all(line.as_bytes());
+}
+
+/// The machine's GPU adapter, or `None` after a skip notice for `test`.
+pub fn gpu_or_skip(test: &str) -> Option<Gpu> {
+    match Gpu::headless() {
+        Ok(gpu) => Some(gpu),
+        Err(pickmap::render::RenderError::NoAdapter { reason }) => {
+            skip(test, &format!("no GPU adapter ({reason})"));
+            None
+        }
+        Err(e) => {
+            skip(test, &e.to_string());
+            None
+        }
+    }
 }
 
 /// A box draw item at `pose` with a flat colour.
