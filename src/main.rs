@@ -53,13 +53,17 @@ impl From<RendererArg> for RendererChoice {
 /// The renderer asked for on the command line (set once in `run`).
 static RENDERER_CHOICE: std::sync::OnceLock<Option<RendererChoice>> = std::sync::OnceLock::new();
 
-/// The render device for this run: the command line's choice, else `$PICKMAP_RENDERER`, else auto.
+/// The command line's renderer choice, else `$PICKMAP_RENDERER`, else auto.
+fn renderer_choice() -> Result<RendererChoice> {
+    match RENDERER_CHOICE.get().copied().flatten() {
+        Some(choice) => Ok(choice),
+        None => Ok(RendererChoice::from_env()?),
+    }
+}
+
+/// The render device for this run (see [`renderer_choice`]).
 fn render_device() -> Result<RenderDevice> {
-    let choice = match RENDERER_CHOICE.get().copied().flatten() {
-        Some(choice) => choice,
-        None => RendererChoice::from_env()?,
-    };
-    Ok(RenderDevice::choose(choice)?)
+    Ok(RenderDevice::choose(renderer_choice()?)?)
 }
 
 #[derive(Subcommand)]
@@ -728,15 +732,23 @@ fn bench_render(iterations: usize, seed: u64, set: &ObjectSetArg) -> Result<()> 
     let snapshot = scene.camera_snapshot();
     let camera = Camera::homework_top_down();
     let mut renderer = Renderer::new(render_device()?);
-    renderer.observe(&snapshot, &camera)?; // warm-up: uploads meshes, builds targets
-    let mut times_ms = Vec::with_capacity(iterations);
-    for _ in 0..iterations.max(1) {
-        let start = Instant::now();
-        std::hint::black_box(renderer.observe(&snapshot, &camera)?);
-        times_ms.push(start.elapsed().as_secs_f64() * 1e3);
-    }
-    times_ms.sort_by(f64::total_cmp);
-    let pct = |p: f64| times_ms[((times_ms.len() - 1) as f64 * p).round() as usize];
+    let mut time_ms =
+        |snapshot: &pickmap::scene::SceneSnapshot, camera: &Camera| -> Result<Vec<f64>> {
+            renderer.render(snapshot, camera)?; // warm-up: uploads meshes, builds targets
+            let mut times_ms = Vec::with_capacity(iterations);
+            for _ in 0..iterations.max(1) {
+                let start = Instant::now();
+                std::hint::black_box(renderer.render(snapshot, camera)?);
+                times_ms.push(start.elapsed().as_secs_f64() * 1e3);
+            }
+            times_ms.sort_by(f64::total_cmp);
+            Ok(times_ms)
+        };
+    let pct = |t: &[f64], p: f64| t[((t.len() - 1) as f64 * p).round() as usize];
+    let observation = time_ms(&snapshot, &camera)?;
+    let mut with_robot = snapshot.clone();
+    with_robot.extend(scene.workcell.robot_snapshot(&ur5::HOME_JOINTS_RAD, 0.0425));
+    let view = time_ms(&with_robot, &OrbitCamera::default().camera(640, 480))?;
     println!(
         "observation 128x128 (rgb+depth+mask, {} draw items, {} objects) on {}:",
         snapshot.items.len(),
@@ -745,14 +757,19 @@ fn bench_render(iterations: usize, seed: u64, set: &ObjectSetArg) -> Result<()> 
     );
     println!(
         "  median {:.3} ms, p10 {:.3} ms, p90 {:.3} ms over {} renders",
-        pct(0.5),
-        pct(0.1),
-        pct(0.9),
-        times_ms.len()
+        pct(&observation, 0.5),
+        pct(&observation, 0.1),
+        pct(&observation, 0.9),
+        observation.len()
     );
     println!(
         "  reference PyBullet camera here: 134 ms -> {:.0}x faster",
-        134.0 / pct(0.5)
+        134.0 / pct(&observation, 0.5)
+    );
+    println!(
+        "free view 640x480 with the robot: median {:.3} ms, p90 {:.3} ms",
+        pct(&view, 0.5),
+        pct(&view, 0.9)
     );
     Ok(())
 }
@@ -1292,6 +1309,7 @@ fn gui(args: GuiArgs) -> Result<()> {
         oracle_grasp_on_start: args.oracle_grasp,
         window_size: args.window_size,
         state_file: (!scripted).then(pickmap::gui::window_state_path).flatten(),
+        cpu_renderer: renderer_choice()? == RendererChoice::Cpu,
         ..AppOptions::new(tab, args.labels, args.data)
     })
     .map_err(|e| anyhow::anyhow!("the desktop app failed: {e} (no display? use --headless subcommands, or run under xvfb-run)"))

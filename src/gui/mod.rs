@@ -88,6 +88,9 @@ pub struct AppOptions {
     pub window_size: Option<[f32; 2]>,
     /// Where the window remembers its size, tab and panel layout; None: nothing is remembered.
     pub state_file: Option<PathBuf>,
+    /// Draw the camera images and scene views with the CPU rasteriser instead of eframe's wgpu
+    /// device (the window itself is still painted by wgpu).
+    pub cpu_renderer: bool,
 }
 
 impl AppOptions {
@@ -107,6 +110,7 @@ impl AppOptions {
             oracle_grasp_on_start: false,
             window_size: None,
             state_file: None,
+            cpu_renderer: false,
         }
     }
 }
@@ -419,13 +423,19 @@ pub fn run(options: AppOptions) -> Result<(), String> {
                 .wgpu_render_state
                 .as_ref()
                 .ok_or("eframe started without a wgpu device")?;
-            // The project's renderer draws on eframe's own device.
+            // The project's renderer draws on eframe's own device unless the CPU is asked for.
             let gpu = Gpu::from_parts(
                 Arc::new(state.device.clone()),
                 Arc::new(state.queue.clone()),
                 state.adapter.get_info(),
             );
-            Ok(Box::new(App::new(gpu, options)))
+            let device = if options.cpu_renderer {
+                tracing::info!("camera images and scene views on the CPU (asked for)");
+                RenderDevice::Cpu
+            } else {
+                RenderDevice::Gpu(gpu)
+            };
+            Ok(Box::new(App::new(device, options)))
         }),
     )
     .map_err(|e| e.to_string())
