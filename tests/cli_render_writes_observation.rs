@@ -93,14 +93,31 @@ fn unknown_object_and_missing_object_set_are_reported() {
 }
 
 #[test]
-fn no_adapter_names_the_package_to_install() {
-    // This build compiles only the Vulkan backend: asking for Metal leaves no adapter at all.
+fn without_an_adapter_auto_renders_on_the_cpu_and_gpu_names_the_way_out() {
+    // On Linux the Metal backend is not there: asking wgpu for it leaves no adapter at all.
     let err = failing_render(
         pickmap().env("WGPU_BACKEND", "metal"),
-        &["--objects", "YcbHammer"],
+        &["--objects", "YcbHammer", "--renderer", "gpu"],
     );
     assert!(
-        err.contains("no GPU adapter") && err.contains("mesa-vulkan-drivers"),
+        err.contains("no GPU adapter")
+            && err.contains("--renderer cpu")
+            && err.contains("mesa-vulkan-drivers"),
         "{err}"
     );
+    let out = common::temp_dir("cli-no-adapter");
+    let r = pickmap()
+        .env("WGPU_BACKEND", "metal")
+        .env("RUST_LOG", "info")
+        .args(["render", "--headless", "--objects", "YcbHammer", "--out"])
+        .arg(out.path())
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&r.stderr);
+    assert!(r.status.success(), "{stderr}");
+    assert!(
+        stderr.contains("rendering on the CPU: no usable GPU adapter"),
+        "the choice is logged with its reason: {stderr}"
+    );
+    assert!(out.path().join("rgb.png").is_file());
 }
