@@ -63,8 +63,12 @@ impl RenderDevice {
             }
             RendererChoice::Auto => match Gpu::headless() {
                 Ok(gpu) => Ok(Self::Gpu(gpu)),
-                Err(e @ (RenderError::NoAdapter { .. } | RenderError::NoDevice { .. })) => {
-                    tracing::info!(reason = %e, "rendering on the CPU: no usable GPU adapter");
+                Err(RenderError::NoAdapter { reason }) => {
+                    tracing::info!("rendering on the CPU: no usable GPU adapter ({reason})");
+                    Ok(Self::Cpu)
+                }
+                Err(e @ RenderError::NoDevice { .. }) => {
+                    tracing::info!("rendering on the CPU: no usable GPU adapter ({e})");
                     Ok(Self::Cpu)
                 }
                 Err(e) => Err(e),
