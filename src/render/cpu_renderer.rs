@@ -10,7 +10,7 @@ use super::batch::{Batch, Vertex};
 use super::gpu::RenderError;
 use super::projection::clip_from_camera;
 use super::raster::{Fragment, Viewport, rasterize_triangle};
-use super::renderer::RenderOutput;
+use super::renderer::{RenderOutput, image_size};
 use super::shading::{BACKGROUND_RGB, light_dir_world, shade, unorm8};
 use crate::camera::Camera;
 use crate::scene::snapshot::SceneSnapshot;
@@ -159,19 +159,8 @@ impl CpuRenderer {
         snapshot: &SceneSnapshot,
         camera: &Camera,
     ) -> Result<RenderOutput, RenderError> {
+        let (width, height) = image_size(camera, MAX_SIDE_PX)?;
         let k = camera.intrinsics;
-        if k.width_px == 0
-            || k.height_px == 0
-            || k.width_px > MAX_SIDE_PX
-            || k.height_px > MAX_SIDE_PX
-        {
-            return Err(RenderError::BadSize {
-                width: k.width_px,
-                height: k.height_px,
-                max: MAX_SIDE_PX,
-            });
-        }
-        let (width, height) = (k.width_px, k.height_px);
         let camera_from_world = camera.camera_from_world().to_homogeneous();
         let clip_from_world = to_f32(&(clip_from_camera(&k) * camera_from_world));
         let camera_from_world = to_f32(&camera_from_world);

@@ -40,6 +40,8 @@ impl RendererChoice {
 }
 
 /// The device renderers are built on: a wgpu device, or the CPU.
+// One per run, cloned a few times: the size of the GPU variant does not matter.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone)]
 pub enum RenderDevice {
     Gpu(Gpu),

@@ -8,7 +8,7 @@ use super::batch::{Batch, Vertex};
 use super::cache::{TextureCache, texture_bind_group};
 use super::gpu::{Gpu, RenderError};
 use super::projection::clip_from_camera;
-use super::renderer::RenderOutput;
+use super::renderer::{RenderOutput, image_size};
 use super::shaders::SCENE_WGSL;
 use super::shading::{AMBIENT, BACKGROUND_RGB, DIFFUSE, light_dir_world};
 use crate::camera::Camera;
@@ -277,16 +277,9 @@ impl GpuRenderer {
         snapshot: &SceneSnapshot,
         camera: &Camera,
     ) -> Result<RenderOutput, RenderError> {
-        let k = camera.intrinsics;
         let max = self.gpu.device.limits().max_texture_dimension_2d;
-        if k.width_px == 0 || k.height_px == 0 || k.width_px > max || k.height_px > max {
-            return Err(RenderError::BadSize {
-                width: k.width_px,
-                height: k.height_px,
-                max,
-            });
-        }
-        let (width, height) = (k.width_px, k.height_px);
+        let (width, height) = image_size(camera, max)?;
+        let k = camera.intrinsics;
         let device = self.gpu.device.clone();
         let queue = self.gpu.queue.clone();
 

@@ -18,6 +18,21 @@ pub struct RenderOutput {
     pub mask: Vec<u32>,
 }
 
+/// The image size of `camera`, or an error when a side is 0 or above `max_side_px`.
+pub(crate) fn image_size(camera: &Camera, max_side_px: u32) -> Result<(u32, u32), RenderError> {
+    let k = camera.intrinsics;
+    let fits = |side: u32| (1..=max_side_px).contains(&side);
+    if fits(k.width_px) && fits(k.height_px) {
+        Ok((k.width_px, k.height_px))
+    } else {
+        Err(RenderError::BadSize {
+            width: k.width_px,
+            height: k.height_px,
+            max: max_side_px,
+        })
+    }
+}
+
 enum Backend {
     Gpu(Box<GpuRenderer>),
     Cpu(CpuRenderer),
@@ -96,5 +111,45 @@ impl Renderer {
         let out = self.render(snapshot, camera)?;
         Ok(image::RgbaImage::from_raw(out.width, out.height, out.rgba)
             .expect("a render has width*height*4 bytes"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::camera::Intrinsics;
+
+    #[test]
+    fn the_cpu_renderer_refuses_an_empty_or_huge_image_with_the_numbers() {
+        let mut k = Intrinsics::homework();
+        k.width_px = 0;
+        let camera = Camera::top_down(k, nalgebra::Point3::new(0.5, 0.0, 0.7));
+        let e = Renderer::cpu()
+            .render(&SceneSnapshot::default(), &camera)
+            .unwrap_err();
+        assert!(e.to_string().contains("0x128"), "{e}");
+        assert!(image_size(&camera, 8192).is_err());
+        k.width_px = 9000;
+        let camera = Camera::top_down(k, nalgebra::Point3::new(0.5, 0.0, 0.7));
+        assert!(matches!(
+            image_size(&camera, 8192),
+            Err(RenderError::BadSize {
+                width: 9000,
+                max: 8192,
+                ..
+            })
+        ));
+    }
+
+    #[test]
+    fn an_empty_scene_is_background_far_depth_and_mask_zero() {
+        let camera = Camera::homework_top_down();
+        let out = Renderer::cpu()
+            .render(&SceneSnapshot::default(), &camera)
+            .unwrap();
+        let far = camera.intrinsics.far_m as f32;
+        assert!(out.depth_m.iter().all(|&d| d == far));
+        assert!(out.mask.iter().all(|&m| m == 0));
+        assert_eq!(&out.rgba[..4], &[199, 209, 219, 255]);
     }
 }
