@@ -38,9 +38,15 @@ fn transform(m: &Matrix4<f32>, p: [f32; 3]) -> [f32; 4] {
     std::array::from_fn(|r| m[(r, 0)] * p[0] + m[(r, 1)] * p[1] + m[(r, 2)] * p[2] + m[(r, 3)])
 }
 
-/// Bilinear filtering with repeat addressing, as the GPU sampler is set up; RGBA in [0, 1].
+/// Bilinear filtering with repeat addressing, as the GPU sampler is set up; RGBA in [0, 1]. An
+/// empty texture or a coordinate that is not a number samples white.
 fn sample_bilinear(texture: &Texture, u: f32, v: f32) -> [f32; 4] {
     let (w, h) = (texture.width as i64, texture.height as i64);
+    if w == 0 || h == 0 || texture.rgba.len() < (w * h * 4) as usize || !(u + v).is_finite() {
+        return [1.0; 4];
+    }
+    // Repeat first, so huge coordinates stay small integers.
+    let (u, v) = (u - u.floor(), v - v.floor());
     let x = u * w as f32 - 0.5;
     let y = v * h as f32 - 0.5;
     let (x0, y0) = (x.floor(), y.floor());
@@ -99,6 +105,10 @@ impl Frame<'_> {
                 &self.batch.indices[range.indices.start as usize..range.indices.end as usize];
             for tri in indices.chunks_exact(3) {
                 let k = [tri[0] as usize, tri[1] as usize, tri[2] as usize];
+                // A mesh built in code may index past its vertices; the GPU would read zeros.
+                if k.iter().any(|&i| i >= vertices.len()) {
+                    continue;
+                }
                 let v: [&Vertex; 3] = k.map(|i| &vertices[i]);
                 let write = |f: Fragment| {
                     let wt = f.weights;

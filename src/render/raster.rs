@@ -46,7 +46,8 @@ fn lerp_vertex(a: &ClipVertex, b: &ClipVertex, t: f32) -> ClipVertex {
     }
 }
 
-/// Sutherland-Hodgman against one plane `distance(v) >= 0`.
+/// Sutherland-Hodgman against one plane `distance(v) >= 0`. A crossing is always interpolated from
+/// the inside vertex to the outside one, so two triangles sharing a cut edge get the same point.
 fn clip_polygon(
     polygon: &[ClipVertex],
     distance: impl Fn(&[f32; 4]) -> f32,
@@ -60,10 +61,18 @@ fn clip_polygon(
             out.push(*current);
         }
         if (dc >= 0.0) != (dn >= 0.0) {
-            out.push(lerp_vertex(current, next, dc / (dc - dn)));
+            out.push(if dc >= 0.0 {
+                lerp_vertex(current, next, dc / (dc - dn))
+            } else {
+                lerp_vertex(next, current, dn / (dn - dc))
+            });
         }
     }
 }
+
+/// How far outside the viewport (in viewport widths, NDC units) x and y may reach before a
+/// triangle is clipped there too: keeps the fixed-point edge functions far from overflow.
+const GUARD_BAND: f32 = 8.0;
 
 /// Rasterises one triangle given in clip space into `depth` (the band's NDC depth buffer), calling
 /// `shade` for every fragment nearer than what the buffer held. Back faces are skipped when
@@ -75,6 +84,10 @@ pub fn rasterize_triangle(
     depth: &mut [f32],
     mut shade: impl FnMut(Fragment),
 ) {
+    // A vertex that is not a number (a body the physics lost) has no place to be drawn.
+    if clip.iter().flatten().any(|v| !v.is_finite()) {
+        return;
+    }
     // Wholly outside one of the six planes: nothing to draw.
     let outside = |d: &dyn Fn(&[f32; 4]) -> f32| clip.iter().all(|c| d(c) < 0.0);
     if outside(&|c| c[3] + c[0])
@@ -90,22 +103,37 @@ pub fn rasterize_triangle(
         clip: clip[i],
         weights: std::array::from_fn(|j| (i == j) as u8 as f32),
     });
-    // Only the near and far planes need real clipping; x and y are bounded by the viewport and
-    // the fixed-point range (w is at least the near distance once clipped).
-    let needs_clip = clip.iter().any(|c| c[2] < 0.0 || c[2] > c[3]);
+    // The near and far planes always clip; x and y only beyond the guard band (inside it the
+    // viewport bounds the pixels and w is at least the near distance once clipped).
+    let beyond_guard =
+        |c: &[f32; 4]| c[0].abs() > GUARD_BAND * c[3] || c[1].abs() > GUARD_BAND * c[3];
+    let needs_clip = clip
+        .iter()
+        .any(|c| c[2] < 0.0 || c[2] > c[3] || beyond_guard(c));
     if !needs_clip {
         rasterize_clipped(&input, viewport, cull_back_faces, depth, &mut shade);
         return;
     }
-    let (mut a, mut b) = (Vec::with_capacity(5), Vec::with_capacity(5));
-    clip_polygon(&input, |c| c[2], &mut a);
-    if a.len() < 3 {
-        return;
+    let planes: [fn(&[f32; 4]) -> f32; 6] = [
+        |c| c[2],
+        |c| c[3] - c[2],
+        |c| GUARD_BAND * c[3] - c[0],
+        |c| GUARD_BAND * c[3] + c[0],
+        |c| GUARD_BAND * c[3] - c[1],
+        |c| GUARD_BAND * c[3] + c[1],
+    ];
+    let (mut polygon, mut scratch) = (Vec::with_capacity(9), Vec::with_capacity(9));
+    polygon.extend_from_slice(&input);
+    for plane in planes {
+        clip_polygon(&polygon, plane, &mut scratch);
+        std::mem::swap(&mut polygon, &mut scratch);
+        if polygon.len() < 3 {
+            return;
+        }
     }
-    clip_polygon(&a, |c| c[3] - c[2], &mut b);
-    for i in 1..b.len().saturating_sub(1) {
+    for i in 1..polygon.len() - 1 {
         rasterize_clipped(
-            &[b[0], b[i], b[i + 1]],
+            &[polygon[0], polygon[i], polygon[i + 1]],
             viewport,
             cull_back_faces,
             depth,
@@ -151,6 +179,9 @@ fn owns_ties(a: &ScreenVertex, b: &ScreenVertex) -> bool {
     dy < 0 || (dy == 0 && dx > 0)
 }
 
+// Inlined so the caller's shading closure is inlined into the pixel loop (without it the CPU
+// renderer was 1.7x slower).
+#[inline(always)]
 fn rasterize_clipped(
     vertices: &[ClipVertex; 3],
     viewport: Viewport,
@@ -345,6 +376,46 @@ mod tests {
         );
         assert!(hits > 0);
         assert!(depth.iter().all(|&d| d >= 0.0));
+    }
+
+    #[test]
+    fn a_huge_triangle_is_clipped_to_the_guard_band_and_still_covers_the_view() {
+        // Vertices 1e7 viewport widths away (1e10 sub-pixels): without the guard band the edge
+        // functions' products would overflow i64.
+        let vp = viewport(8, 8);
+        let mut depth = vec![1.0; 64];
+        let mut hits = 0;
+        rasterize_triangle(
+            [
+                [-1e7, -1e7, 0.5, 1.0],
+                [3e7, -1e7, 0.5, 1.0],
+                [-1e7, 3e7, 0.5, 1.0],
+            ],
+            vp,
+            false,
+            &mut depth,
+            |_| hits += 1,
+        );
+        assert_eq!(hits, 64);
+    }
+
+    #[test]
+    fn nan_vertices_draw_nothing() {
+        let mut depth = vec![1.0; 16];
+        let mut hits = 0;
+        let nan = f32::NAN;
+        rasterize_triangle(
+            [
+                [nan, 0.0, 0.5, 1.0],
+                [1.0, 0.0, 0.5, 1.0],
+                [0.0, 1.0, 0.5, 1.0],
+            ],
+            viewport(4, 4),
+            false,
+            &mut depth,
+            |_| hits += 1,
+        );
+        assert_eq!(hits, 0);
     }
 
     #[test]

@@ -34,9 +34,13 @@ pub fn render_device() -> RenderDevice {
 
 /// Says that `test` of this test binary is skipped, and why, on the process's stderr: the harness
 /// captures `eprintln!` of passing tests, not writes to the stream itself, so the line always shows
-/// (`.ci/run` counts these lines and reruns their binaries where a GPU adapter exists).
+/// (`.ci/run` counts these lines and reruns their binaries where a GPU adapter exists). With
+/// `PICKMAP_NO_SKIP` set (that rerun), a skip is a failure instead.
 pub fn skip(test: &str, reason: &str) {
     use std::io::Write;
+    if std::env::var_os("PICKMAP_NO_SKIP").is_some() {
+        panic!("{test} cannot run here and PICKMAP_NO_SKIP is set: {reason}");
+    }
     let line = format!("SKIPPED [{}] {test}: {reason}\n", env!("CARGO_CRATE_NAME"));
     let _ = std::io::stderr().write_all(line.as_bytes());
 }
