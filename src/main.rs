@@ -702,7 +702,11 @@ fn render(args: RenderArgs) -> Result<()> {
     let mut written = observation.save(&args.out)?;
     if let Some((w, h)) = args.view {
         let mut snapshot = scene.camera_snapshot();
-        snapshot.extend(scene.workcell.robot_snapshot(&ur5::HOME_JOINTS_RAD, 0.0425));
+        snapshot.extend(
+            scene
+                .workcell
+                .robot_snapshot(&ur5::HOME_JOINTS_RAD, scene.workcell.open_finger_m()),
+        );
         let view = renderer.render_view(&snapshot, &OrbitCamera::default().camera(w, h))?;
         let path = args.out.join("view.png");
         view.save(&path)
@@ -747,7 +751,11 @@ fn bench_render(iterations: usize, seed: u64, set: &ObjectSetArg) -> Result<()> 
     let pct = |t: &[f64], p: f64| t[((t.len() - 1) as f64 * p).round() as usize];
     let observation = time_ms(&snapshot, &camera)?;
     let mut with_robot = snapshot.clone();
-    with_robot.extend(scene.workcell.robot_snapshot(&ur5::HOME_JOINTS_RAD, 0.0425));
+    with_robot.extend(
+        scene
+            .workcell
+            .robot_snapshot(&ur5::HOME_JOINTS_RAD, scene.workcell.open_finger_m()),
+    );
     let view = time_ms(&with_robot, &OrbitCamera::default().camera(640, 480))?;
     println!(
         "observation 128x128 (rgb+depth+mask, {} draw items, {} objects) on {}:",

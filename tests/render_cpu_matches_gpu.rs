@@ -156,7 +156,7 @@ fn cpu_and_gpu_renderers_draw_the_same_images() {
     assert_same("textured box", &mut gpu, &mut cpu, &textured, &top);
 
     let mut with_robot = snapshot.clone();
-    with_robot.extend(workcell.robot_snapshot(&ur5::HOME_JOINTS_RAD, 0.0425));
+    with_robot.extend(workcell.robot_snapshot(&ur5::HOME_JOINTS_RAD, workcell.open_finger_m()));
     let view = OrbitCamera::default().camera(320, 240);
     assert_same("free view", &mut gpu, &mut cpu, &with_robot, &view);
     // An eye 7 cm from the textured box's centre, its corners nearer than the near plane (2 cm).
@@ -166,6 +166,6 @@ fn cpu_and_gpu_renderers_draw_the_same_images() {
         ..OrbitCamera::default()
     }
     .camera(160, 120);
-    textured.extend(workcell.robot_snapshot(&ur5::HOME_JOINTS_RAD, 0.0425));
+    textured.extend(workcell.robot_snapshot(&ur5::HOME_JOINTS_RAD, workcell.open_finger_m()));
     assert_same("near-plane cut", &mut gpu, &mut cpu, &textured, &close);
 }

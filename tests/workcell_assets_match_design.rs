@@ -46,6 +46,7 @@ fn gripper_opening_pads_and_tool_tip() {
         let l = gripper.joints[j].limits.unwrap();
         assert_eq!((l.lower, l.upper), (0.0, 0.0425));
     }
+    assert_eq!(common::workcell().open_finger_m(), 0.0425);
     assert_eq!(
         gripper.joints[right].mimic.as_ref().unwrap().joint,
         "left_finger_joint"

@@ -93,6 +93,14 @@ impl Workcell {
         s
     }
 
+    /// How far each finger travels from closed to fully open (m): the upper limit of the gripper
+    /// URDF's `left_finger_joint` (0 when the URDF lacks it).
+    pub fn open_finger_m(&self) -> f64 {
+        (self.gripper.joint_index("left_finger_joint"))
+            .and_then(|j| self.gripper.joints[j].limits)
+            .map_or(0.0, |l| l.upper)
+    }
+
     /// The robot at `joints_rad` with the gripper on its flange, each finger open by `finger_m`.
     pub fn robot_snapshot(&self, joints_rad: &[f64; 6], finger_m: f64) -> SceneSnapshot {
         let mut s = SceneSnapshot::default();
