@@ -26,8 +26,9 @@ const SERIAL_PIXELS: u32 = 256 * 256;
 #[derive(Default)]
 pub struct CpuRenderer {
     batch: Batch,
+    /// Clip-space positions; `w` is the depth along the optical axis (m), since the projection's
+    /// last row picks the camera frame's z.
     clip: Vec<[f32; 4]>,
-    depth_m: Vec<f32>,
 }
 
 fn to_f32(m: &Matrix4<f64>) -> Matrix4<f32> {
@@ -81,7 +82,6 @@ struct Band<'a> {
 struct Frame<'a> {
     batch: &'a Batch,
     clip: &'a [[f32; 4]],
-    depth_m: &'a [f32],
     textures: HashMap<TextureId, &'a Texture>,
     light: [f32; 3],
     width: u32,
@@ -123,8 +123,8 @@ impl Frame<'_> {
                     let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
                     let sign = if f.front_facing { 1.0 } else { -1.0 };
                     n = n.map(|c| sign * c / len);
-                    // Colour and ids are the item's, equal at all three vertices (flat, like the
-                    // shader's provoking vertex).
+                    // Colour and ids are the item's, equal at all three vertices (the shader
+                    // takes the ids from the provoking vertex).
                     let mut albedo = v[0].color;
                     if v[0].ids[1] == 1
                         && let Some(t) = texture
@@ -143,7 +143,7 @@ impl Frame<'_> {
                         255,
                     ]);
                     band.depth_m[f.index] =
-                        lerp(self.depth_m[k[0]], self.depth_m[k[1]], self.depth_m[k[2]]);
+                        lerp(self.clip[k[0]][3], self.clip[k[1]][3], self.clip[k[2]][3]);
                     band.mask[f.index] = v[0].ids[0];
                 };
                 rasterize_triangle(
@@ -171,19 +171,14 @@ impl CpuRenderer {
     ) -> Result<RenderOutput, RenderError> {
         let (width, height) = image_size(camera, MAX_SIDE_PX)?;
         let k = camera.intrinsics;
-        let camera_from_world = camera.camera_from_world().to_homogeneous();
-        let clip_from_world = to_f32(&(clip_from_camera(&k) * camera_from_world));
-        let camera_from_world = to_f32(&camera_from_world);
+        let clip_from_world =
+            to_f32(&(clip_from_camera(&k) * camera.camera_from_world().to_homogeneous()));
 
         self.batch.build(snapshot);
         self.clip.clear();
-        self.depth_m.clear();
-        for v in &self.batch.vertices {
-            self.clip
-                .push(transform(&clip_from_world, v.position_world));
-            self.depth_m
-                .push(transform(&camera_from_world, v.position_world)[2]);
-        }
+        (self.clip).extend(
+            (self.batch.vertices.iter()).map(|v| transform(&clip_from_world, v.position_world)),
+        );
         let textures = snapshot
             .items
             .iter()
@@ -193,7 +188,6 @@ impl CpuRenderer {
         let frame = Frame {
             batch: &self.batch,
             clip: &self.clip,
-            depth_m: &self.depth_m,
             textures,
             light: light_dir_world(),
             width,

@@ -74,6 +74,39 @@ fn clip_polygon(
 /// triangle is clipped there too: keeps the fixed-point edge functions far from overflow.
 const GUARD_BAND: f32 = 8.0;
 
+const LEFT: u8 = 1;
+const RIGHT: u8 = 2;
+const BELOW: u8 = 4;
+const ABOVE: u8 = 8;
+const NEAR: u8 = 16;
+const FAR: u8 = 32;
+const BEYOND_GUARD: u8 = 64;
+const OUTSIDE_VIEW: u8 = LEFT | RIGHT | BELOW | ABOVE | NEAR | FAR;
+const NEEDS_CLIP: u8 = NEAR | FAR | BEYOND_GUARD;
+
+/// Which planes a clip-space vertex lies outside of, one bit each.
+fn outcode(c: [f32; 4]) -> u8 {
+    let [x, y, z, w] = c;
+    let mut code = 0;
+    for (outside, bit) in [
+        (x < -w, LEFT),
+        (x > w, RIGHT),
+        (y < -w, BELOW),
+        (y > w, ABOVE),
+        (z < 0.0, NEAR),
+        (z > w, FAR),
+        (
+            x.abs() > GUARD_BAND * w || y.abs() > GUARD_BAND * w,
+            BEYOND_GUARD,
+        ),
+    ] {
+        if outside {
+            code |= bit;
+        }
+    }
+    code
+}
+
 /// Rasterises one triangle given in clip space into `depth` (the band's NDC depth buffer), calling
 /// `shade` for every fragment nearer than what the buffer held. Back faces are skipped when
 /// `cull_back_faces`.
@@ -88,15 +121,9 @@ pub fn rasterize_triangle(
     if clip.iter().flatten().any(|v| !v.is_finite()) {
         return;
     }
-    // Wholly outside one of the six planes: nothing to draw.
-    let outside = |d: &dyn Fn(&[f32; 4]) -> f32| clip.iter().all(|c| d(c) < 0.0);
-    if outside(&|c| c[3] + c[0])
-        || outside(&|c| c[3] - c[0])
-        || outside(&|c| c[3] + c[1])
-        || outside(&|c| c[3] - c[1])
-        || outside(&|c| c[2])
-        || outside(&|c| c[3] - c[2])
-    {
+    let codes = clip.map(outcode);
+    // Wholly outside one of the six view planes: nothing to draw.
+    if codes[0] & codes[1] & codes[2] & OUTSIDE_VIEW != 0 {
         return;
     }
     let input: [ClipVertex; 3] = std::array::from_fn(|i| ClipVertex {
@@ -105,12 +132,7 @@ pub fn rasterize_triangle(
     });
     // The near and far planes always clip; x and y only beyond the guard band (inside it the
     // viewport bounds the pixels and w is at least the near distance once clipped).
-    let beyond_guard =
-        |c: &[f32; 4]| c[0].abs() > GUARD_BAND * c[3] || c[1].abs() > GUARD_BAND * c[3];
-    let needs_clip = clip
-        .iter()
-        .any(|c| c[2] < 0.0 || c[2] > c[3] || beyond_guard(c));
-    if !needs_clip {
+    if (codes[0] | codes[1] | codes[2]) & NEEDS_CLIP == 0 {
         rasterize_clipped(&input, viewport, cull_back_faces, depth, &mut shade);
         return;
     }
