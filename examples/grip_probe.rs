@@ -6,7 +6,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 use std::path::PathBuf;
 
 use nalgebra::{Point3, Vector3};
-use pickmap::grasp::WorldGrasp;
+use pickmap::geometry::grasp::WorldGrasp;
 use pickmap::kinematics::ur5;
 use pickmap::scene::{ObjectSet, Workcell};
 use pickmap::sim::Sim;

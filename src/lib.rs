@@ -20,30 +20,17 @@
 //! [`kinematics`] (URDF-chain and UR5 DH forward kinematics), [`render`] (the only module that
 //! names wgpu), [`observation`] and [`vision`].
 
-pub mod attempt;
-pub mod background;
-pub mod camera;
-pub mod clutter;
-pub mod collect;
+pub mod bench;
 pub mod dataset;
-pub mod eval;
-pub mod eval_seeds;
-pub mod grasp;
+pub mod evaluation;
+pub mod geometry;
 pub mod gui;
 pub mod kinematics;
 pub mod labeling;
-pub mod lr_schedule;
-pub mod malloc_tuning;
-pub mod model;
-pub mod observation;
-pub mod oracle;
-pub mod pipeline;
+pub mod learning;
 pub mod policy;
 pub mod render;
 pub mod scene;
-pub mod scene_setup;
-pub mod session;
 pub mod sim;
-pub mod stats;
-pub mod train;
+pub mod util;
 pub mod vision;

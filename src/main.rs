@@ -6,13 +6,13 @@ use std::time::Instant;
 use anyhow::{Context, Result, bail};
 use clap::{Args, Parser, Subcommand};
 
-use pickmap::camera::{Camera, OrbitCamera};
-use pickmap::grasp::ImageGrasp;
+use pickmap::geometry::camera::{Camera, OrbitCamera};
+use pickmap::geometry::grasp::ImageGrasp;
 use pickmap::kinematics::ur5;
 use pickmap::render::{RenderDevice, Renderer, RendererChoice};
 use pickmap::scene::ObjectSet;
 use pickmap::scene::object_set::assets_dir;
-use pickmap::scene_setup::StaticScene;
+use pickmap::scene::setup::StaticScene;
 use pickmap::sim::Sim;
 
 #[derive(Parser)]
@@ -119,7 +119,7 @@ enum Command {
         labels: PathBuf,
         /// Which images: the test split (the peak check's own), the train split, or all.
         #[arg(long, default_value = "test")]
-        split: pickmap::train::SplitPart,
+        split: pickmap::learning::train::SplitPart,
     },
     /// Turn a homework PyTorch checkpoint ({"model_state_dict": ...}) into an affordance checkpoint.
     #[command(name = "import-torch")]
@@ -136,7 +136,7 @@ enum Command {
 struct TrainArgs {
     /// affordance (the MiniUNet) or action_regression.
     #[arg(long, default_value = "affordance")]
-    model: pickmap::model::ModelKind,
+    model: pickmap::learning::model::ModelKind,
     /// Augment the training split (affine with keypoints, p = 0.7).
     #[arg(long)]
     augmentation: bool,
@@ -162,7 +162,7 @@ struct TrainArgs {
     /// What the affordance network sees: rgb (the homework) or rgb_height (RGB plus the height
     /// above the tote floor; every label needs its _height.png, which label and collect write).
     #[arg(long, default_value = "rgb")]
-    input: pickmap::model::input::ModelInput,
+    input: pickmap::learning::model::input::ModelInput,
 }
 
 #[derive(Args, Default)]
@@ -242,10 +242,10 @@ struct EvalArgs {
     model: String,
     /// pick_training, pick_testing or empty_bin.
     #[arg(long, default_value = "empty_bin")]
-    task: pickmap::eval::EvalTask,
+    task: pickmap::evaluation::tasks::EvalTask,
     /// empty_bin's scene seed (pick tasks use the homework seeds n*100 + i + 10000); also seeds the
     /// random baseline.
-    #[arg(long, default_value_t = pickmap::eval::EMPTY_BIN_SEED)]
+    #[arg(long, default_value_t = pickmap::evaluation::protocol::EMPTY_BIN_SEED)]
     seed: u64,
     /// empty_bin over several bins: `homework` (10000000,1,2,3,4, the seeds the target is stated
     /// on), seeds separated by commas, or ranges `A..=B`. Each bin goes to
@@ -262,10 +262,10 @@ struct EvalArgs {
     #[arg(long)]
     out: Option<PathBuf>,
     /// Attempts per object in the pick tasks.
-    #[arg(long, default_value_t = pickmap::eval::PICK_ATTEMPTS_PER_OBJECT, value_parser = at_least_one)]
+    #[arg(long, default_value_t = pickmap::evaluation::protocol::PICK_ATTEMPTS_PER_OBJECT, value_parser = at_least_one)]
     attempts_per_object: usize,
     /// Attempts in empty_bin.
-    #[arg(long, default_value_t = pickmap::eval::EMPTY_BIN_ATTEMPTS, value_parser = at_least_one)]
+    #[arg(long, default_value_t = pickmap::evaluation::protocol::EMPTY_BIN_ATTEMPTS, value_parser = at_least_one)]
     attempts: usize,
     #[command(flatten)]
     set: ObjectSetArg,
@@ -276,7 +276,7 @@ struct EvalArgs {
 struct Seeds(Vec<u64>);
 
 fn parse_seeds(s: &str) -> Result<Seeds, String> {
-    pickmap::eval_seeds::parse_seed_list(s)
+    pickmap::evaluation::seeds::parse_seed_list(s)
         .map(Seeds)
         .map_err(|e| e.to_string())
 }
@@ -446,17 +446,17 @@ struct ClutterArgs {
     #[arg(long = "policy", required = true, value_name = "P")]
     policies: Vec<String>,
     /// Bins, with seeds first-seed, first-seed + 1, ...
-    #[arg(long, default_value_t = pickmap::clutter::DEFAULT_BINS)]
+    #[arg(long, default_value_t = pickmap::bench::clutter::DEFAULT_BINS)]
     bins: usize,
     /// Seed of the first bin (evaluation bins start at 50000000, validation bins at 40000000).
-    #[arg(long, default_value_t = pickmap::clutter::EVALUATION_FIRST_SEED)]
+    #[arg(long, default_value_t = pickmap::bench::clutter::EVALUATION_FIRST_SEED)]
     first_seed: u64,
     /// Instead of --bins and --first-seed: a seed list as in `eval --seeds` (`homework`, `A..=B`,
     /// commas).
     #[arg(long, conflicts_with_all = ["bins", "first_seed"], value_parser = parse_seeds)]
     seeds: Option<Seeds>,
     /// Attempt budget per bin.
-    #[arg(long, default_value_t = pickmap::eval::EMPTY_BIN_ATTEMPTS, value_parser = at_least_one)]
+    #[arg(long, default_value_t = pickmap::evaluation::protocol::EMPTY_BIN_ATTEMPTS, value_parser = at_least_one)]
     attempts: usize,
     /// Failure suppression of the learned policies: the last K attempts of the bin (0: off).
     #[arg(long = "n-past-actions", alias = "n_past_actions", default_value_t = 0)]
@@ -525,7 +525,7 @@ fn parse_size(s: &str) -> Result<(u32, u32), String> {
 }
 
 fn main() {
-    let tuned = pickmap::malloc_tuning::keep_freed_memory();
+    let tuned = pickmap::util::malloc_tuning::keep_freed_memory();
     tracing_subscriber::fmt()
         .with_env_filter(
             tracing_subscriber::EnvFilter::try_from_default_env()
@@ -845,7 +845,7 @@ fn grasp(args: GraspArgs) -> Result<()> {
     }
     let image_grasp = match args.at {
         Some(g) => g,
-        None => pickmap::oracle::candidates(&before, &camera, 1)
+        None => pickmap::policy::oracle_planner::candidates(&before, &camera, 1)
             .first()
             .map(|c| c.grasp)
             .context("the oracle found no grasp on object 1")?,
@@ -914,7 +914,7 @@ fn grasp(args: GraspArgs) -> Result<()> {
 }
 
 fn collect(args: CollectArgs) -> Result<()> {
-    use pickmap::collect::{CollectConfig, collect_labels};
+    use pickmap::labeling::collect::{CollectConfig, collect_labels};
     use pickmap::scene::procedural::PROCEDURAL_PREFIX;
     check_out_dir(&args.out)?;
     let set = args.set.open()?;
@@ -957,8 +957,8 @@ fn collect(args: CollectArgs) -> Result<()> {
     let mut policy: Box<dyn pickmap::policy::Policy> = match &args.policy {
         None => Box::new(pickmap::policy::OraclePolicy::bin_picker()),
         Some(path) => {
-            let (net, _) = pickmap::model::Net::load(
-                pickmap::model::ModelKind::Affordance,
+            let (net, _) = pickmap::learning::model::Net::load(
+                pickmap::learning::model::ModelKind::Affordance,
                 path,
                 &candle_core::Device::Cpu,
             )
@@ -1015,7 +1015,7 @@ fn collect(args: CollectArgs) -> Result<()> {
 }
 
 fn label(args: LabelArgs) -> Result<()> {
-    use pickmap::labeling::{LabelingConfig, label_with_oracle};
+    use pickmap::labeling::oracle_labels::{LabelingConfig, label_with_oracle};
     check_out_dir(&args.out)?;
     let set = args.set.open()?;
     let objects = requested_or_training(&set, &args.objects)?;
@@ -1026,7 +1026,7 @@ fn label(args: LabelArgs) -> Result<()> {
         per_object: args.per_object,
         out_dir: args.out.clone(),
         max_tries: args.max_tries,
-        max_skips: 5,
+        max_skips: pickmap::evaluation::protocol::LABEL_MAX_SKIPS,
     };
     let start = Instant::now();
     let stats = label_with_oracle(&mut sim, &mut renderer, &config, |r| {
@@ -1125,7 +1125,7 @@ fn bench_sim(attempts: usize, seed: u64, set: &ObjectSetArg) -> Result<()> {
     let mut history = Vec::new();
     for index in 0..attempts {
         let start = Instant::now();
-        let spec = pickmap::attempt::AttemptSpec {
+        let spec = pickmap::evaluation::attempt::AttemptSpec {
             index,
             target_object: None,
             scene_seed: seed,
@@ -1133,7 +1133,7 @@ fn bench_sim(attempts: usize, seed: u64, set: &ObjectSetArg) -> Result<()> {
             visualisation: None,
         };
         let policy = &mut pickmap::policy::OraclePolicy::bin_picker();
-        let attempt = pickmap::attempt::run_attempt(
+        let attempt = pickmap::evaluation::attempt::run_attempt(
             &mut sim,
             &mut renderer,
             &camera,
@@ -1164,7 +1164,7 @@ fn bench_sim(attempts: usize, seed: u64, set: &ObjectSetArg) -> Result<()> {
 }
 
 fn bench_clutter(args: ClutterArgs) -> Result<()> {
-    use pickmap::clutter::{ClutterConfig, run_clutter};
+    use pickmap::bench::clutter::{ClutterConfig, run_clutter};
     use pickmap::policy::PolicySpec;
     check_out_dir(&args.out)?;
     let set = args.set.open()?;
@@ -1172,11 +1172,11 @@ fn bench_clutter(args: ClutterArgs) -> Result<()> {
     let policies = (args.policies.iter())
         .map(|p| PolicySpec::parse(p, &args.data))
         .collect::<Result<Vec<_>, _>>()?;
-    if args.bins > pickmap::clutter::MAX_BINS {
+    if args.bins > pickmap::bench::clutter::MAX_BINS {
         bail!(
             "--bins {} is more than {} (a typo?)",
             args.bins,
-            pickmap::clutter::MAX_BINS
+            pickmap::bench::clutter::MAX_BINS
         );
     }
     let seeds = match args.seeds {
@@ -1258,9 +1258,11 @@ fn bench_clutter(args: ClutterArgs) -> Result<()> {
         "wall time {:.1} s; wrote {} and {}",
         report.wall_s,
         args.out
-            .join(pickmap::clutter::report::MARKDOWN_FILE)
+            .join(pickmap::bench::clutter::report::MARKDOWN_FILE)
             .display(),
-        args.out.join(pickmap::clutter::report::JSON_FILE).display()
+        args.out
+            .join(pickmap::bench::clutter::report::JSON_FILE)
+            .display()
     );
     Ok(())
 }
@@ -1268,14 +1270,14 @@ fn bench_clutter(args: ClutterArgs) -> Result<()> {
 fn check_peaks(
     checkpoint: &std::path::Path,
     labels: &std::path::Path,
-    split: pickmap::train::SplitPart,
+    split: pickmap::learning::train::SplitPart,
 ) -> Result<()> {
-    use pickmap::model::{ModelKind, Net};
+    use pickmap::learning::model::{ModelKind, Net};
     let (net, _) = Net::load(ModelKind::Affordance, checkpoint, &candle_core::Device::Cpu)?;
     let Net::Affordance(model) = net else {
         unreachable!("loaded as affordance")
     };
-    let checks = pickmap::train::split_peaks(&model, labels, split)?;
+    let checks = pickmap::learning::train::split_peaks(&model, labels, split)?;
     let within = checks.iter().filter(|c| c.distance_px <= 3.0).count();
     for c in &checks {
         println!(
@@ -1324,7 +1326,7 @@ fn gui(args: GuiArgs) -> Result<()> {
 }
 
 fn import_torch(file: &std::path::Path, out: &std::path::Path) -> Result<()> {
-    use pickmap::model::{ModelKind, Net, checkpoint};
+    use pickmap::learning::model::{ModelKind, Net, checkpoint};
     let kind = ModelKind::Affordance;
     let tensors = checkpoint::import_torch(file, &kind.param_specs())?;
     let (_, varmap) = Net::new_seeded(kind, 0, &candle_core::Device::Cpu)?;
@@ -1334,7 +1336,7 @@ fn import_torch(file: &std::path::Path, out: &std::path::Path) -> Result<()> {
     let info = serde_json::json!({
         "model": kind,
         "imported_from": file.display().to_string(),
-        "source_hash": pickmap::eval::file_hash(file),
+        "source_hash": pickmap::evaluation::tasks::file_hash(file),
         "tensors": tensors.len(),
     });
     pickmap::dataset::labels::write_atomic(
@@ -1351,7 +1353,7 @@ fn import_torch(file: &std::path::Path, out: &std::path::Path) -> Result<()> {
 }
 
 fn pipeline(args: PipelineArgs) -> Result<()> {
-    use pickmap::pipeline::{PipelineConfig, run_pipeline};
+    use pickmap::evaluation::pipeline::{PipelineConfig, run_pipeline};
     check_out_dir(&args.out)?;
     let set = args.set.open()?;
     let mut renderer = Renderer::new(render_device()?);
@@ -1372,7 +1374,7 @@ fn pipeline(args: PipelineArgs) -> Result<()> {
 }
 
 fn eval(args: EvalArgs) -> Result<()> {
-    use pickmap::eval::{EvalConfig, EvalTask, run_eval};
+    use pickmap::evaluation::tasks::{EvalConfig, EvalTask, run_eval};
     use pickmap::policy::PolicySpec;
     use pickmap::scene::object_set::Split;
     if let Some(out) = &args.out {
@@ -1426,11 +1428,12 @@ fn eval(args: EvalArgs) -> Result<()> {
     };
     let mut sim = load_sim(&set, &objects)?;
     let mut renderer = Renderer::new(render_device()?);
-    let print_attempt = &mut |a: &pickmap::eval::AttemptRecord, _: &pickmap::sim::Sim| {
+    let print_attempt = &mut |a: &pickmap::evaluation::tasks::AttemptRecord,
+                              _: &pickmap::sim::Sim| {
         println!("attempt {}", a.summary_line())
     };
     if let Some(Seeds(seeds)) = &args.seeds {
-        let summary = pickmap::eval_seeds::run_empty_bin_seeds(
+        let summary = pickmap::evaluation::seeds::run_empty_bin_seeds(
             &mut sim,
             &mut renderer,
             &mut |seed| build(seed).map_err(|e| format!("{e:#}")),
@@ -1444,7 +1447,7 @@ fn eval(args: EvalArgs) -> Result<()> {
             "wrote {}",
             config
                 .out_dir
-                .join(pickmap::eval_seeds::SUMMARY_FILE)
+                .join(pickmap::evaluation::seeds::SUMMARY_FILE)
                 .display()
         );
         return Ok(());
@@ -1528,11 +1531,11 @@ impl Drop for TorchTwin {
 fn bench_train(steps: usize, stock: bool, python: &str, profile: bool) -> Result<()> {
     use candle_core::{Device, Tensor};
     use candle_nn::Optimizer;
-    use pickmap::model::loss::bce_with_logits;
-    use pickmap::model::mini_unet::MiniUNet;
+    use pickmap::learning::model::loss::bce_with_logits;
+    use pickmap::learning::model::mini_unet::MiniUNet;
     let device = Device::Cpu;
     let (model, varmap) = MiniUNet::new_seeded(0, &device)?;
-    let mut opt = pickmap::model::adam(varmap.all_vars(), 1e-3)?;
+    let mut opt = pickmap::learning::model::adam(varmap.all_vars(), 1e-3)?;
     // Fixed inputs: a smooth pattern and a target with one peak per image.
     let n = 8 * 3 * 128 * 128;
     let x = Tensor::from_vec(
@@ -1643,7 +1646,7 @@ fn bench_train(steps: usize, stock: bool, python: &str, profile: bool) -> Result
         );
     }
     if profile {
-        use pickmap::model::op_profile;
+        use pickmap::learning::model::op_profile;
         let print_table = |title: &str, total_s: f64| {
             let totals = op_profile::take();
             let mut rows: Vec<_> = totals.into_iter().collect();
@@ -1698,7 +1701,7 @@ fn bench_train(steps: usize, stock: bool, python: &str, profile: bool) -> Result
 }
 
 fn train(args: TrainArgs) -> Result<()> {
-    use pickmap::train::{TrainConfig, TrainEvent};
+    use pickmap::learning::train::{TrainConfig, TrainEvent};
     let out = args
         .out
         .clone()
@@ -1727,7 +1730,7 @@ fn train(args: TrainArgs) -> Result<()> {
     }
     let worker = {
         let (config, stop) = (config.clone(), stop.clone());
-        std::thread::spawn(move || pickmap::train::train(&config, &tx, &stop))
+        std::thread::spawn(move || pickmap::learning::train::train(&config, &tx, &stop))
     };
     let interactive = std::io::IsTerminal::is_terminal(&std::io::stderr());
     let bar = if interactive {

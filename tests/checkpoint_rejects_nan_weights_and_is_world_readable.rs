@@ -4,9 +4,9 @@
 mod common;
 
 use candle_core::Device;
-use pickmap::model::ModelError;
-use pickmap::model::checkpoint;
-use pickmap::model::mini_unet::{MiniUNet, param_specs};
+use pickmap::learning::model::ModelError;
+use pickmap::learning::model::checkpoint;
+use pickmap::learning::model::mini_unet::{MiniUNet, param_specs};
 
 #[test]
 fn nan_weights_are_an_error_naming_the_file_and_tensor() {

@@ -79,7 +79,7 @@ fn labels_resume_and_match_the_homework_layout() {
             (
                 k,
                 v.into_iter()
-                    .map(|a| pickmap::grasp::ImageGrasp::new(a[0], a[1], a[2]))
+                    .map(|a| pickmap::geometry::grasp::ImageGrasp::new(a[0], a[1], a[2]))
                     .collect(),
             )
         })

@@ -4,7 +4,7 @@ mod common;
 
 use std::process::Command;
 
-use pickmap::observation::read_npy_f32;
+use pickmap::geometry::observation::read_npy_f32;
 
 fn pickmap() -> Command {
     let mut c = Command::new(env!("CARGO_BIN_EXE_pickmap"));

@@ -3,7 +3,7 @@
 
 mod common;
 
-use pickmap::clutter::{ClutterConfig, ClutterReport, run_clutter};
+use pickmap::bench::clutter::{ClutterConfig, ClutterReport, run_clutter};
 use pickmap::policy::PolicySpec;
 use pickmap::scene::Workcell;
 use pickmap::sim::Sim;

@@ -5,17 +5,17 @@
 mod common;
 
 use common::sim::{names, sim_with};
-use pickmap::collect::{CollectConfig, CollectError, collect_clutter_labels};
 use pickmap::dataset::labels::{
     FAILURES_FILE, Labels, failure_image_name, height_image_name, image_name,
 };
+use pickmap::labeling::collect::{CollectConfig, CollectError, collect_clutter_labels};
 
 const OBJECTS: [&str; 3] = ["YcbTomatoSoupCan", "YcbMediumClamp", "YcbMustardBottle"];
 
 fn run(
     out: &std::path::Path,
     base: &std::path::Path,
-) -> Result<pickmap::collect::CollectReport, CollectError> {
+) -> Result<pickmap::labeling::collect::CollectReport, CollectError> {
     let mut renderer = common::renderer();
     let mut sim = sim_with(&OBJECTS);
     let config = CollectConfig {
@@ -139,8 +139,8 @@ fn collects_labels_in_clutter_over_a_copy_of_the_base() {
 
 #[test]
 fn a_trained_model_collects_its_own_successes() {
-    let net = pickmap::model::Net::load(
-        pickmap::model::ModelKind::Affordance,
+    let net = pickmap::learning::model::Net::load(
+        pickmap::learning::model::ModelKind::Affordance,
         std::path::Path::new("data/affordance_improved/best.safetensors"),
         &candle_core::Device::Cpu,
     )
@@ -161,14 +161,19 @@ fn a_trained_model_collects_its_own_successes() {
     let mut renderer = common::renderer();
     let mut sim = sim_with(&OBJECTS);
     let mut labelled_events = 0;
-    let report =
-        pickmap::collect::collect_labels(&mut sim, &mut renderer, &config, &mut policy, |p| {
+    let report = pickmap::labeling::collect::collect_labels(
+        &mut sim,
+        &mut renderer,
+        &config,
+        &mut policy,
+        |p| {
             labelled_events += p.labelled as usize;
             if p.labelled {
                 assert!(OBJECTS.contains(&p.target.as_deref().unwrap()), "{p:?}");
             }
-        })
-        .unwrap();
+        },
+    )
+    .unwrap();
     assert_eq!(
         report.wrong_object, 0,
         "a model aims at no object in particular"

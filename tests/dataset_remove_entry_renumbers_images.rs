@@ -6,7 +6,7 @@ use std::path::Path;
 
 use pickmap::dataset::labels::{Labels, failure_image_name, height_image_name, image_name};
 use pickmap::dataset::removal::{EntryList, REMOVED_DIR, RemovalError, remove_entry};
-use pickmap::grasp::ImageGrasp;
+use pickmap::geometry::grasp::ImageGrasp;
 
 fn write(dir: &Path, name: &str, text: &str) {
     std::fs::write(dir.join(name), text).unwrap();

@@ -3,9 +3,9 @@
 
 mod common;
 
-use pickmap::camera::Camera;
-use pickmap::eval::aimed_object;
-use pickmap::grasp::ImageGrasp;
+use pickmap::evaluation::tasks::aimed_object;
+use pickmap::geometry::camera::Camera;
+use pickmap::geometry::grasp::ImageGrasp;
 
 #[test]
 fn the_pixel_over_each_object_names_it() {

@@ -3,7 +3,7 @@
 
 mod common;
 
-use pickmap::eval::{AttemptRecord, EvalConfig, EvalObserver, EvalTask, run_eval};
+use pickmap::evaluation::tasks::{AttemptRecord, EvalConfig, EvalObserver, EvalTask, run_eval};
 use pickmap::policy::{LearnedPolicy, RandomPolicy};
 use pickmap::sim::Sim;
 
@@ -30,7 +30,7 @@ impl EvalObserver for Seen {
         self.last_step = Some(sim.steps());
     }
 }
-use pickmap::model::{ModelKind, Net};
+use pickmap::learning::model::{ModelKind, Net};
 
 fn without_timings(mut v: serde_json::Value) -> serde_json::Value {
     v.as_object_mut().unwrap().remove("wall_s");

@@ -6,9 +6,9 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use pickmap::eval::{AttemptRecord, EvalConfig, EvalTask, run_eval};
-use pickmap::eval_seeds::{EvalSeedsError, SUMMARY_FILE, bin_dir, run_empty_bin_seeds};
-use pickmap::model::{ModelKind, Net};
+use pickmap::evaluation::seeds::{EvalSeedsError, SUMMARY_FILE, bin_dir, run_empty_bin_seeds};
+use pickmap::evaluation::tasks::{AttemptRecord, EvalConfig, EvalTask, run_eval};
+use pickmap::learning::model::{ModelKind, Net};
 use pickmap::policy::{LearnedPolicy, Policy};
 use pickmap::sim::Sim;
 

@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 
 use egui::Vec2;
 use egui_kittest::Harness;
-use pickmap::eval::EvalTask;
+use pickmap::evaluation::tasks::EvalTask;
 use pickmap::gui::EvalPanel;
 
 #[test]

@@ -7,7 +7,7 @@ mod common;
 use egui::{Key, Vec2};
 use egui_kittest::Harness;
 use pickmap::gui::App;
-use pickmap::session::LabelEvent;
+use pickmap::labeling::session::LabelEvent;
 
 const FRAME_S: f32 = 1.0 / 60.0;
 
@@ -32,10 +32,11 @@ fn an_oracle_grasp_plays_in_real_time_and_the_next_scene_follows() {
         .unwrap()
         .observation()
         .clone();
-    let camera = pickmap::camera::Camera::homework_top_down();
+    let camera = pickmap::geometry::camera::Camera::homework_top_down();
     // A click lands on a whole pixel; the oracle's candidates are sub-pixel.
-    let best = pickmap::oracle::candidates(&obs, &camera, 1)[0].grasp;
-    let best = pickmap::grasp::ImageGrasp::new(best.x.round(), best.y.round(), best.angle_deg);
+    let best = pickmap::policy::oracle_planner::candidates(&obs, &camera, 1)[0].grasp;
+    let best =
+        pickmap::geometry::grasp::ImageGrasp::new(best.x.round(), best.y.round(), best.angle_deg);
     common::gui::click_pixel(&mut h, best.x as u32, best.y as u32);
     for _ in 0..best.nearest_bin() {
         h.key_press(Key::D);

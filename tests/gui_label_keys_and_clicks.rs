@@ -6,9 +6,9 @@ mod common;
 
 use egui::{Key, Vec2};
 use egui_kittest::Harness;
-use pickmap::grasp::ImageGrasp;
+use pickmap::geometry::grasp::ImageGrasp;
 use pickmap::gui::App;
-use pickmap::session::LabelEvent;
+use pickmap::labeling::session::LabelEvent;
 
 fn app(labels: &std::path::Path) -> App {
     let mut app = common::gui::label_app(labels);
@@ -46,8 +46,8 @@ fn click_d_d_enter_hands_the_core_that_pixel_at_45_degrees() {
         .unwrap()
         .observation()
         .clone();
-    let camera = pickmap::camera::Camera::homework_top_down();
-    let candidate = pickmap::oracle::candidates(&obs, &camera, 1)
+    let camera = pickmap::geometry::camera::Camera::homework_top_down();
+    let candidate = pickmap::policy::oracle_planner::candidates(&obs, &camera, 1)
         .into_iter()
         .find(|c| c.grasp.nearest_bin() == 2)
         .map(|c| c.grasp);

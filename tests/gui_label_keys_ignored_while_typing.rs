@@ -6,7 +6,7 @@ mod common;
 use egui::{Event, Key, Modifiers};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
-use pickmap::grasp::ImageGrasp;
+use pickmap::geometry::grasp::ImageGrasp;
 use pickmap::gui::App;
 
 fn key(h: &mut Harness<'static, App>, key: Key, text: Option<&str>) {

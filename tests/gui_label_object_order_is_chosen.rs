@@ -26,13 +26,13 @@ fn a_click_on_an_object_labels_it_next() {
 
     // A position past the list changes nothing.
     let s = h.state_mut().label.session.as_mut().unwrap();
-    let r = s.apply(pickmap::session::LabelCommand::ChooseObject { index: 99 });
+    let r = s.apply(pickmap::labeling::session::LabelCommand::ChooseObject { index: 99 });
     assert!(matches!(r, Ok(None)));
     assert_eq!(session(&h), (Some("YcbMediumClamp".into()), Some(100)));
 
     // A label saved on the chosen object is the one an undo offers to remove, not the hammer's.
     let s = h.state().label.session.as_ref().unwrap();
-    let best = pickmap::oracle::candidates(s.observation(), s.camera(), 1)[0].grasp;
+    let best = pickmap::policy::oracle_planner::candidates(s.observation(), s.camera(), 1)[0].grasp;
     h.state_mut().label.try_oracle_grasp();
     h.run_steps(2);
     let saved = h.state().label.session.as_ref().unwrap().labels().clone();

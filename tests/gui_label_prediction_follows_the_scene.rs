@@ -6,7 +6,7 @@ mod common;
 
 use egui_kittest::kittest::Queryable;
 use pickmap::gui::Tab;
-use pickmap::session::LabelEvent;
+use pickmap::labeling::session::LabelEvent;
 
 #[test]
 fn try_prediction_executes_it_and_a_new_scene_clears_it() {

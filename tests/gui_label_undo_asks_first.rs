@@ -8,7 +8,7 @@ use egui::Key;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use pickmap::gui::App;
-use pickmap::session::LabelEvent;
+use pickmap::labeling::session::LabelEvent;
 
 fn press(h: &mut Harness<'static, App>, key: Key) {
     h.key_press(key);
@@ -24,8 +24,8 @@ fn backspace_asks_before_it_removes_a_saved_label() {
     let (labels, mut h) = common::gui::instant_label_harness("gui-label-undo");
     // Save a label: the oracle's best grasp on the first scene, turned to its angle with D.
     let obs = (h.state().label.session.as_ref().unwrap().observation()).clone();
-    let camera = pickmap::camera::Camera::homework_top_down();
-    let best = pickmap::oracle::candidates(&obs, &camera, 1)[0].grasp;
+    let camera = pickmap::geometry::camera::Camera::homework_top_down();
+    let best = pickmap::policy::oracle_planner::candidates(&obs, &camera, 1)[0].grasp;
     common::gui::click_pixel(&mut h, best.x.round() as u32, best.y.round() as u32);
     for _ in 0..(best.angle_deg / 22.5).round() as usize {
         press(&mut h, Key::D);

@@ -9,7 +9,7 @@ use egui::Vec2;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use pickmap::gui::{Tab, TrainPanel};
-use pickmap::model::ModelKind;
+use pickmap::learning::model::ModelKind;
 
 #[test]
 fn predict_reads_the_data_folder() {

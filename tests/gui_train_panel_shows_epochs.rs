@@ -9,8 +9,8 @@ use std::sync::atomic::AtomicBool;
 use egui::Vec2;
 use egui_kittest::Harness;
 use pickmap::gui::TrainPanel;
-use pickmap::model::ModelKind;
-use pickmap::train::{TrainConfig, TrainEvent, train};
+use pickmap::learning::model::ModelKind;
+use pickmap::learning::train::{TrainConfig, TrainEvent, train};
 
 #[test]
 fn a_two_epoch_run_appears_in_the_panel() {
@@ -60,7 +60,7 @@ fn an_affordance_epoch_fills_the_eight_map_strip() {
     };
     let panel = TrainPanel::new(labels.path().into(), out.path().into());
     let (tx, rx) = std::sync::mpsc::channel();
-    pickmap::train::train_with_preview(
+    pickmap::learning::train::train_with_preview(
         &config,
         &tx,
         &Arc::new(AtomicBool::new(false)),

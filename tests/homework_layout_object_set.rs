@@ -5,11 +5,11 @@
 mod common;
 
 use common::fixture;
-use pickmap::camera::Camera;
+use pickmap::geometry::camera::Camera;
 use pickmap::render::shading::{AMBIENT, DIFFUSE};
 use pickmap::scene::ObjectSet;
 use pickmap::scene::description::Shape;
-use pickmap::scene_setup::StaticScene;
+use pickmap::scene::setup::StaticScene;
 
 #[test]
 fn fixture_loads_with_texture_and_two_collision_parts() {

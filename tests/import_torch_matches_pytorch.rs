@@ -3,8 +3,8 @@
 //! PyTorch's within 1e-4.
 
 use candle_core::{Device, Tensor};
-use pickmap::model::checkpoint::{assign, import_torch};
-use pickmap::model::{ModelKind, Net};
+use pickmap::learning::model::checkpoint::{assign, import_torch};
+use pickmap::learning::model::{ModelKind, Net};
 
 #[test]
 fn imported_weights_reproduce_pytorch_logits() {

@@ -3,8 +3,8 @@
 
 mod common;
 
-use pickmap::model::ModelKind;
-use pickmap::model::checkpoint::import_torch;
+use pickmap::learning::model::ModelKind;
+use pickmap::learning::model::checkpoint::import_torch;
 
 #[test]
 fn garbage_and_missing_files_name_the_file() {

@@ -3,8 +3,8 @@
 
 use candle_core::{Device, Tensor};
 use candle_nn::Optimizer;
-use pickmap::model::action_regression::ActionRegression;
-use pickmap::model::loss::mse;
+use pickmap::learning::model::action_regression::ActionRegression;
+use pickmap::learning::model::loss::mse;
 
 #[test]
 fn four_dots_are_regressed() {
@@ -31,7 +31,7 @@ fn four_dots_are_regressed() {
         .collect();
     let y = Tensor::from_vec(targets, (4, 3), &device).unwrap();
     let (model, varmap) = ActionRegression::new_seeded(0, &device).unwrap();
-    let mut opt = pickmap::model::adam(varmap.all_vars(), 1e-3).unwrap();
+    let mut opt = pickmap::learning::model::adam(varmap.all_vars(), 1e-3).unwrap();
     let loss_of = |m: &ActionRegression| {
         mse(&m.forward(&x, true).unwrap(), &y)
             .unwrap()

@@ -2,12 +2,12 @@
 //! relative), and the Winograd inference path the stock outputs.
 
 use candle_core::{Device, Tensor};
-use pickmap::model::fast_conv::{conv3x3, conv3x3_relu};
-use pickmap::model::fast_pool::{max_pool2x2, max_pool2x2_stock_ops};
-use pickmap::model::fast_upconv::conv_transpose2x2;
-use pickmap::model::loss::bce_with_logits;
-use pickmap::model::mini_unet::MiniUNet;
-use pickmap::model::winograd::{winograd_conv3x3, winograd_conv3x3_relu};
+use pickmap::learning::model::fast_conv::{conv3x3, conv3x3_relu};
+use pickmap::learning::model::fast_pool::{max_pool2x2, max_pool2x2_stock_ops};
+use pickmap::learning::model::fast_upconv::conv_transpose2x2;
+use pickmap::learning::model::loss::bce_with_logits;
+use pickmap::learning::model::mini_unet::MiniUNet;
+use pickmap::learning::model::winograd::{winograd_conv3x3, winograd_conv3x3_relu};
 
 /// Deterministic pseudo-random values in [-1, 1] (no RNG state involved).
 fn pattern(n: usize, phase: f32) -> Vec<f32> {

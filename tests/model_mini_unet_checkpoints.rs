@@ -3,9 +3,9 @@
 mod common;
 
 use candle_core::{DType, Device, Tensor};
-use pickmap::model::ModelError;
-use pickmap::model::checkpoint;
-use pickmap::model::mini_unet::{MiniUNet, param_specs};
+use pickmap::learning::model::ModelError;
+use pickmap::learning::model::checkpoint;
+use pickmap::learning::model::mini_unet::{MiniUNet, param_specs};
 
 /// A fixed input: a smooth pattern, no RNG involved.
 fn input() -> Tensor {

@@ -2,8 +2,8 @@
 
 use candle_core::{Device, Tensor};
 use candle_nn::Optimizer;
-use pickmap::model::loss::bce_with_logits;
-use pickmap::model::mini_unet::MiniUNet;
+use pickmap::learning::model::loss::bce_with_logits;
+use pickmap::learning::model::mini_unet::MiniUNet;
 use pickmap::vision::gaussian::gaussian_map;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -36,7 +36,7 @@ fn four_samples_are_overfitted() {
     let y = Tensor::from_vec(targets, (4, 1, S, S), &device).unwrap();
 
     let (model, varmap) = MiniUNet::new_seeded(0, &device).unwrap();
-    let mut opt = pickmap::model::adam(varmap.all_vars(), 1e-3).unwrap();
+    let mut opt = pickmap::learning::model::adam(varmap.all_vars(), 1e-3).unwrap();
     let loss_at = |m: &MiniUNet| {
         bce_with_logits(&m.forward(&x).unwrap(), &y)
             .unwrap()

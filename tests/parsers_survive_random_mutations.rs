@@ -11,8 +11,8 @@ use std::path::{Path, PathBuf};
 
 use candle_core::Device;
 use pickmap::dataset::labels::{FAILURES_FILE, LABELS_FILE, Labels};
-use pickmap::model::ModelKind;
-use pickmap::model::checkpoint;
+use pickmap::learning::model::ModelKind;
+use pickmap::learning::model::checkpoint;
 use pickmap::policy::PolicySpec;
 use pickmap::scene::mesh_file::load_mesh_file;
 use pickmap::scene::object_set::parse_split;

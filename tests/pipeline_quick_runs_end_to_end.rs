@@ -5,8 +5,8 @@
 
 mod common;
 
-use pickmap::eval::EvalTask;
-use pickmap::pipeline::{PipelineConfig, run_pipeline};
+use pickmap::evaluation::pipeline::{PipelineConfig, run_pipeline};
+use pickmap::evaluation::tasks::EvalTask;
 
 /// Successes (of 15) by which the quick affordance model must beat the random baseline on
 /// pick_training. Measured on the dev machine: 5 against 1; the slack allows for another CPU's
@@ -16,7 +16,7 @@ const MARGIN: usize = 2;
 #[test]
 fn quick_pipeline_writes_labels_models_evaluations_and_report() {
     // As `pickmap pipeline` does first thing (its training would page-fault on every big tensor).
-    pickmap::malloc_tuning::keep_freed_memory();
+    pickmap::util::malloc_tuning::keep_freed_memory();
     let out = common::temp_dir("pipeline");
     let set = common::sim::object_set();
     let mut renderer = common::renderer();

@@ -2,8 +2,8 @@
 //! image, and failure suppression (a Gaussian of sigma 4 px around a past attempt, in its bin) moves
 //! the choice to the next best peak.
 
-use pickmap::grasp::ImageGrasp;
-use pickmap::model::predict::{pick_from_heatmaps, rotated_pixel_to_grasp};
+use pickmap::geometry::grasp::ImageGrasp;
+use pickmap::learning::model::predict::{pick_from_heatmaps, rotated_pixel_to_grasp};
 use pickmap::vision::warp::rotate_point;
 
 const S: u32 = 128;

@@ -10,14 +10,14 @@
 mod common;
 
 use nalgebra::{Isometry3, Point3, Vector3};
-use pickmap::camera::{Camera, OrbitCamera};
+use pickmap::geometry::camera::{Camera, OrbitCamera};
 use pickmap::kinematics::ur5;
 use pickmap::render::{RenderOutput, Renderer};
 use pickmap::scene::mesh::TriMesh;
+use pickmap::scene::setup::StaticScene;
 use pickmap::scene::texture::Texture;
 use pickmap::scene::workcell::TOTE_FLOOR_TOP_M;
 use pickmap::scene::{DrawItem, Material, ObjectSet, SceneSnapshot};
-use pickmap::scene_setup::StaticScene;
 
 struct Difference {
     mean_levels: f64,

@@ -2,9 +2,9 @@
 
 mod common;
 
-use pickmap::camera::Camera;
+use pickmap::geometry::camera::Camera;
 use pickmap::scene::ObjectSet;
-use pickmap::scene_setup::StaticScene;
+use pickmap::scene::setup::StaticScene;
 
 #[test]
 fn every_object_has_a_mask_and_its_own_colour() {

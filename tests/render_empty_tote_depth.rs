@@ -3,7 +3,7 @@
 
 mod common;
 
-use pickmap::camera::{Camera, HOMEWORK_CAMERA_HEIGHT_M};
+use pickmap::geometry::camera::{Camera, HOMEWORK_CAMERA_HEIGHT_M};
 use pickmap::scene::workcell::TOTE_FLOOR_TOP_M;
 
 #[test]

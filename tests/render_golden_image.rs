@@ -7,10 +7,10 @@
 
 mod common;
 
-use pickmap::camera::Camera;
+use pickmap::geometry::camera::Camera;
 use pickmap::render::Renderer;
 use pickmap::scene::ObjectSet;
-use pickmap::scene_setup::StaticScene;
+use pickmap::scene::setup::StaticScene;
 
 const GOLDEN: &str = "tests/golden/seed7_five_objects_rgb.png";
 

@@ -5,8 +5,8 @@ mod common;
 use std::process::Command;
 
 use nalgebra::Point3;
-use pickmap::camera::{Camera, CameraError};
-use pickmap::grasp::{ImageGrasp, WorldGrasp};
+use pickmap::geometry::camera::{Camera, CameraError};
+use pickmap::geometry::grasp::{ImageGrasp, WorldGrasp};
 use pickmap::sim::task::{FailureReason, Task};
 
 #[test]

@@ -8,7 +8,7 @@ mod common;
 use std::path::Path;
 
 use nalgebra::{Point3, Vector3};
-use pickmap::grasp::WorldGrasp;
+use pickmap::geometry::grasp::WorldGrasp;
 use pickmap::scene::{ObjectSet, Workcell};
 use pickmap::sim::Sim;
 use pickmap::sim::task::FailureReason;

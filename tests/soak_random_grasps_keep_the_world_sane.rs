@@ -6,8 +6,8 @@
 
 mod common;
 
-use pickmap::attempt::{BinObserver, BinSpec, NoObserver, run_bin};
-use pickmap::camera::Camera;
+use pickmap::evaluation::attempt::{BinObserver, BinSpec, NoObserver, run_bin};
+use pickmap::geometry::camera::Camera;
 use pickmap::policy::RandomPolicy;
 use pickmap::sim::Sim;
 
@@ -57,12 +57,12 @@ impl Sanity {
     }
 }
 
-impl BinObserver<pickmap::attempt::AttemptError> for Sanity {
+impl BinObserver<pickmap::evaluation::attempt::AttemptError> for Sanity {
     fn attempt(
         &mut self,
-        attempt: &pickmap::attempt::Attempt,
+        attempt: &pickmap::evaluation::attempt::Attempt,
         sim: &Sim,
-    ) -> Result<(), pickmap::attempt::AttemptError> {
+    ) -> Result<(), pickmap::evaluation::attempt::AttemptError> {
         self.attempts += 1;
         let c = sim.counts();
         let total = c.in_tote_1 + c.in_tote_2 + c.elsewhere;

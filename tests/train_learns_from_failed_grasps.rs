@@ -12,11 +12,11 @@ use std::sync::atomic::AtomicBool;
 use candle_core::Device;
 use pickmap::dataset::labels::{FAILURES_FILE, Labels, failure_image_name, image_name};
 use pickmap::dataset::samples::DatasetError;
-use pickmap::model::input::Frame;
-use pickmap::model::mini_unet::MiniUNet;
-use pickmap::model::predict::predict_affordance;
-use pickmap::model::{ModelKind, Net};
-use pickmap::train::{TrainConfig, TrainError, TrainEvent, train};
+use pickmap::learning::model::input::Frame;
+use pickmap::learning::model::mini_unet::MiniUNet;
+use pickmap::learning::model::predict::predict_affordance;
+use pickmap::learning::model::{ModelKind, Net};
+use pickmap::learning::train::{TrainConfig, TrainError, TrainEvent, train};
 
 const SHIPPED: &str = "data/labels_clutter";
 const MODEL: &str = "data/affordance_improved/best.safetensors";

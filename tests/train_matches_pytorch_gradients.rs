@@ -5,10 +5,10 @@
 
 use candle_core::{Device, Tensor, Var};
 use candle_nn::Optimizer;
-use pickmap::model::checkpoint::{assign, import_torch};
-use pickmap::model::loss::bce_with_logits;
-use pickmap::model::mini_unet::MiniUNet;
-use pickmap::model::{ModelKind, Net};
+use pickmap::learning::model::checkpoint::{assign, import_torch};
+use pickmap::learning::model::loss::bce_with_logits;
+use pickmap::learning::model::mini_unet::MiniUNet;
+use pickmap::learning::model::{ModelKind, Net};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 
@@ -122,7 +122,7 @@ fn every_gradient_equals_pytorchs() {
 fn four_adam_steps_follow_pytorchs_losses() {
     let (model, vars, reference) = setup();
     let (x, t) = input_and_target();
-    let mut opt = pickmap::model::adam(vars.values().cloned().collect(), 1e-3).unwrap();
+    let mut opt = pickmap::learning::model::adam(vars.values().cloned().collect(), 1e-3).unwrap();
     for (step, &theirs) in reference.adam_losses.iter().enumerate() {
         let loss = bce_with_logits(&model.forward_fast(&x).unwrap(), &t).unwrap();
         let ours = loss.to_scalar::<f32>().unwrap() as f64;

@@ -8,10 +8,10 @@ use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 
 use candle_core::Device;
-use pickmap::model::input::{Frame, ModelInput};
-use pickmap::model::predict::predict_affordance;
-use pickmap::model::{ModelError, ModelKind, Net};
-use pickmap::train::{TrainConfig, TrainError, train};
+use pickmap::learning::model::input::{Frame, ModelInput};
+use pickmap::learning::model::predict::predict_affordance;
+use pickmap::learning::model::{ModelError, ModelKind, Net};
+use pickmap::learning::train::{TrainConfig, TrainError, train};
 
 /// Ten labels: a red square raised 50 mm above a flat floor where the grasp is.
 fn labels_with_heights() -> tempfile::TempDir {

@@ -6,8 +6,10 @@ mod common;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicUsize};
 
-use pickmap::model::ModelKind;
-use pickmap::train::{HeatmapPreview, TrainConfig, TrainEvent, train, train_with_preview};
+use pickmap::learning::model::ModelKind;
+use pickmap::learning::train::{
+    HeatmapPreview, TrainConfig, TrainEvent, train, train_with_preview,
+};
 
 /// Ten labels on simple images: a bright square where the grasp is.
 fn labels_folder() -> tempfile::TempDir {
@@ -183,8 +185,10 @@ fn action_regression_trains_and_saves_its_own_checkpoint() {
     // The checkpoint loads as a regression model and not as an affordance model.
     let ckpt = out.path().join("best.safetensors");
     let device = candle_core::Device::Cpu;
-    assert!(pickmap::model::Net::load(ModelKind::ActionRegression, &ckpt, &device).is_ok());
-    let err = pickmap::model::Net::load(ModelKind::Affordance, &ckpt, &device)
+    assert!(
+        pickmap::learning::model::Net::load(ModelKind::ActionRegression, &ckpt, &device).is_ok()
+    );
+    let err = pickmap::learning::model::Net::load(ModelKind::Affordance, &ckpt, &device)
         .err()
         .expect("wrong kind is an error");
     assert!(err.to_string().contains("best.safetensors"), "{err}");
@@ -225,10 +229,13 @@ fn init_starts_from_a_checkpoint_and_is_recorded() {
     train(&config, &tx, &Arc::new(AtomicBool::new(false))).unwrap();
     let device = candle_core::Device::Cpu;
     let specs = ModelKind::ActionRegression.param_specs();
-    let a = pickmap::model::checkpoint::load(&init, &specs, &device).unwrap();
-    let b =
-        pickmap::model::checkpoint::load(&second.path().join("best.safetensors"), &specs, &device)
-            .unwrap();
+    let a = pickmap::learning::model::checkpoint::load(&init, &specs, &device).unwrap();
+    let b = pickmap::learning::model::checkpoint::load(
+        &second.path().join("best.safetensors"),
+        &specs,
+        &device,
+    )
+    .unwrap();
     for (name, ta) in &a {
         let (va, vb) = (
             ta.flatten_all().unwrap().to_vec1::<f32>().unwrap(),

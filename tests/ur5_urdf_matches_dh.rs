@@ -3,8 +3,8 @@
 mod common;
 
 use nalgebra::{Isometry3, Vector3};
-use pickmap::kinematics::chain::link_poses;
 use pickmap::kinematics::ur5;
+use pickmap::scene::chain::link_poses;
 use pickmap::scene::workcell::{Tote, arm_positions};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;

@@ -5,8 +5,8 @@
 mod common;
 
 use pickmap::scene::ObjectSet;
+use pickmap::scene::setup::{SetupError, StaticScene};
 use pickmap::scene::urdf::load_urdf;
-use pickmap::scene_setup::{SetupError, StaticScene};
 
 const BRICK: &str = r#"<?xml version="1.0"?>
 <robot name="Brick">

@@ -3,7 +3,7 @@
 mod common;
 
 use nalgebra::{Isometry3, Point3};
-use pickmap::kinematics::chain::{JointPositions, link_poses};
+use pickmap::scene::chain::{JointPositions, link_poses};
 use pickmap::scene::description::{JointKind, Shape};
 use pickmap::scene::placement::model_aabb;
 use pickmap::scene::workcell::{TOTE_FLOOR_TOP_M, TOTE_OUTER_SIZE_M};

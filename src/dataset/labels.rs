@@ -6,7 +6,7 @@ use std::collections::BTreeMap;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use crate::grasp::ImageGrasp;
+use crate::geometry::grasp::ImageGrasp;
 
 pub const LABELS_FILE: &str = "labels.json";
 /// Failed grasps of a trial-and-error collection (negatives for training).
@@ -89,7 +89,7 @@ pub fn image_name(object: &str, index: usize) -> String {
 }
 
 /// Name of the height image beside the RGB image `rgb_name` (`X_rgb.png` -> `X_height.png`): 8-bit
-/// grey, 1 mm a level above the tote floor ([`crate::observation::Observation::height_image`]). The
+/// grey, 1 mm a level above the tote floor ([`crate::geometry::observation::Observation::height_image`]). The
 /// homework's folders have none; an RGB-and-height network needs them.
 pub fn height_image_name(rgb_name: &str) -> String {
     match rgb_name.strip_suffix("_rgb.png") {
@@ -103,8 +103,8 @@ pub fn height_image_name(rgb_name: &str) -> String {
 pub fn save_frame_atomic(
     dir: &Path,
     rgb_name: &str,
-    observation: &crate::observation::Observation,
-    camera: &crate::camera::Camera,
+    observation: &crate::geometry::observation::Observation,
+    camera: &crate::geometry::camera::Camera,
 ) -> Result<(), LabelsError> {
     save_png_atomic(
         &dir.join(height_image_name(rgb_name)),

@@ -7,8 +7,8 @@ use super::labels::{
     FAILURES_FILE, LABELS_FILE, Labels, LabelsError, failure_image_name, height_image_name,
     image_name,
 };
-use crate::camera::IMAGE_SIZE;
-use crate::grasp::ImageGrasp;
+use crate::geometry::camera::IMAGE_SIZE;
+use crate::geometry::grasp::ImageGrasp;
 
 /// One labeled image.
 #[derive(Debug, Clone)]
@@ -65,8 +65,8 @@ pub enum DatasetError {
 
 impl Sample {
     /// The frame a network sees.
-    pub fn frame(&self) -> crate::model::input::Frame<'_> {
-        crate::model::input::Frame {
+    pub fn frame(&self) -> crate::learning::model::input::Frame<'_> {
+        crate::learning::model::input::Frame {
             rgb: &self.image,
             height_mm: self.height_mm.as_ref(),
         }
@@ -80,7 +80,7 @@ impl Sample {
             .ok_or_else(|| DatasetError::MissingHeight {
                 path: self.height_path.clone(),
             })?;
-        crate::model::input::rgb_height_image(&self.image, height).map_err(|message| {
+        crate::learning::model::input::rgb_height_image(&self.image, height).map_err(|message| {
             DatasetError::BadImage {
                 path: self.height_path.clone(),
                 message,

@@ -4,8 +4,8 @@
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
-use crate::camera::IMAGE_SIZE;
-use crate::grasp::{ImageGrasp, bin_angle_deg, nearest_bin};
+use crate::geometry::camera::IMAGE_SIZE;
+use crate::geometry::grasp::{ImageGrasp, bin_angle_deg, nearest_bin};
 use crate::vision::gaussian::gaussian_map;
 use crate::vision::warp::{
     Affine2, Image8, WarpPixel, rotate_image, rotate_point, rotation_centre,

@@ -3,8 +3,8 @@
 
 use egui::{Color32, Pos2, Rect, Sense, Stroke, Vec2, pos2};
 
-use crate::grasp::ImageGrasp;
-use crate::session::LabelCommand;
+use crate::geometry::grasp::ImageGrasp;
+use crate::labeling::session::LabelCommand;
 use crate::vision::draw::DRAWN_FINGER_HALF_WIDTH_PX;
 
 /// The accessibility label of the camera view (tests find it by this).

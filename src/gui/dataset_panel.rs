@@ -10,7 +10,7 @@ use egui::{Color32, Vec2};
 use super::texture::TextureSlot;
 use crate::dataset::labels::Labels;
 use crate::dataset::removal::{EntryList, REMOVED_DIR, remove_entry};
-use crate::grasp::ImageGrasp;
+use crate::geometry::grasp::ImageGrasp;
 use crate::vision::draw::draw_grasp;
 
 /// Thumbnails are drawn at this size (points); the selected image at twice it.

@@ -16,16 +16,17 @@ use super::checkpoint_field::{checkpoint_field, chosen_checkpoint};
 use super::layout::{bare, side_panel};
 use super::scene_view::{SOFTWARE_VIEW_PIXELS, SceneView, budgeted_size};
 use super::texture::TextureSlot;
-use crate::background::spawn_low_priority;
-use crate::eval::{
-    AttemptRecord, EMPTY_BIN_SEED, EvalConfig, EvalObserver, EvalReport, EvalTask, run_eval,
+use crate::evaluation::protocol::EMPTY_BIN_SEED;
+use crate::evaluation::tasks::{
+    AttemptRecord, EvalConfig, EvalObserver, EvalReport, EvalTask, run_eval,
 };
-use crate::model::{IMPROVED_MODEL, Net, named_model};
+use crate::learning::model::{IMPROVED_MODEL, Net, named_model};
 use crate::policy::{LearnedPolicy, Policy, RandomPolicy};
 use crate::render::{RenderDevice, Renderer};
 use crate::scene::object_set::Split;
 use crate::scene::{ObjectSet, SceneSnapshot, Workcell};
 use crate::sim::Sim;
+use crate::util::background::spawn_low_priority;
 
 enum Message {
     /// The scene (with the robot) while a grasp or place runs.
@@ -230,8 +231,8 @@ impl EvalPanel {
                     task,
                     objects,
                     seed,
-                    attempts_per_object: crate::eval::PICK_ATTEMPTS_PER_OBJECT,
-                    empty_bin_attempts: crate::eval::EMPTY_BIN_ATTEMPTS,
+                    attempts_per_object: crate::evaluation::protocol::PICK_ATTEMPTS_PER_OBJECT,
+                    empty_bin_attempts: crate::evaluation::protocol::EMPTY_BIN_ATTEMPTS,
                     n_past_actions: n_past,
                     out_dir,
                     checkpoint,

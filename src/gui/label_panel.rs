@@ -12,15 +12,15 @@ use super::colour_bar::colour_bar;
 use super::layout::{bare, side_panel};
 use super::scene_view::{SOFTWARE_VIEW_PIXELS, SceneView, budgeted_size};
 use super::texture::TextureSlot;
-use crate::background::spawn_low_priority;
-use crate::grasp::{ImageGrasp, ROTATION_BINS, bin_angle_deg};
-use crate::model::predict::{AffordancePrediction, Prediction, predict};
-use crate::model::{ModelKind, Net};
+use crate::geometry::grasp::{ImageGrasp, ROTATION_BINS, bin_angle_deg};
+use crate::labeling::session::{LabelCommand, LabelEvent, LabelSession};
+use crate::learning::model::predict::{AffordancePrediction, Prediction, predict};
+use crate::learning::model::{ModelKind, Net};
 use crate::render::{RenderDevice, Renderer};
 use crate::scene::object_set::Split;
 use crate::scene::{ObjectSet, Workcell};
-use crate::session::{LabelCommand, LabelEvent, LabelSession};
 use crate::sim::Sim;
+use crate::util::background::spawn_low_priority;
 use crate::vision::colormap::{strip_maximum, viridis_image};
 use crate::vision::overlay::{heatmap_in_camera_frame, heatmap_over_camera};
 
@@ -215,7 +215,7 @@ impl LabelPanel {
         }
     }
 
-    fn note(&mut self, r: Result<Option<LabelEvent>, crate::session::SessionError>) {
+    fn note(&mut self, r: Result<Option<LabelEvent>, crate::labeling::session::SessionError>) {
         match r {
             Ok(Some(e)) => {
                 self.camera_dirty = true;
@@ -283,9 +283,10 @@ impl LabelPanel {
         let Some(session) = self.session.as_ref() else {
             return;
         };
-        let Some(best) = crate::oracle::candidates(session.observation(), session.camera(), 1)
-            .first()
-            .map(|c| c.grasp)
+        let Some(best) =
+            crate::policy::oracle_planner::candidates(session.observation(), session.camera(), 1)
+                .first()
+                .map(|c| c.grasp)
         else {
             self.error = Some("the oracle finds no grasp on this scene".into());
             return;
@@ -336,7 +337,8 @@ impl LabelPanel {
             let result = Net::load(kind, &job_path, &candle_core::Device::Cpu)
                 .map_err(|e| e.to_string())
                 .and_then(|(net, _)| {
-                    let frame = crate::model::input::Frame::with_height(&image, &height_mm);
+                    let frame =
+                        crate::learning::model::input::Frame::with_height(&image, &height_mm);
                     predict(&net, frame, &[]).map_err(|e| e.to_string())
                 });
             let _ = tx.send(result);
@@ -861,5 +863,12 @@ fn open_session(
         Workcell::load(&crate::scene::object_set::assets_dir()).map_err(|e| e.to_string())?;
     let sim = Sim::new(workcell, models).map_err(|e| e.to_string())?;
     let renderer = Renderer::new(device.clone());
-    LabelSession::new(sim, renderer, names, 12, labels_dir).map_err(|e| e.to_string())
+    LabelSession::new(
+        sim,
+        renderer,
+        names,
+        crate::evaluation::protocol::LABELS_PER_OBJECT,
+        labels_dir,
+    )
+    .map_err(|e| e.to_string())
 }

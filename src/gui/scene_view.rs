@@ -6,9 +6,9 @@ use egui::{Color32, Pos2, Rect, Sense, Stroke, Vec2, pos2};
 use nalgebra::{Point2, Point3, Vector3};
 
 use super::texture::TextureSlot;
-use crate::camera::OrbitCamera;
-use crate::grasp::WorldGrasp;
-use crate::oracle::{FINGER_INNER_M, FINGER_WIDTH_M};
+use crate::geometry::camera::OrbitCamera;
+use crate::geometry::grasp::WorldGrasp;
+use crate::policy::oracle_planner::{FINGER_INNER_M, FINGER_WIDTH_M};
 use crate::render::Renderer;
 use crate::scene::SceneSnapshot;
 use crate::sim::task::{APPROACH_HEIGHT_M, PAD_HALF_HEIGHT_M, tool_tip_z};

@@ -14,10 +14,12 @@ use egui_plot::{Legend, Line, Plot, Points, uniform_grid_spacer};
 
 use super::colour_bar::colour_bar;
 use super::texture::TextureSlot;
-use crate::background::spawn_low_priority;
-use crate::model::ModelKind;
-use crate::model::input::ModelInput;
-use crate::train::{HeatmapPreview, TrainConfig, TrainError, TrainEvent, train_with_preview};
+use crate::learning::model::ModelKind;
+use crate::learning::model::input::ModelInput;
+use crate::learning::train::{
+    HeatmapPreview, TrainConfig, TrainError, TrainEvent, train_with_preview,
+};
+use crate::util::background::spawn_low_priority;
 use crate::vision::colormap::{strip_maximum, viridis_image};
 use crate::vision::plot::{HistoryPoint, TEST_COLOR, TRAIN_COLOR};
 

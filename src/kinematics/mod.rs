@@ -1,5 +1,4 @@
-//! Pure kinematics (nalgebra): forward kinematics of URDF joint trees and the UR5's DH model.
+//! Pure kinematics (nalgebra): the UR5's DH model and inverse kinematics, and joint-space trajectories.
 
-pub mod chain;
 pub mod trajectory;
 pub mod ur5;

@@ -2,9 +2,9 @@
 //! scene around it is unchanged, so an unchanged scene never gets the same failing grasp again
 //! (without it the argmax of an unchanged scene repeats exactly).
 
-use crate::attempt::AttemptRecord;
-use crate::grasp::ImageGrasp;
-use crate::observation::Observation;
+use crate::evaluation::attempt::AttemptRecord;
+use crate::geometry::grasp::ImageGrasp;
+use crate::geometry::observation::Observation;
 
 /// Half-size of the square of pixels compared around a failed grasp (px): at the homework camera a
 /// pixel spans about 9 mm at the tote floor, so 6 px covers the open jaw (85 mm) either side.

@@ -6,10 +6,10 @@ use std::path::{Path, PathBuf};
 
 use super::failure_memory::FailureMemory;
 use super::{Choice, Explanation, Policy, PolicyError, PolicyView};
-use crate::grasp::ImageGrasp;
-use crate::model::Net;
-use crate::model::input::{Frame, ModelInput};
-use crate::model::predict::{predict_action, predict_affordance};
+use crate::geometry::grasp::ImageGrasp;
+use crate::learning::model::Net;
+use crate::learning::model::input::{Frame, ModelInput};
+use crate::learning::model::predict::{predict_action, predict_affordance};
 use crate::sim::task::Task;
 
 /// At most this many unreachable picks are passed over in one attempt (then the last one is tried).
@@ -29,7 +29,7 @@ pub struct LearnedPolicy {
     /// homework's plain argmax).
     memory: Option<FailureMemory>,
     /// Pass over picks whose descending gripper would land on something the depth image shows
-    /// ([`crate::oracle::clear_of_gripper`], depth only).
+    /// ([`crate::policy::oracle_planner::clear_of_gripper`], depth only).
     check_clearance: bool,
     checkpoint: Option<PathBuf>,
 }
@@ -61,7 +61,7 @@ impl LearnedPolicy {
     /// The rules a network gets as a bin-picking policy: the homework's `affordance` keeps its plain
     /// argmax; every other network also gets the failure memory and the clearance check.
     pub fn with_bin_picking_rules(self) -> Self {
-        match self.name == crate::model::ModelKind::Affordance.name() {
+        match self.name == crate::learning::model::ModelKind::Affordance.name() {
             true => self,
             false => self.with_failure_memory().with_clearance_check(),
         }
@@ -161,7 +161,7 @@ impl Policy for LearnedPolicy {
 fn clear_in_depth(view: &PolicyView, grasp: &ImageGrasp) -> bool {
     let (x, y) = (grasp.x.round() as i64, grasp.y.round() as i64);
     view.observation.depth_at(x, y).is_ok_and(|depth_m| {
-        crate::oracle::clear_of_gripper(
+        crate::policy::oracle_planner::clear_of_gripper(
             view.observation,
             view.camera,
             (grasp.x, grasp.y),

@@ -4,6 +4,7 @@
 mod failure_memory;
 mod learned;
 mod oracle;
+pub mod oracle_planner;
 mod random;
 mod spec;
 
@@ -15,12 +16,12 @@ pub use oracle::OraclePolicy;
 pub use random::RandomPolicy;
 pub use spec::{PolicySpec, PolicySpecError};
 
-use crate::attempt::AttemptRecord;
-use crate::camera::Camera;
-use crate::grasp::ImageGrasp;
-use crate::model::predict::{AffordancePrediction, action_visualisation};
-use crate::observation::Observation;
-use crate::oracle::Candidate;
+use crate::evaluation::attempt::AttemptRecord;
+use crate::geometry::camera::Camera;
+use crate::geometry::grasp::ImageGrasp;
+use crate::geometry::observation::Observation;
+use crate::learning::model::predict::{AffordancePrediction, action_visualisation};
+use crate::policy::oracle_planner::Candidate;
 use crate::sim::Sim;
 use crate::sim::task::Task;
 

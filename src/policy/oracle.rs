@@ -1,9 +1,9 @@
-//! The oracle as a policy: ground-truth masks and depth, [`oracle::next_pick`], and failures counted
+//! The oracle as a policy: ground-truth masks and depth, [`oracle_planner::next_pick`], and failures counted
 //! per object from the bin's history, so the next attempt tries another candidate or another object.
 
 use super::{Choice, Explanation, Policy, PolicyError, PolicyView};
-use crate::grasp::ImageGrasp;
-use crate::oracle;
+use crate::geometry::grasp::ImageGrasp;
+use crate::policy::oracle_planner;
 
 /// The oracle. It keeps no state of its own: what failed comes from the history it is shown.
 #[derive(Debug, Clone)]
@@ -66,13 +66,13 @@ impl Policy for OraclePolicy {
         let failures = Self::failures(view);
         let (obs, camera) = (view.observation, view.camera);
         let pick = match self.without_clearance_last {
-            true => oracle::next_pick(obs, camera, &failures, !self.whole_pixels),
+            true => oracle_planner::next_pick(obs, camera, &failures, !self.whole_pixels),
             false => {
-                let search = oracle::Search {
+                let search = oracle_planner::Search {
                     check_clearance: true,
                     free_angle: !self.whole_pixels,
                 };
-                oracle::next_pick_with(obs, camera, &failures, search)
+                oracle_planner::next_pick_with(obs, camera, &failures, search)
             }
         };
         let Some(pick) = pick else {

@@ -4,7 +4,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::{Choice, Explanation, Policy, PolicyError, PolicyView};
-use crate::grasp::{ImageGrasp, ROTATION_BINS, bin_angle_deg};
+use crate::geometry::grasp::{ImageGrasp, ROTATION_BINS, bin_angle_deg};
 
 /// Uniform pixels over the tote floor (rows 28-100, columns 18-110) and a uniform bin: the baseline
 /// a learned model has to beat.

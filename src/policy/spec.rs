@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use super::{LearnedPolicy, OraclePolicy, Policy, RandomPolicy};
-use crate::model::{ModelError, ModelKind, Net, named_model};
+use crate::learning::model::{ModelError, ModelKind, Net, named_model};
 
 #[derive(Debug, thiserror::Error)]
 pub enum PolicySpecError {
@@ -74,7 +74,7 @@ impl PolicySpec {
         if !path.is_file() {
             return Err(PolicySpecError::Missing { path });
         }
-        let sidecar = crate::model::checkpoint::sidecar_path(&path);
+        let sidecar = crate::learning::model::checkpoint::sidecar_path(&path);
         let sidecar_err = |message: String| PolicySpecError::Sidecar {
             path: path.clone(),
             sidecar: sidecar.clone(),

@@ -12,7 +12,7 @@ use super::projection::clip_from_camera;
 use super::raster::{Fragment, Viewport, rasterize_triangle};
 use super::renderer::{RenderOutput, image_size};
 use super::shading::{BACKGROUND_RGB, light_dir_world, shade, unorm8};
-use crate::camera::Camera;
+use crate::geometry::camera::Camera;
 use crate::scene::snapshot::SceneSnapshot;
 use crate::scene::texture::{Texture, TextureId};
 

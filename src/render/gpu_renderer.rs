@@ -11,7 +11,7 @@ use super::projection::clip_from_camera;
 use super::renderer::{RenderOutput, image_size};
 use super::shaders::SCENE_WGSL;
 use super::shading::{AMBIENT, BACKGROUND_RGB, DIFFUSE, light_dir_world};
-use crate::camera::Camera;
+use crate::geometry::camera::Camera;
 use crate::scene::snapshot::SceneSnapshot;
 use crate::scene::texture::Texture;
 

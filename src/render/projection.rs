@@ -2,7 +2,7 @@
 
 use nalgebra::Matrix4;
 
-use crate::camera::Intrinsics;
+use crate::geometry::camera::Intrinsics;
 
 /// Clip from the OpenCV camera frame for wgpu (NDC x right, y up, z in [0, 1]).
 /// Pixel `(u, v)` of the camera model is the centre of framebuffer pixel `(u, v)`, i.e. framebuffer
@@ -33,7 +33,7 @@ pub fn clip_from_camera(k: &Intrinsics) -> Matrix4<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::camera::Camera;
+    use crate::geometry::camera::Camera;
     use nalgebra::{Point3, Vector4};
 
     /// Framebuffer coordinate (pixels, origin top-left corner) of a world point through the matrix.

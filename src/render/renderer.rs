@@ -4,8 +4,8 @@ use super::cpu_renderer::CpuRenderer;
 use super::device::RenderDevice;
 use super::gpu::{Gpu, RenderError};
 use super::gpu_renderer::GpuRenderer;
-use crate::camera::Camera;
-use crate::observation::Observation;
+use crate::geometry::camera::Camera;
+use crate::geometry::observation::Observation;
 use crate::scene::snapshot::SceneSnapshot;
 
 /// Colour (RGBA8), depth along the optical axis (m; `far` where nothing was drawn) and mask ids, row-major.
@@ -117,7 +117,7 @@ impl Renderer {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::camera::Intrinsics;
+    use crate::geometry::camera::Intrinsics;
 
     #[test]
     fn the_cpu_renderer_refuses_an_empty_or_huge_image_with_the_numbers() {

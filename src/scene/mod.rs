@@ -1,5 +1,6 @@
 //! Scene descriptions: URDF and mesh loading into plain data, the workcell, object sets and snapshots.
 
+pub mod chain;
 pub mod description;
 pub mod error;
 pub mod mesh;
@@ -8,6 +9,7 @@ pub mod mesh_file;
 pub mod object_set;
 pub mod placement;
 pub mod procedural;
+pub mod setup;
 pub mod snapshot;
 pub mod texture;
 pub mod urdf;

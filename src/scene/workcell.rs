@@ -8,8 +8,8 @@ use super::description::Model;
 use super::error::SceneResult;
 use super::snapshot::{BACKGROUND_MASK_ID, SceneSnapshot};
 use super::urdf::load_urdf;
-use crate::kinematics::chain::{JointPositions, link_poses};
 use crate::kinematics::ur5;
+use crate::scene::chain::{JointPositions, link_poses};
 
 /// Centre of tote 1's footprint on the ground (m); the camera looks into it.
 pub const TOTE_1_CENTRE_M: [f64; 3] = [0.5, 0.0, 0.0];

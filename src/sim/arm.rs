@@ -4,8 +4,8 @@ use nalgebra::Isometry3;
 use rapier3d::prelude::{ColliderHandle, PhysicsWorld, RigidBodyBuilder, RigidBodyHandle};
 
 use super::{convert, groups, shapes};
-use crate::kinematics::chain::link_poses;
 use crate::scene::Model;
+use crate::scene::chain::link_poses;
 use crate::scene::workcell::arm_positions;
 
 pub struct Arm {

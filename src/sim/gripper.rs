@@ -14,8 +14,8 @@ use super::hold::{
 use super::objects::SimObject;
 use super::params::*;
 use super::{convert, groups, shapes};
-use crate::kinematics::chain::{JointPositions, link_poses};
 use crate::scene::Model;
+use crate::scene::chain::{JointPositions, link_poses};
 
 /// Upper limit of each finger's travel (m); the opening is twice this.
 pub const FINGER_TRAVEL_M: f64 = 0.0425;

@@ -7,7 +7,7 @@ use serde::Serialize;
 
 use super::params::*;
 use super::{GripperCommand, Sim};
-use crate::grasp::WorldGrasp;
+use crate::geometry::grasp::WorldGrasp;
 use crate::kinematics::trajectory::{JointMove, Trapezoid};
 use crate::kinematics::ur5::{self, Unreachable};
 use crate::scene::workcell::{TOTE_FLOOR_TOP_M, Tote};

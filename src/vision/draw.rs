@@ -5,7 +5,7 @@
 use image::{Rgb, RgbImage};
 use imageproc::drawing::{draw_filled_circle_mut, draw_line_segment_mut};
 
-use crate::grasp::ImageGrasp;
+use crate::geometry::grasp::ImageGrasp;
 
 /// Half-distance between the drawn finger points (px), the homework's `w`.
 pub const DRAWN_FINGER_HALF_WIDTH_PX: f64 = 10.0;

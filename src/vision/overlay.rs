@@ -63,7 +63,7 @@ pub fn heatmap_over_camera(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::grasp::bin_angle_deg;
+    use crate::geometry::grasp::bin_angle_deg;
     use crate::vision::warp::rotate_point;
 
     /// A map with one bright pixel in the frame of rotation bin 2 (45 degrees) comes back to the

@@ -1,9 +1,9 @@
 //! Simulator helpers for the tests.
 #![allow(dead_code)]
 
-use pickmap::camera::Camera;
-use pickmap::grasp::WorldGrasp;
-use pickmap::observation::Observation;
+use pickmap::geometry::camera::Camera;
+use pickmap::geometry::grasp::WorldGrasp;
+use pickmap::geometry::observation::Observation;
 use pickmap::render::Renderer;
 use pickmap::scene::{ObjectSet, Workcell};
 use pickmap::sim::Sim;
@@ -31,7 +31,7 @@ pub fn oracle_world_grasp(
 ) -> Option<(WorldGrasp, Observation)> {
     let camera = Camera::homework_top_down();
     let obs = renderer.observe(&sim.snapshot(false), &camera).unwrap();
-    let c = pickmap::oracle::candidates(&obs, &camera, mask_id)
+    let c = pickmap::policy::oracle_planner::candidates(&obs, &camera, mask_id)
         .first()
         .copied()?;
     Some((obs.world_grasp(&camera, &c.grasp).unwrap(), obs))

@@ -9,9 +9,9 @@ use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
-use crate::attempt::BinSpec;
-use crate::attempt::{AttemptError, NoObserver, run_bin};
-use crate::camera::Camera;
+use crate::evaluation::attempt::BinSpec;
+use crate::evaluation::attempt::{AttemptError, NoObserver, run_bin};
+use crate::geometry::camera::Camera;
 use crate::policy::{PolicySpec, PolicySpecError};
 use crate::render::{RenderDevice, Renderer};
 use crate::sim::{Sim, SimError};

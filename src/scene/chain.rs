@@ -4,7 +4,7 @@ use std::collections::HashMap;
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 
-use crate::scene::description::{JointKind, Model};
+use super::description::{JointKind, Model};
 
 /// Joint positions by joint name (rad or m); missing joints are at 0, mimic joints follow their leader.
 pub type JointPositions = HashMap<String, f64>;

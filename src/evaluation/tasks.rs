@@ -8,18 +8,19 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use crate::attempt::{
-    Attempt, AttemptError, AttemptSpec, BinObserver, BinSpec, run_attempt, run_bin,
-};
-pub use crate::attempt::{AttemptRecord, AttemptTimings};
-use crate::camera::Camera;
 pub use crate::dataset::labels::file_hash;
 use crate::dataset::labels::write_atomic;
-use crate::observation::Observation;
+use crate::evaluation::attempt::{
+    Attempt, AttemptError, AttemptSpec, BinObserver, BinSpec, run_attempt, run_bin,
+};
+pub use crate::evaluation::attempt::{AttemptRecord, AttemptTimings};
+use crate::evaluation::protocol;
+use crate::geometry::camera::Camera;
+use crate::geometry::observation::Observation;
 use crate::policy::Policy;
 use crate::render::{RenderError, Renderer};
 use crate::sim::{Sim, SimError};
-use crate::stats::{Interval, wilson_interval};
+use crate::util::stats::{Interval, wilson_interval};
 
 /// Which evaluation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -59,12 +60,6 @@ impl std::str::FromStr for EvalTask {
     }
 }
 
-/// The homework's default empty-bin seed.
-pub const EMPTY_BIN_SEED: u64 = 10_000_000;
-/// Attempts per object in the pick tasks.
-pub const PICK_ATTEMPTS_PER_OBJECT: usize = 3;
-/// Attempts in empty_bin.
-pub const EMPTY_BIN_ATTEMPTS: usize = 25;
 #[derive(Debug, Clone)]
 pub struct EvalConfig {
     pub task: EvalTask,
@@ -207,7 +202,7 @@ pub fn run_eval(
         EvalTask::PickTraining | EvalTask::PickTesting => {
             for (n, name) in config.objects.iter().enumerate() {
                 for i in 0..config.attempts_per_object {
-                    let seed = (n * 100 + i + 10_000) as u64;
+                    let seed = protocol::pick_seed(n, i);
                     sim.reset(seed, std::slice::from_ref(name))?;
                     let vis = vis_dir.join(format!("{name}_{i}.png"));
                     let spec = AttemptSpec {
@@ -295,7 +290,7 @@ fn no_pick_record(spec: &AttemptSpec) -> AttemptRecord {
         index: spec.index,
         target_object: spec.target_object.clone(),
         scene_seed: spec.scene_seed,
-        image_grasp: crate::grasp::ImageGrasp::new(0.0, 0.0, 0.0),
+        image_grasp: crate::geometry::grasp::ImageGrasp::new(0.0, 0.0, 0.0),
         world_grasp: None,
         affordance: None,
         success: false,
@@ -314,9 +309,9 @@ fn no_pick_record(spec: &AttemptSpec) -> AttemptRecord {
 pub fn aimed_object(
     obs: &Observation,
     sim: &Sim,
-    grasp: &crate::grasp::ImageGrasp,
+    grasp: &crate::geometry::grasp::ImageGrasp,
 ) -> Option<String> {
-    let id = crate::attempt::mask_under(obs, grasp)?;
+    let id = crate::evaluation::attempt::mask_under(obs, grasp)?;
     sim.object_name_for_mask(id).map(str::to_string)
 }
 

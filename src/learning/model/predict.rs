@@ -11,7 +11,7 @@ use super::action_regression::ActionRegression;
 use super::input::{Frame, ModelInput, rgb_part};
 use super::mini_unet::{MiniUNet, images_to_tensor};
 use crate::dataset::transforms::recover_action;
-use crate::grasp::{ImageGrasp, ROTATION_BINS, bin_angle_deg, nearest_bin};
+use crate::geometry::grasp::{ImageGrasp, ROTATION_BINS, bin_angle_deg, nearest_bin};
 use crate::vision::colormap::viridis_image;
 use crate::vision::draw::draw_grasp;
 use crate::vision::gaussian::gaussian_map;

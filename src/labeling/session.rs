@@ -6,12 +6,13 @@
 
 use std::path::PathBuf;
 
-use crate::camera::Camera;
 use crate::dataset::labels::{
     Labels, LabelsError, height_image_name, image_name, save_frame_atomic,
 };
-use crate::grasp::{BIN_DEG, ImageGrasp};
-use crate::observation::Observation;
+use crate::evaluation::protocol;
+use crate::geometry::camera::Camera;
+use crate::geometry::grasp::{BIN_DEG, ImageGrasp};
+use crate::geometry::observation::Observation;
 use crate::render::{RenderError, Renderer};
 use crate::scene::SceneSnapshot;
 use crate::sim::task::{Task, TaskResult, TaskStatus};
@@ -103,11 +104,12 @@ impl LabelSession {
         out_dir: PathBuf,
     ) -> Result<Self, SessionError> {
         let labels = Labels::load(&out_dir)?;
-        let n = (crate::camera::IMAGE_SIZE * crate::camera::IMAGE_SIZE) as usize;
+        let n =
+            (crate::geometry::camera::IMAGE_SIZE * crate::geometry::camera::IMAGE_SIZE) as usize;
         // Replaced by the first scene's render below.
         let observation = Observation {
-            width: crate::camera::IMAGE_SIZE,
-            height: crate::camera::IMAGE_SIZE,
+            width: crate::geometry::camera::IMAGE_SIZE,
+            height: crate::geometry::camera::IMAGE_SIZE,
             rgb: vec![0; 3 * n],
             depth_m: vec![f32::INFINITY; n],
             mask: vec![0; n],
@@ -183,7 +185,10 @@ impl LabelSession {
     /// The homework seed of the current scene.
     pub fn scene_seed(&self) -> Option<u64> {
         let name = self.current_object()?;
-        Some((self.object_index * 100 + self.labels.count(name)) as u64)
+        Some(protocol::label_seed(
+            self.object_index,
+            self.labels.count(name),
+        ))
     }
 
     fn load_scene(&mut self) -> Result<(), SessionError> {
@@ -193,7 +198,7 @@ impl LabelSession {
             _ => self.objects.last().map(|name| {
                 let n = self.objects.len() - 1;
                 let i = self.labels.count(name).saturating_sub(1);
-                (name.clone(), (n * 100 + i) as u64)
+                (name.clone(), protocol::label_seed(n, i))
             }),
         };
         if let Some((name, seed)) = scene {

@@ -23,11 +23,11 @@ use crate::dataset::split::{SPLIT_SEED, train_test_split};
 use crate::dataset::transforms::{
     affordance_example, augment, failed_affordance_example, recover_action, regression_target,
 };
-use crate::model::checkpoint;
-use crate::model::input::ModelInput;
-use crate::model::loss::{bce_with_logits, mse, weighted_bce_with_logits};
-use crate::model::mini_unet::images_to_tensor;
-use crate::model::{ModelError, ModelKind, Net};
+use crate::learning::model::checkpoint;
+use crate::learning::model::input::ModelInput;
+use crate::learning::model::loss::{bce_with_logits, mse, weighted_bce_with_logits};
+use crate::learning::model::mini_unet::images_to_tensor;
+use crate::learning::model::{ModelError, ModelKind, Net};
 use crate::vision::colormap::viridis_image;
 use crate::vision::draw::draw_grasp;
 use crate::vision::plot::{HistoryPoint, loss_curve};
@@ -144,7 +144,7 @@ pub enum TrainError {
 #[derive(Debug, Clone, Serialize)]
 pub struct BestInfo {
     pub model: ModelKind,
-    /// What the network sees ([`crate::model::checkpoint::recorded_input`] reads it back).
+    /// What the network sees ([`crate::learning::model::checkpoint::recorded_input`] reads it back).
     pub input: ModelInput,
     pub epoch: usize,
     pub train_loss: f64,
@@ -326,7 +326,7 @@ pub fn train_with_preview(
         Some(path) => Net::load_expecting(kind, input, path, &device)?,
         None => Net::new_seeded_for(kind, input, config.seed, &device)?,
     };
-    let mut opt = crate::model::adam(varmap.all_vars(), config.learning_rate)?;
+    let mut opt = crate::learning::model::adam(varmap.all_vars(), config.learning_rate)?;
     let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
     let test_batch = batch(kind, input, &test_set, None, &device)?;
     let vis_dir = config.out_dir.join("training_vis");
@@ -338,7 +338,7 @@ pub fn train_with_preview(
     let curve_path = config.out_dir.join("loss_curve.png");
     let mut history = String::from("epoch,train_loss,test_loss,learning_rate,saved\n");
     let mut points = Vec::new();
-    let mut plateau = crate::lr_schedule::ReduceLrOnPlateau::homework();
+    let mut plateau = crate::learning::lr_schedule::ReduceLrOnPlateau::homework();
     let (mut best_saved, mut best_epoch) = (f64::INFINITY, None);
     let start = Instant::now();
     for epoch in 0..config.epochs {
@@ -467,7 +467,8 @@ pub fn train_with_preview(
         if let (Net::Affordance(model), Some(request)) = (&net, preview) {
             let test_index = request.load(Ordering::Relaxed).min(test.len() - 1);
             let sample = test[test_index];
-            let p = crate::model::predict::predict_affordance(model, sample.frame(), &[])?;
+            let p =
+                crate::learning::model::predict::predict_affordance(model, sample.frame(), &[])?;
             let (width, height) = sample.image.dimensions();
             let _ = events.send(TrainEvent::Preview(HeatmapPreview {
                 epoch,
@@ -627,7 +628,7 @@ impl std::str::FromStr for SplitPart {
 /// `Train`: whether the model fits its labels at all, without augmentation), the peak of
 /// the label's bin heat map against the labelled centre.
 pub fn split_peaks(
-    model: &crate::model::mini_unet::MiniUNet,
+    model: &crate::learning::model::mini_unet::MiniUNet,
     labels_dir: &Path,
     part: SplitPart,
 ) -> Result<Vec<PeakCheck>, TrainError> {
@@ -664,7 +665,7 @@ pub fn split_peaks(
 /// The affordance example of one image as a 1-image batch, with its rotated label centre.
 fn example_tensor<P: WarpPixel>(
     image: &Image8<P>,
-    grasp: &crate::grasp::ImageGrasp,
+    grasp: &crate::geometry::grasp::ImageGrasp,
 ) -> Result<(Tensor, (f64, f64)), TrainError> {
     let ex = affordance_example(image, grasp);
     Ok((

@@ -9,12 +9,13 @@ use std::path::PathBuf;
 
 use serde::Serialize;
 
-use crate::attempt::{AttemptError, AttemptRecord, AttemptSpec, run_attempt};
-use crate::camera::Camera;
 use crate::dataset::labels::{
     LABELS_FILE, Labels, LabelsError, image_name, remove_stale_temporaries, save_frame_atomic,
 };
-use crate::observation::Observation;
+use crate::evaluation::attempt::{AttemptError, AttemptRecord, AttemptSpec, run_attempt};
+use crate::evaluation::protocol;
+use crate::geometry::camera::Camera;
+use crate::geometry::observation::Observation;
 use crate::policy::{Explanation, OraclePolicy};
 use crate::render::{RenderError, Renderer};
 use crate::sim::task::FailureReason;
@@ -122,10 +123,10 @@ pub fn label_with_oracle(
             && stats.skipped_scenes.len() < config.max_skips
         {
             let label_index = labels.count(name);
-            let seed = (n * 100 + scene_index) as u64;
+            let seed = protocol::label_seed(n, scene_index);
             scene_index += 1;
             stats.scenes += 1;
-            let homework = scene_index <= config.per_object;
+            let homework = protocol::is_homework_label_scene(scene_index - 1, config.per_object);
             let first_before = stats.first_try_successes;
             let (success, tries) = label_scene(
                 sim,

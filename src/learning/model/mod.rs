@@ -63,8 +63,8 @@ impl ModelKind {
     /// The homework's epoch count for this model.
     pub fn default_epochs(self) -> usize {
         match self {
-            Self::Affordance => 101,
-            Self::ActionRegression => 201,
+            Self::Affordance => crate::evaluation::protocol::AFFORDANCE_EPOCHS,
+            Self::ActionRegression => crate::evaluation::protocol::ACTION_REGRESSION_EPOCHS,
         }
     }
 

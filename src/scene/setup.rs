@@ -6,7 +6,7 @@ use nalgebra::Isometry3;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
-use crate::kinematics::chain::{JointPositions, link_poses};
+use crate::scene::chain::{JointPositions, link_poses};
 use crate::scene::placement::{PlacementError, place_upright};
 use crate::scene::{Model, ObjectSet, SceneError, SceneSnapshot, Workcell};
 

@@ -1,9 +1,9 @@
 //! Automatic grasp labels from ground truth (the rendered mask and depth): grasps of the kind a person
 //! clicks, across the narrow side of an object's visible top, within the gripper's opening.
 
-use crate::camera::Camera;
-use crate::grasp::{BIN_DEG, ImageGrasp, ROTATION_BINS, bin_angle_deg};
-use crate::observation::Observation;
+use crate::geometry::camera::Camera;
+use crate::geometry::grasp::{BIN_DEG, ImageGrasp, ROTATION_BINS, bin_angle_deg};
+use crate::geometry::observation::Observation;
 use crate::scene::workcell::Tote;
 use crate::sim::task::{PAD_HALF_HEIGHT_M, tool_tip_z};
 

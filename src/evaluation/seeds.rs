@@ -6,15 +6,14 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 use crate::dataset::labels::write_atomic;
-use crate::eval::{
-    EMPTY_BIN_SEED, EvalConfig, EvalError, EvalObserver, EvalReport, EvalTask, run_eval,
+use crate::evaluation::protocol::HOMEWORK_EMPTY_BIN_SEEDS;
+use crate::evaluation::tasks::{
+    EvalConfig, EvalError, EvalObserver, EvalReport, EvalTask, run_eval,
 };
 use crate::policy::Policy;
 use crate::render::Renderer;
 use crate::sim::Sim;
 
-/// The seeds the evaluation target is stated on (the homework's: 10000000, 1, 2, 3, 4).
-pub const HOMEWORK_EMPTY_BIN_SEEDS: [u64; 5] = [EMPTY_BIN_SEED, 1, 2, 3, 4];
 /// Target: mean objects left over the bins at most this...
 pub const TARGET_MEAN_OBJECTS_LEFT: f64 = 2.0;
 /// ...and no bin above this (the homework's own threshold).

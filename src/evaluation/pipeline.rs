@@ -6,18 +6,19 @@ use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
-use crate::eval::{
-    AttemptRecord, EMPTY_BIN_SEED, EvalConfig, EvalError, EvalReport, EvalTask, run_eval,
+use crate::evaluation::protocol::{self, EMPTY_BIN_SEED, HOMEWORK_EMPTY_BIN_SEEDS};
+use crate::evaluation::seeds::{EmptyBinSeedsSummary, EvalSeedsError, bin_dir};
+use crate::evaluation::tasks::{
+    AttemptRecord, EvalConfig, EvalError, EvalReport, EvalTask, run_eval,
 };
-use crate::eval_seeds::{EmptyBinSeedsSummary, EvalSeedsError, bin_dir};
-use crate::labeling::{LabelingConfig, LabelingError, label_with_oracle};
-use crate::model::{ModelError, ModelKind, Net};
+use crate::labeling::oracle_labels::{LabelingConfig, LabelingError, label_with_oracle};
+use crate::learning::model::{ModelError, ModelKind, Net};
+use crate::learning::train::{TrainConfig, TrainError, train};
 use crate::policy::{LearnedPolicy, Policy, RandomPolicy};
 use crate::render::Renderer;
 use crate::scene::object_set::Split;
 use crate::scene::{ObjectSet, SceneError, Workcell};
 use crate::sim::{Sim, SimError};
-use crate::train::{TrainConfig, TrainError, train};
 
 #[derive(Debug, Clone)]
 pub struct PipelineConfig {
@@ -50,7 +51,7 @@ impl PipelineConfig {
         if self.quick && task == EvalTask::PickTesting {
             1
         } else {
-            crate::eval::PICK_ATTEMPTS_PER_OBJECT
+            protocol::PICK_ATTEMPTS_PER_OBJECT
         }
     }
 
@@ -58,7 +59,7 @@ impl PipelineConfig {
         if self.quick {
             vec![EMPTY_BIN_SEED]
         } else {
-            vec![EMPTY_BIN_SEED, 1, 2, 3, 4]
+            HOMEWORK_EMPTY_BIN_SEEDS.to_vec()
         }
     }
 
@@ -66,7 +67,7 @@ impl PipelineConfig {
         if self.quick {
             5
         } else {
-            crate::eval::EMPTY_BIN_ATTEMPTS
+            protocol::EMPTY_BIN_ATTEMPTS
         }
     }
 }
@@ -147,10 +148,10 @@ pub fn run_pipeline(
         renderer,
         &LabelingConfig {
             objects: training.clone(),
-            per_object: 12,
+            per_object: protocol::LABELS_PER_OBJECT,
             out_dir: labels_dir.clone(),
-            max_tries: 12,
-            max_skips: 5,
+            max_tries: protocol::LABEL_MAX_TRIES,
+            max_skips: protocol::LABEL_MAX_SKIPS,
         },
         |_| {},
     )?;

@@ -3,8 +3,8 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use crate::camera::{Camera, CameraError};
-use crate::grasp::{ImageGrasp, WorldGrasp};
+use crate::geometry::camera::{Camera, CameraError};
+use crate::geometry::grasp::{ImageGrasp, WorldGrasp};
 use crate::vision::colormap::{mask_color, viridis_image};
 
 /// Metres of height per grey level of [`Observation::height_image`].
@@ -258,7 +258,7 @@ mod tests {
         // The homework camera looks straight down from 0.70711 m: a level surface at z has depth
         // 0.70711 - z at every pixel, and 0.112 m is 100 mm above the 12 mm tote floor.
         let camera = Camera::homework_top_down();
-        let eye_m = crate::camera::HOMEWORK_CAMERA_HEIGHT_M;
+        let eye_m = crate::geometry::camera::HOMEWORK_CAMERA_HEIGHT_M;
         let n = 128 * 128;
         let mut o = Observation {
             width: 128,

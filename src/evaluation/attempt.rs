@@ -7,10 +7,10 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use crate::camera::Camera;
 use crate::dataset::labels::save_png_atomic;
-use crate::grasp::{ImageGrasp, WorldGrasp};
-use crate::observation::Observation;
+use crate::geometry::camera::Camera;
+use crate::geometry::grasp::{ImageGrasp, WorldGrasp};
+use crate::geometry::observation::Observation;
 use crate::policy::{Choice, Policy, PolicyError, PolicyView};
 use crate::render::{RenderError, Renderer};
 use crate::sim::{Sim, SimError};

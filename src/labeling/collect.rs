@@ -11,12 +11,12 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
-use crate::attempt::{Attempt, AttemptError, BinObserver, BinSpec, run_bin};
-use crate::camera::Camera;
 use crate::dataset::labels::{
     FAILURES_FILE, LABELS_FILE, Labels, LabelsError, failure_image_name, height_image_name,
     image_name, save_frame_atomic,
 };
+use crate::evaluation::attempt::{Attempt, AttemptError, BinObserver, BinSpec, run_bin};
+use crate::geometry::camera::Camera;
 use crate::policy::{OraclePolicy, Policy};
 use crate::render::Renderer;
 use crate::sim::Sim;

@@ -9,7 +9,7 @@ use nalgebra::{
     Isometry3, Matrix3, Point2, Point3, Rotation3, Translation3, UnitQuaternion, Vector3,
 };
 
-use crate::grasp::{ImageGrasp, WorldGrasp};
+use crate::geometry::grasp::{ImageGrasp, WorldGrasp};
 
 /// Side of the homework observation image in pixels.
 pub const IMAGE_SIZE: u32 = 128;
@@ -264,7 +264,7 @@ impl Camera {
                 surface.y,
                 (surface.z - GRASP_DEPTH_BELOW_SURFACE_M).max(MIN_GRASP_HEIGHT_M),
             ),
-            yaw_rad: crate::grasp::wrap_half_turn(yaw_rad),
+            yaw_rad: crate::geometry::grasp::wrap_half_turn(yaw_rad),
         })
     }
 }

@@ -1,0 +1,3 @@
+//! Benchmarks: the clutter benchmark and the timings of rendering, physics and training.
+
+pub mod clutter;
