@@ -21,6 +21,7 @@
 //! names wgpu), [`observation`] and [`vision`].
 
 pub mod bench;
+pub mod cli;
 pub mod dataset;
 pub mod evaluation;
 pub mod geometry;

@@ -3,10 +3,10 @@
 //! and `failed_<reason>_<i>_rgb.png`, which homework loaders never look at.
 
 use std::collections::BTreeMap;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use crate::geometry::grasp::ImageGrasp;
+use crate::util::fs::{self, FsError};
 
 pub const LABELS_FILE: &str = "labels.json";
 /// Failed grasps of a trial-and-error collection (negatives for training).
@@ -37,6 +37,14 @@ pub enum LabelsError {
     },
     #[error("cannot write image {path}: {message}")]
     Image { path: PathBuf, message: String },
+}
+
+impl From<FsError> for LabelsError {
+    fn from(e: FsError) -> Self {
+        match e {
+            FsError::Io { path, source } => Self::Write { path, source },
+        }
+    }
 }
 
 /// A JSON object of label lists whose keys must be unique (serde would keep the last of two
@@ -189,78 +197,8 @@ impl Labels {
     /// Writes `<dir>/<file>` atomically.
     pub fn save_file(&self, dir: &Path, file: &str) -> Result<PathBuf, LabelsError> {
         let path = dir.join(file);
-        write_atomic(&path, self.to_json().as_bytes())?;
+        fs::write_atomic(&path, self.to_json().as_bytes())?;
         Ok(path)
-    }
-}
-
-/// Writes `bytes` to `path` through a temporary file in the same folder and a rename, so a crash never
-/// leaves a half-written file where user work was.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), LabelsError> {
-    let dir = path.parent().unwrap_or(Path::new("."));
-    std::fs::create_dir_all(dir).map_err(|source| LabelsError::Write {
-        path: dir.to_path_buf(),
-        source,
-    })?;
-    let tmp = path.with_extension(format!("tmp-{}", std::process::id()));
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    result.map_err(|source| {
-        let _ = std::fs::remove_file(&tmp);
-        LabelsError::Write {
-            path: path.to_path_buf(),
-            source,
-        }
-    })
-}
-
-/// Removes the temporary files that an interrupted atomic write left in `dir`: `<name>.tmp-<pid>`
-/// of a process that no longer runs, and safetensors' `.tmpXXXXXX` files untouched for a minute.
-/// Returns the files removed. Called when a command that writes into `dir` starts again.
-pub fn remove_stale_temporaries(dir: &Path) -> Vec<PathBuf> {
-    let Ok(entries) = std::fs::read_dir(dir) else {
-        return Vec::new();
-    };
-    let mut removed = Vec::new();
-    for entry in entries.flatten() {
-        let path = entry.path();
-        let Some(name) = path.file_name().and_then(|n| n.to_str()) else {
-            continue;
-        };
-        let ours_dead = name
-            .rsplit_once(".tmp-")
-            .and_then(|(_, pid)| pid.parse::<u32>().ok())
-            .is_some_and(|pid| pid != std::process::id() && !process_alive(pid));
-        let safetensors_stale = name.len() == 10
-            && name.starts_with(".tmp")
-            && name[4..].chars().all(|c| c.is_ascii_alphanumeric())
-            && entry
-                .metadata()
-                .and_then(|m| m.modified())
-                .ok()
-                .and_then(|t| t.elapsed().ok())
-                .is_some_and(|age| age.as_secs() >= 60);
-        if (ours_dead || safetensors_stale)
-            && entry.file_type().is_ok_and(|t| t.is_file())
-            && std::fs::remove_file(&path).is_ok()
-        {
-            tracing::info!(file = %path.display(), "removed a temporary file an interrupted run left");
-            removed.push(path);
-        }
-    }
-    removed
-}
-
-/// Whether process `pid` runs (Linux's /proc; elsewhere assume it does, so nothing is removed).
-fn process_alive(pid: u32) -> bool {
-    if Path::new("/proc/self").exists() {
-        Path::new("/proc").join(pid.to_string()).exists()
-    } else {
-        true
     }
 }
 
@@ -282,17 +220,7 @@ where
             path: path.to_path_buf(),
             message: e.to_string(),
         })?;
-    write_atomic(path, &bytes)
-}
-
-/// FNV-1a, 64 bit, of a file's bytes as 16 hex digits: a stable fingerprint of the labels or a
-/// checkpoint that made a result (not a security hash). None when the file cannot be read.
-pub fn file_hash(path: &Path) -> Option<String> {
-    let bytes = std::fs::read(path).ok()?;
-    let h = bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
-        (h ^ b as u64).wrapping_mul(0x0100_0000_01b3)
-    });
-    Some(format!("{h:016x}"))
+    Ok(fs::write_atomic(path, &bytes)?)
 }
 
 #[cfg(test)]

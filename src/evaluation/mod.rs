@@ -5,3 +5,4 @@ pub mod pipeline;
 pub mod protocol;
 pub mod seeds;
 pub mod tasks;
+pub mod try_grasp;

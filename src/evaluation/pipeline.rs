@@ -284,7 +284,7 @@ pub fn run_pipeline(
         &bin_summaries,
         out,
     );
-    crate::dataset::labels::write_atomic(&report_path, markdown.as_bytes()).map_err(|e| {
+    crate::util::fs::write_atomic(&report_path, markdown.as_bytes()).map_err(|e| {
         PipelineError::Write {
             path: report_path.clone(),
             message: e.to_string(),

@@ -5,7 +5,6 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use crate::dataset::labels::write_atomic;
 use crate::evaluation::protocol::HOMEWORK_EMPTY_BIN_SEEDS;
 use crate::evaluation::tasks::{
     EvalConfig, EvalError, EvalObserver, EvalReport, EvalTask, run_eval,
@@ -13,6 +12,18 @@ use crate::evaluation::tasks::{
 use crate::policy::Policy;
 use crate::render::Renderer;
 use crate::sim::Sim;
+use crate::util::fs::write_atomic;
+
+/// A parsed `--seeds` list: `homework`, seeds separated by commas, or ranges `A..=B`.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct SeedList(pub Vec<u64>);
+
+impl std::str::FromStr for SeedList {
+    type Err = SeedListError;
+    fn from_str(s: &str) -> Result<Self, SeedListError> {
+        parse_seed_list(s).map(SeedList)
+    }
+}
 
 /// Target: mean objects left over the bins at most this...
 pub const TARGET_MEAN_OBJECTS_LEFT: f64 = 2.0;

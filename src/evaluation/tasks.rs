@@ -8,8 +8,6 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-pub use crate::dataset::labels::file_hash;
-use crate::dataset::labels::write_atomic;
 use crate::evaluation::attempt::{
     Attempt, AttemptError, AttemptSpec, BinObserver, BinSpec, run_attempt, run_bin,
 };
@@ -20,11 +18,14 @@ use crate::geometry::observation::Observation;
 use crate::policy::Policy;
 use crate::render::{RenderError, Renderer};
 use crate::sim::{Sim, SimError};
+use crate::util::fs::file_hash;
+use crate::util::fs::write_atomic;
 use crate::util::stats::{Interval, wilson_interval};
 
 /// Which evaluation.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum)]
 #[serde(rename_all = "snake_case")]
+#[value(rename_all = "snake_case")]
 pub enum EvalTask {
     PickTraining,
     PickTesting,
@@ -40,23 +41,19 @@ impl EvalTask {
         }
     }
 
+    /// The objects the task uses: the set's training split, its test split, or every object.
+    pub fn objects(self, set: &crate::scene::ObjectSet) -> crate::scene::SceneResult<Vec<String>> {
+        use crate::scene::object_set::Split;
+        match self {
+            Self::PickTraining => set.names_in(Split::Train),
+            Self::PickTesting => set.names_in(Split::Test),
+            Self::EmptyBin => Ok(set.names.clone()),
+        }
+    }
+
     /// The homework's folder of per-attempt visualisations.
     pub fn vis_dir_name(self) -> String {
         format!("eval_{}_vis", self.name())
-    }
-}
-
-impl std::str::FromStr for EvalTask {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        match s {
-            "pick_training" => Ok(Self::PickTraining),
-            "pick_testing" => Ok(Self::PickTesting),
-            "empty_bin" => Ok(Self::EmptyBin),
-            other => Err(format!(
-                "unknown task '{other}' (expected pick_training, pick_testing or empty_bin)"
-            )),
-        }
     }
 }
 

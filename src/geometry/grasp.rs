@@ -46,6 +46,29 @@ pub fn bin_angle_deg(k: usize) -> f64 {
     BIN_DEG * k as f64
 }
 
+impl std::str::FromStr for ImageGrasp {
+    type Err = String;
+
+    /// `x,y,angle_deg` (OpenCV pixels, clockwise degrees), each finite.
+    fn from_str(s: &str) -> Result<Self, String> {
+        let v: Vec<f64> = s
+            .split(',')
+            .map(|p| {
+                p.trim()
+                    .parse::<f64>()
+                    .map_err(|_| format!("'{p}' is not a number"))
+            })
+            .collect::<Result<_, _>>()?;
+        let [x, y, a] = v[..] else {
+            return Err(format!("expected X,Y,ANGLE, got '{s}'"));
+        };
+        if !(x.is_finite() && y.is_finite() && a.is_finite()) {
+            return Err(format!("grasp '{s}' is not finite"));
+        }
+        Ok(Self::new(x, y, a))
+    }
+}
+
 /// A grasp in the world: the point between the pads at closing time and the yaw of the finger-closing axis.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct WorldGrasp {

@@ -12,7 +12,7 @@ use std::time::{Duration, Instant};
 
 use egui::Vec2;
 
-use super::checkpoint_field::{checkpoint_field, chosen_checkpoint};
+use super::checkpoint_field::checkpoint_field;
 use super::layout::{bare, side_panel};
 use super::scene_view::{SOFTWARE_VIEW_PIXELS, SceneView, budgeted_size};
 use super::texture::TextureSlot;
@@ -20,11 +20,10 @@ use crate::evaluation::protocol::EMPTY_BIN_SEED;
 use crate::evaluation::tasks::{
     AttemptRecord, EvalConfig, EvalObserver, EvalReport, EvalTask, run_eval,
 };
-use crate::learning::model::{IMPROVED_MODEL, Net, named_model};
-use crate::policy::{LearnedPolicy, Policy, RandomPolicy};
+use crate::learning::model::IMPROVED_MODEL;
+use crate::policy::PolicySpec;
 use crate::render::{RenderDevice, Renderer};
-use crate::scene::object_set::Split;
-use crate::scene::{ObjectSet, SceneSnapshot, Workcell};
+use crate::scene::{ObjectSet, SceneSnapshot};
 use crate::sim::Sim;
 use crate::util::background::spawn_low_priority;
 
@@ -201,31 +200,21 @@ impl EvalPanel {
         let worker = spawn_low_priority("eval", move || {
             let run = || -> Result<EvalReport, String> {
                 let set = ObjectSet::open(&set_dir).map_err(|e| e.to_string())?;
-                let objects = match task {
-                    EvalTask::PickTraining => set.names_in(Split::Train),
-                    EvalTask::PickTesting => set.names_in(Split::Test),
-                    EvalTask::EmptyBin => Ok(set.names.clone()),
-                }
-                .map_err(|e| e.to_string())?;
-                let (mut policy, checkpoint): (Box<dyn Policy>, _) = if model == "random" {
-                    (Box::new(RandomPolicy::new(seed)), None)
-                } else {
-                    let (kind, folder) = named_model(&model)?;
-                    let path = chosen_checkpoint(&checkpoint_choice, folder, &data_dir);
-                    let (net, _) = Net::load(kind, &path, &candle_core::Device::Cpu)
+                let objects = task.objects(&set).map_err(|e| e.to_string())?;
+                let mut spec = PolicySpec::parse(&model, &data_dir).map_err(|e| e.to_string())?;
+                // An empty checkpoint field means the model's own checkpoint under the data folder.
+                if let (PolicySpec::Model { .. }, chosen) = (&spec, checkpoint_choice.trim())
+                    && !chosen.is_empty()
+                {
+                    spec = spec
+                        .with_checkpoint(PathBuf::from(chosen))
                         .map_err(|e| e.to_string())?;
-                    let policy = LearnedPolicy::new(net, model.clone(), n_past, Some(path.clone()))
-                        .with_bin_picking_rules();
-                    (Box::new(policy), Some(path))
-                };
-                let models = objects
-                    .iter()
-                    .map(|n| set.load(n))
-                    .collect::<Result<Vec<_>, _>>()
-                    .map_err(|e| e.to_string())?;
-                let workcell = Workcell::load(&crate::scene::object_set::assets_dir())
-                    .map_err(|e| e.to_string())?;
-                let mut sim = Sim::new(workcell, models).map_err(|e| e.to_string())?;
+                }
+                let checkpoint = spec.checkpoint().map(PathBuf::from);
+                let mut policy = spec.build(n_past, seed).map_err(|e| e.to_string())?;
+                let mut sim =
+                    Sim::for_objects(&crate::scene::object_set::assets_dir(), &set, &objects)
+                        .map_err(|e| e.to_string())?;
                 let mut renderer = Renderer::new((*device).clone());
                 let config = EvalConfig {
                     task,

@@ -29,8 +29,10 @@ use std::sync::Arc;
 use crate::render::{Gpu, RenderDevice};
 
 /// Which panel is shown.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+#[value(rename_all = "snake_case")]
 pub enum Tab {
+    #[default]
     Label,
     Train,
     Eval,
@@ -45,21 +47,6 @@ impl Tab {
             Self::Train => "train",
             Self::Eval => "eval",
             Self::Dataset => "dataset",
-        }
-    }
-}
-
-impl std::str::FromStr for Tab {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        match s {
-            "label" => Ok(Self::Label),
-            "train" => Ok(Self::Train),
-            "eval" => Ok(Self::Eval),
-            "dataset" => Ok(Self::Dataset),
-            other => Err(format!(
-                "unknown mode '{other}' (expected label, train, eval or dataset)"
-            )),
         }
     }
 }

@@ -307,7 +307,7 @@ impl TrainPanel {
             let bytes =
                 std::fs::read(&from).map_err(|e| format!("cannot read {}: {e}", from.display()))?;
             let to = target.join(name);
-            crate::dataset::labels::write_atomic(&to, &bytes).map_err(|e| e.to_string())?;
+            crate::util::fs::write_atomic(&to, &bytes).map_err(|e| e.to_string())?;
         }
         self.message = format!(
             "{} now holds the model of {}",

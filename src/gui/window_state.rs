@@ -51,7 +51,7 @@ impl WindowState {
     /// Writes the state to `path` atomically.
     pub fn save(&self, path: &Path) -> Result<(), String> {
         let text = serde_json::to_string_pretty(self).map_err(|e| e.to_string())?;
-        crate::dataset::labels::write_atomic(path, text.as_bytes()).map_err(|e| e.to_string())
+        crate::util::fs::write_atomic(path, text.as_bytes()).map_err(|e| e.to_string())
     }
 }
 

@@ -56,6 +56,8 @@ pub enum CollectError {
     #[error(transparent)]
     Labels(#[from] LabelsError),
     #[error(transparent)]
+    Fs(#[from] crate::util::fs::FsError),
+    #[error(transparent)]
     Attempt(#[from] AttemptError),
 }
 
@@ -120,7 +122,7 @@ pub fn collect_labels(
     policy: &mut dyn Policy,
     mut progress: impl FnMut(&CollectProgress),
 ) -> Result<CollectReport, CollectError> {
-    crate::dataset::labels::remove_stale_temporaries(&config.out_dir);
+    crate::util::fs::remove_stale_temporaries(&config.out_dir);
     let out_json = config.out_dir.join(LABELS_FILE);
     if out_json.exists() {
         return Err(CollectError::OutputExists { path: out_json });
@@ -263,11 +265,11 @@ fn copy_base(
                 path: from.clone(),
                 source,
             })?;
-            crate::dataset::labels::write_atomic(&out.join(&name), &bytes)?;
+            crate::util::fs::write_atomic(&out.join(&name), &bytes)?;
             // The homework's folders have no height images; copy those that exist.
             let height = height_image_name(&name);
             if let Ok(bytes) = std::fs::read(base.join(&height)) {
-                crate::dataset::labels::write_atomic(&out.join(&height), &bytes)?;
+                crate::util::fs::write_atomic(&out.join(&height), &bytes)?;
             }
         }
     }
@@ -307,5 +309,96 @@ mod tests {
         assert!(draws.len() >= 6, "seeds draw different extras: {draws:?}");
         // More extras than there are: all of them.
         assert_eq!(scene_objects(&config(50), 1).len(), 12);
+    }
+}
+
+/// The objects of a collection run from what the command line names: the requested objects (or the
+/// set's training split without its procedural objects), and, with `extras_per_scene`, every
+/// procedural object of the set as the pool of extras.
+pub fn collect_objects(
+    set: &crate::scene::ObjectSet,
+    requested: &[String],
+    extras_per_scene: usize,
+) -> Result<(Vec<String>, Vec<String>), crate::scene::SceneError> {
+    use crate::scene::procedural::PROCEDURAL_PREFIX;
+    let is_procedural = |n: &String| n.starts_with(PROCEDURAL_PREFIX);
+    let mut objects = set.resolve_or_training(requested)?;
+    if requested.is_empty() {
+        objects.retain(|n| !is_procedural(n));
+    }
+    let extras: Vec<String> = match extras_per_scene {
+        0 => Vec::new(),
+        _ => set
+            .names
+            .iter()
+            .filter(|n| is_procedural(n))
+            .cloned()
+            .collect(),
+    };
+    if extras.len() < extras_per_scene {
+        return Err(crate::scene::SceneError::ObjectSet {
+            dir: set.dir.clone(),
+            message: format!(
+                "--extras-per-scene {extras_per_scene} needs at least that many {PROCEDURAL_PREFIX}* \
+                 objects (the set has {}; write a set with `pickmap make-objects --out DIR` and pass \
+                 --object-set DIR)",
+                extras.len()
+            ),
+        });
+    }
+    Ok((objects, extras))
+}
+
+/// The grasp chooser of a collection run: the oracle, or (self-supervised) the affordance checkpoint
+/// at `checkpoint` with failure suppression of the last `n_past_actions` attempts and a memory of
+/// failed grasps. It has no clearance check: the grasps that check would pass over are negatives
+/// worth collecting.
+pub fn collect_policy(
+    checkpoint: Option<&std::path::Path>,
+    n_past_actions: usize,
+) -> Result<Box<dyn Policy>, crate::learning::model::ModelError> {
+    use crate::learning::model::{ModelKind, Net};
+    Ok(match checkpoint {
+        None => Box::new(OraclePolicy::bin_picker()),
+        Some(path) => {
+            let (net, _) = Net::load(ModelKind::Affordance, path, &candle_core::Device::Cpu)?;
+            Box::new(
+                crate::policy::LearnedPolicy::new(
+                    net,
+                    "self-supervised",
+                    n_past_actions,
+                    Some(path.to_path_buf()),
+                )
+                .with_failure_memory(),
+            )
+        }
+    })
+}
+
+impl std::fmt::Display for CollectReport {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        writeln!(
+            f,
+            "{} bins, {} attempts, {} new labels ({} lifted another object than aimed at), {} base labels",
+            self.scenes, self.attempts, self.labels_added, self.wrong_object, self.base_labels
+        )?;
+        for (name, n) in &self.added_by_object {
+            writeln!(f, "  {name:<18} +{n}")?;
+        }
+        let failed: usize = self.failures_by_reason.values().sum();
+        writeln!(
+            f,
+            "{failed} failed grasps kept in failures.json ({} from the base)",
+            self.base_failures
+        )?;
+        for (reason, n) in &self.failures_by_reason {
+            writeln!(f, "  {reason:<18} +{n}")?;
+        }
+        let left: usize = self.left_per_scene.iter().sum();
+        write!(
+            f,
+            "objects left in tote 1 after the bins: {left} of {}",
+            self.objects_dropped
+        )
     }
 }

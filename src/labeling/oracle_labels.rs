@@ -9,9 +9,7 @@ use std::path::PathBuf;
 
 use serde::Serialize;
 
-use crate::dataset::labels::{
-    LABELS_FILE, Labels, LabelsError, image_name, remove_stale_temporaries, save_frame_atomic,
-};
+use crate::dataset::labels::{LABELS_FILE, Labels, LabelsError, image_name, save_frame_atomic};
 use crate::evaluation::attempt::{AttemptError, AttemptRecord, AttemptSpec, run_attempt};
 use crate::evaluation::protocol;
 use crate::geometry::camera::Camera;
@@ -95,7 +93,7 @@ pub fn label_with_oracle(
     mut progress: impl FnMut(&SceneReport),
 ) -> Result<Vec<ObjectLabelStats>, LabelingError> {
     let camera = Camera::homework_top_down();
-    remove_stale_temporaries(&config.out_dir);
+    crate::util::fs::remove_stale_temporaries(&config.out_dir);
     let mut labels = Labels::load(&config.out_dir)?;
     // Resuming pairs each listed label with its image: one missing would leave a label without a
     // picture (or, relabeled, with another scene's picture).
@@ -244,4 +242,77 @@ fn label_scene(
         }
     }
     Ok((false, tries.len()))
+}
+
+/// A labeling run's table: one row per object, then the first-try success of the homework's scenes
+/// and of all scenes tried.
+pub struct LabelingTable<'a> {
+    pub stats: &'a [ObjectLabelStats],
+    pub per_object: usize,
+}
+
+impl std::fmt::Display for LabelingTable<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        writeln!(
+            f,
+            "{:<18} {:>6} {:>4} {:>7} {:>10} {:>8} {:>7} {:>7} {:>6} {:>6}",
+            "object",
+            "labels",
+            "new",
+            "scenes",
+            "first-try",
+            "attempts",
+            "missed",
+            "slipped",
+            "unreach",
+            "collis"
+        )?;
+        let (mut scenes, mut first, mut hw_scenes, mut hw_first) = (0, 0, 0, 0);
+        for s in self.stats {
+            scenes += s.scenes;
+            first += s.first_try_successes;
+            hw_scenes += s.homework_scenes;
+            hw_first += s.homework_first_try;
+            writeln!(
+                f,
+                "{:<18} {:>6} {:>4} {:>7} {:>10} {:>8} {:>7} {:>7} {:>6} {:>6}",
+                s.name,
+                s.labels,
+                s.new_labels,
+                s.scenes,
+                s.first_try_successes,
+                s.attempts,
+                s.missed,
+                s.slipped,
+                s.unreachable,
+                s.collision
+            )?;
+        }
+        if scenes > 0 {
+            write!(
+                f,
+                "first-try success: {hw_first}/{hw_scenes} = {:.1}% of the homework scenes (seeds n*100+i, i < {}), {first}/{scenes} = {:.1}% of all scenes tried",
+                100.0 * hw_first as f64 / hw_scenes.max(1) as f64,
+                self.per_object,
+                100.0 * first as f64 / scenes as f64,
+            )?;
+        }
+        Ok(())
+    }
+}
+
+impl std::fmt::Display for SceneReport {
+    /// One progress line, e.g. `YcbHammer 3/12: seed 2 labeled after 1 try`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} {}: seed {} {} after {} tr{}",
+            self.object,
+            self.label_index + 1,
+            self.seed,
+            if self.success { "labeled" } else { "skipped" },
+            self.tries,
+            if self.tries == 1 { "y" } else { "ies" }
+        )
+    }
 }

@@ -279,15 +279,14 @@ pub fn train_with_preview(
     preview: Option<&AtomicUsize>,
 ) -> Result<f64, TrainError> {
     let device = Device::Cpu;
-    crate::dataset::labels::remove_stale_temporaries(&config.out_dir);
+    crate::util::fs::remove_stale_temporaries(&config.out_dir);
     let samples = load_samples(&config.labels_dir)?;
     if samples.len() < 2 {
         return Err(TrainError::TooFew(samples.len()));
     }
-    let labels_hash = crate::dataset::labels::file_hash(
-        &config.labels_dir.join(crate::dataset::labels::LABELS_FILE),
-    )
-    .unwrap_or_default();
+    let labels_hash =
+        crate::util::fs::file_hash(&config.labels_dir.join(crate::dataset::labels::LABELS_FILE))
+            .unwrap_or_default();
     let (train_idx, test_idx) = train_test_split(samples.len(), SPLIT_SEED);
     if test_idx.is_empty() || train_idx.is_empty() {
         return Err(TrainError::TooFew(samples.len()));
@@ -300,7 +299,7 @@ pub fn train_with_preview(
     };
     let failures_hash = match failures.is_empty() {
         true => None,
-        false => crate::dataset::labels::file_hash(
+        false => crate::util::fs::file_hash(
             &config
                 .labels_dir
                 .join(crate::dataset::labels::FAILURES_FILE),
@@ -417,14 +416,11 @@ pub fn train_with_preview(
                 failures_hash: failures_hash.clone(),
             };
             let json = serde_json::to_string_pretty(&info).expect("info serialises");
-            crate::dataset::labels::write_atomic(
-                &config.out_dir.join("best.json"),
-                json.as_bytes(),
-            )
-            .map_err(|e| TrainError::Write {
-                path: config.out_dir.join("best.json"),
-                message: e.to_string(),
-            })?;
+            crate::util::fs::write_atomic(&config.out_dir.join("best.json"), json.as_bytes())
+                .map_err(|e| TrainError::Write {
+                    path: config.out_dir.join("best.json"),
+                    message: e.to_string(),
+                })?;
             let vis_path = vis_dir.join(format!("{epoch:03}.png"));
             match kind {
                 ModelKind::Affordance => {
@@ -439,7 +435,7 @@ pub fn train_with_preview(
             "{epoch},{train_loss:.6},{test_loss:.6},{:e},{saved}\n",
             opt.learning_rate()
         );
-        crate::dataset::labels::write_atomic(&history_path, history.as_bytes()).map_err(|e| {
+        crate::util::fs::write_atomic(&history_path, history.as_bytes()).map_err(|e| {
             TrainError::Write {
                 path: history_path.clone(),
                 message: e.to_string(),
@@ -595,8 +591,91 @@ pub struct PeakCheck {
     pub peak_probability: f64,
 }
 
+/// A peak check's result: every image's line, then how many peak within [`PEAK_WITHIN_PX`].
+pub struct PeakReport<'a> {
+    pub checks: &'a [PeakCheck],
+    pub part: SplitPart,
+}
+
+/// The distance (px) within which a bin map's peak counts as on its label.
+pub const PEAK_WITHIN_PX: f64 = 3.0;
+
+impl std::fmt::Display for PeakReport<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        for c in self.checks {
+            writeln!(
+                f,
+                "{}_{}: peak {:.1} px from the label (dx {:+.1}, dy {:+.1}; p {:.3}){}",
+                c.object,
+                c.index,
+                c.distance_px,
+                c.offset_px.0,
+                c.offset_px.1,
+                c.peak_probability,
+                if c.distance_px <= PEAK_WITHIN_PX {
+                    ""
+                } else {
+                    " (more than 3 px)"
+                }
+            )?;
+        }
+        let within = (self.checks.iter())
+            .filter(|c| c.distance_px <= PEAK_WITHIN_PX)
+            .count();
+        write!(
+            f,
+            "{within} of {} {} images peak within 3 px",
+            self.checks.len(),
+            self.part.name()
+        )
+    }
+}
+
+impl TrainEvent {
+    /// The event as one line of a training log (`None` for previews, which have no text).
+    pub fn log_line(&self, config: &TrainConfig) -> Option<String> {
+        Some(match self {
+            Self::Started {
+                train,
+                test,
+                failures,
+            } => format!(
+                "training {} on {train} samples, testing on {test}{}, {} epochs",
+                config.model.name(),
+                match failures {
+                    0 => String::new(),
+                    n => format!(" ({n} of them failed grasps from failures.json)"),
+                },
+                config.epochs
+            ),
+            Self::Epoch {
+                epoch,
+                train_loss,
+                test_loss,
+                learning_rate,
+                saved,
+                elapsed_s,
+            } => format!(
+                "epoch {epoch:3}/{}: train {train_loss:.5} test {test_loss:.5} lr {learning_rate:.0e}{} ({elapsed_s:.0} s)",
+                config.epochs - 1,
+                if *saved { " saved" } else { "" }
+            ),
+            Self::Finished {
+                best_epoch,
+                best_test_loss,
+            } => format!(
+                "best checkpoint: epoch {best_epoch:?}, test loss {best_test_loss:.5}, in {}",
+                config.out_dir.display()
+            ),
+            Self::Stopped { epoch } => format!("stopped before epoch {epoch}"),
+            Self::Preview(_) => return None,
+        })
+    }
+}
+
 /// Which images of a labels folder a peak check looks at (the training split rule decides).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+#[value(rename_all = "snake_case")]
 pub enum SplitPart {
     Train,
     Test,
@@ -613,15 +692,18 @@ impl SplitPart {
     }
 }
 
-impl std::str::FromStr for SplitPart {
-    type Err = String;
-
-    fn from_str(s: &str) -> Result<Self, String> {
-        [SplitPart::Train, SplitPart::Test, SplitPart::All]
-            .into_iter()
-            .find(|p| p.name() == s)
-            .ok_or_else(|| format!("unknown split {s:?} (train, test or all)"))
-    }
+/// [`split_peaks`] of the affordance checkpoint at `checkpoint`.
+pub fn checkpoint_peaks(
+    checkpoint: &Path,
+    labels_dir: &Path,
+    part: SplitPart,
+) -> Result<Vec<PeakCheck>, TrainError> {
+    use crate::learning::model::{ModelKind, Net};
+    let (net, _) = Net::load(ModelKind::Affordance, checkpoint, &candle_core::Device::Cpu)?;
+    let Net::Affordance(model) = net else {
+        unreachable!("loaded as affordance")
+    };
+    split_peaks(&model, labels_dir, part)
 }
 
 /// For every image of the chosen part of the split (`Test`: the "peaks within 3 px" check;

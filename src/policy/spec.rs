@@ -15,6 +15,8 @@ pub enum PolicySpecError {
     Unknown { text: String },
     #[error("checkpoint {path} does not exist")]
     Missing { path: PathBuf },
+    #[error("a checkpoint is for trained models, not the {policy} policy")]
+    CheckpointForNonModel { policy: String },
     #[error(
         "checkpoint {path} has no readable sidecar {sidecar} to say its model kind ({message}); \
          training writes one beside each checkpoint (best.safetensors + best.json), or write \
@@ -25,9 +27,12 @@ pub enum PolicySpecError {
         sidecar: PathBuf,
         message: String,
     },
-    #[error("cannot load the {policy} policy from {path}: {source}")]
+    #[error(
+        "cannot load the {policy} policy from {path} (train one with `pickmap train --model {kind}`): {source}"
+    )]
     Load {
         policy: String,
+        kind: &'static str,
         path: PathBuf,
         source: Box<ModelError>,
     },
@@ -94,6 +99,29 @@ impl PolicySpec {
         })
     }
 
+    /// The same model read from `checkpoint` instead of its default one (e.g. `eval --checkpoint`).
+    pub fn with_checkpoint(self, checkpoint: PathBuf) -> Result<Self, PolicySpecError> {
+        match self {
+            Self::Model { label, kind, .. } => Ok(Self::Model {
+                label,
+                kind,
+                checkpoint,
+            }),
+            other => Err(PolicySpecError::CheckpointForNonModel {
+                policy: other.label().to_string(),
+            }),
+        }
+    }
+
+    /// Where an evaluation of this policy writes by default: its checkpoint's folder, else
+    /// `out/<label>`.
+    pub fn default_out_dir(&self) -> PathBuf {
+        match self.checkpoint() {
+            Some(path) => path.parent().map(PathBuf::from).unwrap_or_default(),
+            None => PathBuf::from("out").join(self.label()),
+        }
+    }
+
     /// The name reports use: the text it was parsed from.
     pub fn label(&self) -> &str {
         match self {
@@ -130,22 +158,20 @@ impl PolicySpec {
                     Net::load(*kind, checkpoint, &candle_core::Device::Cpu).map_err(|source| {
                         PolicySpecError::Load {
                             policy: label.clone(),
+                            kind: kind.name(),
                             path: checkpoint.clone(),
                             source: Box::new(source),
                         }
                     })?;
-                let policy = LearnedPolicy::new(
-                    net,
-                    label.clone(),
-                    n_past_actions,
-                    Some(checkpoint.clone()),
-                );
-                // The homework's model keeps its plain argmax; every other network never retries a
-                // failed grasp on an unchanged scene and checks its picks against the depth image.
-                match label == ModelKind::Affordance.name() {
-                    true => Box::new(policy),
-                    false => Box::new(policy.with_failure_memory().with_clearance_check()),
-                }
+                Box::new(
+                    LearnedPolicy::new(
+                        net,
+                        label.clone(),
+                        n_past_actions,
+                        Some(checkpoint.clone()),
+                    )
+                    .with_bin_picking_rules(),
+                )
             }
         })
     }

@@ -6,7 +6,7 @@ use super::gpu::{Gpu, RenderError};
 pub const RENDERER_ENV: &str = "PICKMAP_RENDERER";
 
 /// What the user asked for.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
 pub enum RendererChoice {
     /// A GPU adapter when there is one (a software Vulkan such as lavapipe counts), else the CPU.
     #[default]

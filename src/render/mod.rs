@@ -10,6 +10,7 @@ mod gpu_renderer;
 pub mod projection;
 mod raster;
 pub mod renderer;
+pub mod scene_images;
 pub mod shaders;
 pub mod shading;
 

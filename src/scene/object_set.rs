@@ -141,6 +141,50 @@ impl ObjectSet {
         Ok(model)
     }
 
+    /// The set's folder, then one line per object with its link count and mass.
+    pub fn describe(&self) -> SceneResult<String> {
+        let mut text = format!(
+            "object set {}: {} objects",
+            self.dir.display(),
+            self.names.len()
+        );
+        for name in &self.names {
+            let model = self.load(name)?;
+            text += &format!(
+                "\n  {name}: {} links, {:.3} kg",
+                model.links.len(),
+                model.mass_kg()
+            );
+        }
+        Ok(text)
+    }
+
+    /// The objects a command names, each checked against the set (an unknown name is an error that
+    /// lists the set's objects); every object of the set when none are named.
+    pub fn resolve(&self, requested: &[String]) -> SceneResult<Vec<String>> {
+        if requested.is_empty() {
+            return Ok(self.names.clone());
+        }
+        match requested.iter().find(|n| !self.names.contains(n)) {
+            Some(name) => Err(SceneError::ObjectSet {
+                dir: self.dir.clone(),
+                message: format!(
+                    "object '{name}' is not in the set (it has: {})",
+                    self.names.join(", ")
+                ),
+            }),
+            None => Ok(requested.to_vec()),
+        }
+    }
+
+    /// As [`Self::resolve`], but the training split when none are named (so test objects stay unseen).
+    pub fn resolve_or_training(&self, requested: &[String]) -> SceneResult<Vec<String>> {
+        match requested.is_empty() {
+            true => self.names_in(Split::Train),
+            false => self.resolve(requested),
+        }
+    }
+
     /// Names in a split: from `split.csv` if present, else the homework's lists. Every name must be
     /// an object of the set: a split that names a missing object is an error naming it.
     pub fn names_in(&self, split: Split) -> SceneResult<Vec<String>> {

@@ -50,6 +50,8 @@ pub enum SimError {
     UnknownObject { name: String, known: String },
     #[error("the robot model has no link '{0}'")]
     MissingLink(String),
+    #[error(transparent)]
+    Scene(#[from] crate::scene::SceneError),
 }
 
 /// The simulated workcell. Every reset rebuilds the world from scratch, so a seed alone fixes the result.
@@ -79,6 +81,23 @@ fn new_world() -> PhysicsWorld {
 }
 
 impl Sim {
+    /// A simulator over the workcell in `assets` that can spawn the objects `names` of `set` (each
+    /// loaded once, however often it is named).
+    pub fn for_objects(
+        assets: &std::path::Path,
+        set: &crate::scene::ObjectSet,
+        names: &[String],
+    ) -> Result<Self, SimError> {
+        let workcell = Workcell::load(assets)?;
+        let mut models: Vec<Model> = Vec::new();
+        for name in names {
+            if !models.iter().any(|m| &m.name == name) {
+                models.push(set.load(name)?);
+            }
+        }
+        Self::new(workcell, models)
+    }
+
     /// A simulator over `workcell` that can spawn any of `models` (objects, by their URDF name).
     pub fn new(workcell: Workcell, models: Vec<Model>) -> Result<Self, SimError> {
         let flange_link = workcell

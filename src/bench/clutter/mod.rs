@@ -76,6 +76,10 @@ pub enum ClutterError {
     Policy(#[from] Box<PolicySpecError>),
     #[error(transparent)]
     Sim(#[from] SimError),
+    #[error(transparent)]
+    Scene(#[from] crate::scene::SceneError),
+    #[error("--first-seed {first_seed} + --bins {bins} runs past the largest seed")]
+    SeedOverflow { first_seed: u64, bins: usize },
     #[error("bin with seed {seed}, policy {policy}: {source}")]
     Bin {
         seed: u64,
@@ -152,6 +156,54 @@ pub struct BinDone<'a> {
     pub record: &'a BinRecord,
     pub done: usize,
     pub total: usize,
+}
+
+/// The seeds `first_seed`, `first_seed + 1`, ... of `bins` bins.
+pub fn consecutive_seeds(first_seed: u64, bins: usize) -> Result<Vec<u64>, ClutterError> {
+    if bins > MAX_BINS {
+        return Err(ClutterError::TooManyBins { count: bins });
+    }
+    (0..bins as u64)
+        .map(|i| first_seed.checked_add(i))
+        .collect::<Option<Vec<u64>>>()
+        .ok_or(ClutterError::SeedOverflow { first_seed, bins })
+}
+
+impl std::fmt::Display for BinDone<'_> {
+    /// One progress line: `[3/60] oracle seed 50000001: 3 left, 12 moved, 0 lost, 12/25 successes (5.3 s)`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let r = self.record;
+        write!(
+            f,
+            "[{}/{}] {} seed {}: {} left, {} moved, {} lost, {}/{} successes ({:.1} s)",
+            self.done,
+            self.total,
+            self.policy,
+            r.seed,
+            r.left,
+            r.moved,
+            r.lost,
+            r.successes,
+            r.attempts,
+            r.wall_s
+        )
+    }
+}
+
+/// [`run_clutter`] on the objects `config.objects` of `set`, in the workcell under `assets`.
+pub fn run_clutter_on_set(
+    config: &ClutterConfig,
+    device: &RenderDevice,
+    assets: &std::path::Path,
+    set: &crate::scene::ObjectSet,
+    on_bin: &(dyn Fn(&BinDone) + Sync),
+) -> Result<ClutterReport, ClutterError> {
+    let workcell = crate::scene::Workcell::load(assets)?;
+    let models = (config.objects.iter())
+        .map(|n| set.load(n))
+        .collect::<Result<Vec<_>, _>>()?;
+    let make_sim = || Sim::new(workcell.clone(), models.clone());
+    run_clutter(config, device, &make_sim, on_bin)
 }
 
 /// Runs every (policy, bin) pair on `config.jobs` worker threads; each worker builds its own

@@ -7,10 +7,10 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 use super::{ClutterConfig, ClutterError};
-use crate::dataset::labels::{file_hash, write_atomic};
 use crate::evaluation::attempt::AttemptRecord;
 use crate::policy::PolicySpec;
 use crate::sim::Sim;
+use crate::util::fs::{file_hash, write_atomic};
 use crate::util::stats::{Interval, paired_difference, summarise, wilson_interval};
 
 pub const JSON_FILE: &str = "clutter.json";

@@ -2,7 +2,7 @@
 //! (every tensor present, every shape right, every value finite) so a wrong or truncated file is a clear error.
 
 use std::collections::{BTreeMap, HashMap};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use candle_core::{Device, Tensor};
 use candle_nn::VarMap;
@@ -95,6 +95,28 @@ pub fn load(
         }
     })?;
     check_tensors(path, &tensors, specs)
+}
+
+/// Turns the homework PyTorch checkpoint `file` into an affordance checkpoint in `out_dir`
+/// (`best.safetensors`, and `best.json` naming the source and its hash). Returns the checkpoint's
+/// path and the number of tensors.
+pub fn import_torch_into(file: &Path, out_dir: &Path) -> Result<(PathBuf, usize), ModelError> {
+    use super::{ModelKind, Net};
+    let kind = ModelKind::Affordance;
+    let tensors = import_torch(file, &kind.param_specs())?;
+    let (_, varmap) = Net::new_seeded(kind, 0, &candle_core::Device::Cpu)?;
+    assign(&varmap, &tensors)?;
+    let target = out_dir.join("best.safetensors");
+    save(&varmap, &target)?;
+    let info = serde_json::json!({
+        "model": kind,
+        "imported_from": file.display().to_string(),
+        "source_hash": crate::util::fs::file_hash(file),
+        "tensors": tensors.len(),
+    });
+    let json = serde_json::to_string_pretty(&info).expect("a JSON value serialises");
+    crate::util::fs::write_atomic(&sidecar_path(&target), json.as_bytes())?;
+    Ok((target, tensors.len()))
 }
 
 /// Reads a homework PyTorch checkpoint (`torch.save({"model_state_dict": ...})`, or a bare

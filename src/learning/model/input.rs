@@ -6,9 +6,19 @@ use image::{GrayImage, RgbImage, RgbaImage};
 /// The input channels of a network, recorded in its checkpoint's sidecar (`"input"`; absent means
 /// RGB, as in every homework and PyTorch checkpoint).
 #[derive(
-    Debug, Clone, Copy, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize,
+    Debug,
+    Clone,
+    Copy,
+    Default,
+    PartialEq,
+    Eq,
+    Hash,
+    serde::Serialize,
+    serde::Deserialize,
+    clap::ValueEnum,
 )]
 #[serde(rename_all = "snake_case")]
+#[value(rename_all = "snake_case")]
 pub enum ModelInput {
     /// Red, green, blue in [0, 1].
     #[default]
@@ -36,16 +46,6 @@ impl ModelInput {
 impl std::fmt::Display for ModelInput {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(self.name())
-    }
-}
-
-impl std::str::FromStr for ModelInput {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        [Self::Rgb, Self::RgbHeight]
-            .into_iter()
-            .find(|i| i.name() == s)
-            .ok_or_else(|| format!("unknown input '{s}' (expected rgb or rgb_height)"))
     }
 }
 
@@ -111,11 +111,14 @@ mod tests {
     #[test]
     fn names_round_trip_and_count_channels() {
         for input in [ModelInput::Rgb, ModelInput::RgbHeight] {
-            assert_eq!(input.name().parse::<ModelInput>().unwrap(), input);
+            assert_eq!(
+                <ModelInput as clap::ValueEnum>::from_str(input.name(), false).unwrap(),
+                input
+            );
         }
         assert_eq!(ModelInput::Rgb.channels(), 3);
         assert_eq!(ModelInput::RgbHeight.channels(), 4);
-        assert!("depth".parse::<ModelInput>().is_err());
+        assert!(<ModelInput as clap::ValueEnum>::from_str("depth", false).is_err());
         let json: ModelInput = serde_json::from_str("\"rgb_height\"").unwrap();
         assert_eq!(json, ModelInput::RgbHeight);
     }

@@ -42,12 +42,16 @@ pub fn adam(
 }
 
 /// Which network a checkpoint or a training run is about.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize, clap::ValueEnum,
+)]
 #[serde(rename_all = "snake_case")]
+#[value(rename_all = "snake_case")]
 pub enum ModelKind {
     /// The MiniUNet affordance map over 8 rotations.
     Affordance,
     /// The (x, y, angle) regression baseline.
+    #[value(alias = "action-regression")]
     ActionRegression,
 }
 
@@ -98,21 +102,12 @@ pub fn named_model(name: &str) -> Result<(ModelKind, &'static str), String> {
     if name == IMPROVED_MODEL {
         return Ok((ModelKind::Affordance, IMPROVED_MODEL));
     }
-    let kind: ModelKind = name.parse()?;
+    let kind = <ModelKind as clap::ValueEnum>::from_str(name, false).map_err(|_| {
+        format!(
+            "unknown model '{name}' (expected {IMPROVED_MODEL}, affordance or action_regression)"
+        )
+    })?;
     Ok((kind, kind.name()))
-}
-
-impl std::str::FromStr for ModelKind {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        match s {
-            "affordance" => Ok(Self::Affordance),
-            "action_regression" | "action-regression" => Ok(Self::ActionRegression),
-            other => Err(format!(
-                "unknown model '{other}' (expected affordance or action_regression)"
-            )),
-        }
-    }
 }
 
 /// A network of either kind with its parameters.
@@ -222,6 +217,8 @@ impl Net {
 pub enum ModelError {
     #[error(transparent)]
     Candle(#[from] candle_core::Error),
+    #[error(transparent)]
+    Fs(#[from] crate::util::fs::FsError),
     #[error("checkpoint {path}: {message}")]
     Checkpoint {
         path: std::path::PathBuf,
