@@ -347,10 +347,10 @@ fn label(a: LabelArgs, device: RenderDevice, assets: &Path) -> Result<()> {
     let start = Instant::now();
     let stats = oracle_labels::label_with_oracle(&mut sim, &mut renderer, &config, |r| {
         let n = objects.iter().position(|o| o == &r.object).unwrap_or(0) + 1;
+        let (i, of) = (r.label_index + 1, objects.len());
         println!(
-            "{r} (label of {}, object {n} of {})",
-            a.per_object,
-            objects.len()
+            "{} {i}/{} - object {n} of {of}: {r}",
+            r.object, a.per_object
         );
     })?;
     let table = oracle_labels::LabelingTable {

@@ -302,13 +302,11 @@ impl std::fmt::Display for LabelingTable<'_> {
 }
 
 impl std::fmt::Display for SceneReport {
-    /// One progress line, e.g. `YcbHammer 3/12: seed 2 labeled after 1 try`.
+    /// What happened on the scene, e.g. `seed 2 labeled after 1 try`.
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(
             f,
-            "{} {}: seed {} {} after {} tr{}",
-            self.object,
-            self.label_index + 1,
+            "seed {} {} after {} tr{}",
             self.seed,
             if self.success { "labeled" } else { "skipped" },
             self.tries,

@@ -16,9 +16,6 @@ use super::params::*;
 use super::{convert, groups, shapes};
 use crate::scene::Model;
 use crate::scene::chain::{JointPositions, link_poses};
-
-/// Upper limit of each finger's travel (m); the opening is twice this.
-pub const FINGER_TRAVEL_M: f64 = 0.0425;
 /// The fingers count as blocked once they lag the closing sweep by this much (m).
 const STALL_LAG_M: f64 = 0.003;
 /// The pads' friction wins over an object's lower one.
@@ -38,6 +35,8 @@ pub struct Gripper {
     /// Joint axes in the palm frame.
     axes: [Vector3<f64>; 2],
     pub command: GripperCommand,
+    /// Each finger's travel when fully open (m), from the gripper URDF.
+    travel_m: f64,
     /// Both fingers' servo target (m of travel).
     target_travel_m: f64,
     pub palm_colliders: Vec<ColliderHandle>,
@@ -65,8 +64,10 @@ impl Gripper {
                 .expect("gripper URDF has left/right finger joints")
         };
         let joints_urdf = [index("left_finger_joint"), index("right_finger_joint")];
+        // Each finger's travel from closed to fully open: the URDF's joint limit (the opening is twice it).
+        let travel_m = model.joints[joints_urdf[0]].limits.map_or(0.0, |l| l.upper);
         let mut open = JointPositions::new();
-        open.insert("left_finger_joint".into(), FINGER_TRAVEL_M);
+        open.insert("left_finger_joint".into(), travel_m);
         let poses = link_poses(model, world_from_flange, &open);
 
         let palm = world.insert_body(
@@ -116,11 +117,11 @@ impl Gripper {
             let builder = PrismaticJointBuilder::new(convert::vector(&axis_in_palm))
                 .local_anchor1(convert::vector(&anchor))
                 .local_anchor2(rapier3d::math::Vector::ZERO)
-                .limits([0.0, FINGER_TRAVEL_M as f32])
+                .limits([0.0, travel_m as f32])
                 .motor_model(MotorModel::ForceBased)
                 .contacts_enabled(false)
                 .motor_position(
-                    FINGER_TRAVEL_M as f32,
+                    travel_m as f32,
                     FINGER_SERVO_STIFFNESS,
                     FINGER_SERVO_DAMPING,
                 )
@@ -139,7 +140,8 @@ impl Gripper {
             joints,
             axes,
             command: GripperCommand::Open,
-            target_travel_m: FINGER_TRAVEL_M,
+            target_travel_m: travel_m,
+            travel_m,
             palm_colliders,
             finger_colliders,
             tool_tip_m,
@@ -174,7 +176,7 @@ impl Gripper {
     pub fn control(&mut self, world: &mut PhysicsWorld) {
         let step = FINGER_SPEED_M_S as f64 * DT_S;
         self.target_travel_m = match self.command {
-            GripperCommand::Open => (self.target_travel_m + step).min(FINGER_TRAVEL_M),
+            GripperCommand::Open => (self.target_travel_m + step).min(self.travel_m),
             GripperCommand::Close => (self.target_travel_m - step).max(0.0),
         };
         if self.command == GripperCommand::Open {
@@ -192,7 +194,7 @@ impl Gripper {
             }
         }
         let target_m = if self.squeezing {
-            -FINGER_TRAVEL_M
+            -self.travel_m
         } else {
             self.target_travel_m
         };

@@ -17,7 +17,7 @@ use rapier3d::prelude::{ColliderHandle, PhysicsWorld, RigidBodyBuilder};
 
 use self::arm::Arm;
 use self::gripper::Gripper;
-pub use self::gripper::{FINGER_TRAVEL_M, GripperCommand};
+pub use self::gripper::GripperCommand;
 use self::objects::{SimObject, insert_object, spawn_pose};
 use self::params::*;
 use crate::kinematics::ur5;

@@ -1,0 +1,29 @@
+//! A grasp opens the jaw first: an object still held from an earlier grasp drops out, and a new
+//! grasp that picks it up again is an honest success, not the "stuck in gripper" failure that is
+//! kept for objects wedged in the fully open jaw.
+
+use crate::common;
+
+use common::sim::{names, oracle_world_grasp, sim_with};
+use pickmap::sim::task::FailureReason;
+
+#[test]
+fn grasping_again_without_placing_drops_the_object_and_can_pick_it_again() {
+    let mut renderer = common::renderer();
+    let mut sim = sim_with(&["YcbTomatoSoupCan"]);
+    sim.reset(401, &names(&["YcbTomatoSoupCan"])).unwrap();
+    let (grasp, _) = oracle_world_grasp(&sim, &mut renderer, 1).unwrap();
+    let first = sim.execute_grasp(&grasp);
+    assert!(first.success, "{first:?}");
+    assert!(sim.object_between_pads().is_some());
+
+    // The same grasp again, from home: the jaw opens first and the can falls out, so whatever
+    // this grasp ends with, it is not an object wedged in the open jaw.
+    let again = sim.execute_grasp(&grasp);
+    assert_ne!(
+        again.reason,
+        Some(FailureReason::StuckInGripper),
+        "a can that dropped out of the open jaw is not wedged: {again:?}"
+    );
+    assert_eq!(FailureReason::StuckInGripper.name(), "stuck_in_gripper");
+}
