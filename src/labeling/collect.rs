@@ -276,42 +276,6 @@ fn copy_base(
     Ok(labels)
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn config(extras: usize) -> CollectConfig {
-        CollectConfig {
-            objects: vec!["YcbHammer".into(), "YcbPowerDrill".into()],
-            extra_objects: (0..10).map(|i| format!("Proc{i:03}")).collect(),
-            extras_per_scene: extras,
-            scenes: 1,
-            first_seed: 0,
-            attempts_per_scene: 1,
-            base_dir: None,
-            out_dir: PathBuf::new(),
-        }
-    }
-
-    #[test]
-    fn scene_objects_add_distinct_seeded_extras() {
-        assert_eq!(scene_objects(&config(0), 5), ["YcbHammer", "YcbPowerDrill"]);
-        let a = scene_objects(&config(4), 5);
-        assert_eq!(a.len(), 6);
-        assert_eq!(&a[..2], ["YcbHammer", "YcbPowerDrill"]);
-        let mut extras = a[2..].to_vec();
-        extras.sort();
-        extras.dedup();
-        assert_eq!(extras.len(), 4, "distinct: {a:?}");
-        assert_eq!(a, scene_objects(&config(4), 5), "same seed, same draw");
-        let draws: std::collections::BTreeSet<Vec<String>> =
-            (0..8).map(|seed| scene_objects(&config(4), seed)).collect();
-        assert!(draws.len() >= 6, "seeds draw different extras: {draws:?}");
-        // More extras than there are: all of them.
-        assert_eq!(scene_objects(&config(50), 1).len(), 12);
-    }
-}
-
 /// The objects of a collection run from what the command line names: the requested objects (or the
 /// set's training split without its procedural objects), and, with `extras_per_scene`, every
 /// procedural object of the set as the pool of extras.
@@ -400,5 +364,41 @@ impl std::fmt::Display for CollectReport {
             "objects left in tote 1 after the bins: {left} of {}",
             self.objects_dropped
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn config(extras: usize) -> CollectConfig {
+        CollectConfig {
+            objects: vec!["YcbHammer".into(), "YcbPowerDrill".into()],
+            extra_objects: (0..10).map(|i| format!("Proc{i:03}")).collect(),
+            extras_per_scene: extras,
+            scenes: 1,
+            first_seed: 0,
+            attempts_per_scene: 1,
+            base_dir: None,
+            out_dir: PathBuf::new(),
+        }
+    }
+
+    #[test]
+    fn scene_objects_add_distinct_seeded_extras() {
+        assert_eq!(scene_objects(&config(0), 5), ["YcbHammer", "YcbPowerDrill"]);
+        let a = scene_objects(&config(4), 5);
+        assert_eq!(a.len(), 6);
+        assert_eq!(&a[..2], ["YcbHammer", "YcbPowerDrill"]);
+        let mut extras = a[2..].to_vec();
+        extras.sort();
+        extras.dedup();
+        assert_eq!(extras.len(), 4, "distinct: {a:?}");
+        assert_eq!(a, scene_objects(&config(4), 5), "same seed, same draw");
+        let draws: std::collections::BTreeSet<Vec<String>> =
+            (0..8).map(|seed| scene_objects(&config(4), seed)).collect();
+        assert!(draws.len() >= 6, "seeds draw different extras: {draws:?}");
+        // More extras than there are: all of them.
+        assert_eq!(scene_objects(&config(50), 1).len(), 12);
     }
 }
