@@ -36,8 +36,8 @@ pub fn pick_seed(object_index: usize, attempt_index: usize) -> u64 {
     label_seed(object_index, attempt_index) + PICK_SEED_OFFSET
 }
 
-/// Whether a labeling scene is one of the homework's own (the first [`LABELS_PER_OBJECT`] seeds of
-/// its object), as opposed to a later scene tried after skips.
+/// Whether labeling scene `label_index` of an object is one of the homework's own (its first
+/// `per_object` seeds), as opposed to a later scene tried after skips.
 pub fn is_homework_label_scene(label_index: usize, per_object: usize) -> bool {
     label_index < per_object
 }

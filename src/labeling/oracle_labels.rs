@@ -122,9 +122,9 @@ pub fn label_with_oracle(
         {
             let label_index = labels.count(name);
             let seed = protocol::label_seed(n, scene_index);
+            let homework = protocol::is_homework_label_scene(scene_index, config.per_object);
             scene_index += 1;
             stats.scenes += 1;
-            let homework = protocol::is_homework_label_scene(scene_index - 1, config.per_object);
             let first_before = stats.first_try_successes;
             let (success, tries) = label_scene(
                 sim,
