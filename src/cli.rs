@@ -14,6 +14,7 @@ use crate::learning::model::input::ModelInput;
 use crate::learning::train::SplitPart;
 use crate::render::RendererChoice;
 use crate::scene::ObjectSet;
+use crate::sim::params::{ParamsError, PhysicsParams};
 use crate::util::parse::{at_least_one, pixel_size, positive_rate, window_size};
 
 #[derive(Parser)]
@@ -43,6 +44,8 @@ pub enum Command {
     Bench(BenchCommand),
     /// Print the GPU adapter, the asset folder and the objects of an object set.
     Info(ObjectSetArg),
+    /// Print the physics recipe in effect (the shipped values with any --physics changes) as JSON.
+    Physics(PhysicsArg),
     /// Try one image grasp on a seeded scene and print the outcome.
     Grasp(GraspArgs),
     /// Make grasp labels in the homework format (--headless: the oracle labels them).
@@ -89,6 +92,22 @@ pub struct ObjectSetArg {
     /// Folder of objects in the homework layout (<DIR>/<Name>/model.urdf); default: the shipped set.
     #[arg(long = "object-set", alias = "object_set", value_name = "DIR")]
     pub object_set: Option<PathBuf>,
+}
+
+/// `--physics KEY=VALUE`, on every command that simulates.
+#[derive(Args, Clone, Default)]
+pub struct PhysicsArg {
+    /// Change one physics parameter for this run, e.g. `--physics grip_force_n=80` (repeatable;
+    /// `pickmap physics` prints every parameter with its shipped value).
+    #[arg(long = "physics", value_name = "KEY=VALUE")]
+    pub physics: Vec<String>,
+}
+
+impl PhysicsArg {
+    /// The shipped recipe with these changes.
+    pub fn params(&self) -> Result<PhysicsParams, ParamsError> {
+        PhysicsParams::default().with_overrides(&self.physics)
+    }
 }
 
 impl ObjectSetArg {
@@ -148,6 +167,8 @@ pub enum BenchCommand {
         seed: u64,
         #[command(flatten)]
         set: ObjectSetArg,
+        #[command(flatten)]
+        physics: PhysicsArg,
     },
     /// Median time of one 128x128 observation render + readback (RGB, depth, mask), and of a
     /// 640x480 free view.
@@ -189,6 +210,8 @@ pub struct ClutterArgs {
     pub jobs: Option<usize>,
     #[command(flatten)]
     pub set: ObjectSetArg,
+    #[command(flatten)]
+    pub physics: PhysicsArg,
     /// Objects dropped into every bin (default: every object of the set).
     #[arg(long, num_args = 1.., value_name = "NAME")]
     pub objects: Vec<String>,
@@ -210,6 +233,8 @@ pub struct GraspArgs {
     pub objects: Vec<String>,
     #[command(flatten)]
     pub set: ObjectSetArg,
+    #[command(flatten)]
+    pub physics: PhysicsArg,
     /// Image grasp `x,y,angle_deg` (OpenCV pixels, clockwise degrees); default: the oracle's best on object 1.
     #[arg(long, value_name = "X,Y,ANGLE", allow_hyphen_values = true)]
     pub at: Option<ImageGrasp>,
@@ -228,6 +253,8 @@ pub struct LabelArgs {
     pub objects: Vec<String>,
     #[command(flatten)]
     pub set: ObjectSetArg,
+    #[command(flatten)]
+    pub physics: PhysicsArg,
     /// Labels per object.
     #[arg(long, default_value_t = protocol::LABELS_PER_OBJECT, value_parser = at_least_one)]
     pub per_object: usize,
@@ -246,6 +273,8 @@ pub struct CollectArgs {
     pub objects: Vec<String>,
     #[command(flatten)]
     pub set: ObjectSetArg,
+    #[command(flatten)]
+    pub physics: PhysicsArg,
     /// Bins to empty; scene k has seed first-seed + k.
     #[arg(long, default_value_t = 60, value_parser = at_least_one)]
     pub scenes: usize,
@@ -363,6 +392,8 @@ pub struct EvalArgs {
     pub attempts: usize,
     #[command(flatten)]
     pub set: ObjectSetArg,
+    #[command(flatten)]
+    pub physics: PhysicsArg,
 }
 
 #[derive(Args)]
@@ -378,6 +409,8 @@ pub struct PipelineArgs {
     pub seed: u64,
     #[command(flatten)]
     pub set: ObjectSetArg,
+    #[command(flatten)]
+    pub physics: PhysicsArg,
 }
 
 #[derive(Args, Default)]
@@ -393,6 +426,8 @@ pub struct GuiArgs {
     pub data: PathBuf,
     #[command(flatten)]
     pub set: ObjectSetArg,
+    #[command(flatten)]
+    pub physics: PhysicsArg,
     /// Save a PNG screenshot of the window after --frames frames and close (CI).
     #[arg(long)]
     pub screenshot: Option<PathBuf>,

@@ -20,7 +20,7 @@ use pickmap::policy::PolicySpec;
 use pickmap::render::{RenderDevice, Renderer, RendererChoice};
 use pickmap::scene::ObjectSet;
 use pickmap::scene::object_set::assets_dir;
-use pickmap::sim::Sim;
+use pickmap::sim::{PhysicsParams, Sim};
 use pickmap::util::messages::one_line;
 use pickmap::util::progress::Progress;
 
@@ -69,6 +69,7 @@ fn run(cli: Cli) -> Result<()> {
     };
     let device = || -> Result<RenderDevice> { Ok(RenderDevice::choose(choice)?) };
     let assets = assets_dir();
+    let physics = |arg: &PhysicsArg| arg.params().context("reading --physics");
     let label_gui = |labels: PathBuf, set: ObjectSetArg| GuiArgs {
         labels,
         data: PathBuf::from("data"),
@@ -116,11 +117,19 @@ fn run(cli: Cli) -> Result<()> {
             attempts,
             seed,
             set,
+            physics: changes,
         })) => {
             let set = open_set(&set)?;
             println!(
                 "{}",
-                pickmap::bench::sim::time_physics(device()?, &assets, &set, attempts, seed)?
+                pickmap::bench::sim::time_physics(
+                    device()?,
+                    &assets,
+                    &set,
+                    attempts,
+                    seed,
+                    physics(&changes)?
+                )?
             );
         }
         Some(Command::Bench(BenchCommand::Train {
@@ -137,7 +146,10 @@ fn run(cli: Cli) -> Result<()> {
             };
             println!("{}", pickmap::bench::train::time_training(&config)?);
         }
-        Some(Command::Bench(BenchCommand::Clutter(a))) => bench_clutter(a, &device, &assets)?,
+        Some(Command::Bench(BenchCommand::Clutter(a))) => {
+            let physics = physics(&a.physics)?;
+            bench_clutter(a, &device, &assets, physics)?
+        }
         Some(Command::Info(set)) => {
             println!("assets: {}", assets.display());
             println!("{}", open_set(&set)?.describe()?);
@@ -152,7 +164,7 @@ fn run(cli: Cli) -> Result<()> {
         Some(Command::Grasp(a)) => {
             let set = open_set(&a.set)?;
             let objects = set.resolve(&a.objects)?;
-            let mut sim = Sim::for_objects(&assets, &set, &objects)?;
+            let mut sim = Sim::for_objects(&assets, &set, &objects, physics(&a.physics)?)?;
             let mut renderer = Renderer::new(device()?);
             let config = try_grasp::TryGraspConfig {
                 seed: a.seed,
@@ -166,9 +178,21 @@ fn run(cli: Cli) -> Result<()> {
                 try_grasp::try_grasp(&mut sim, &mut renderer, &config)?
             );
         }
-        Some(Command::Label(a)) if !cli.headless => return gui(label_gui(a.out, a.set), choice),
-        Some(Command::Label(a)) => label(a, device()?, &assets)?,
-        Some(Command::Collect(a)) => collect(a, device()?, &assets)?,
+        Some(Command::Physics(a)) => {
+            println!("{}", serde_json::to_string_pretty(&physics(&a)?)?)
+        }
+        Some(Command::Label(a)) if !cli.headless => {
+            let physics = physics(&a.physics)?;
+            return gui(label_gui(a.out, a.set), choice, physics);
+        }
+        Some(Command::Label(a)) => {
+            let physics = physics(&a.physics)?;
+            label(a, device()?, &assets, physics)?
+        }
+        Some(Command::Collect(a)) => {
+            let physics = physics(&a.physics)?;
+            collect(a, device()?, &assets, physics)?
+        }
         Some(Command::MakeObjects(a)) => {
             let shipped = open_set(&a.set)?;
             let names = pickmap::scene::procedural::write_object_set(
@@ -186,7 +210,10 @@ fn run(cli: Cli) -> Result<()> {
             );
         }
         Some(Command::Train(a)) => train(a)?,
-        Some(Command::Eval(a)) => eval(a, device()?, &assets)?,
+        Some(Command::Eval(a)) => {
+            let physics = physics(&a.physics)?;
+            eval(a, device()?, &assets, physics)?
+        }
         Some(Command::Pipeline(a)) => {
             check_out_dir(&a.out)?;
             let set = open_set(&a.set)?;
@@ -196,13 +223,17 @@ fn run(cli: Cli) -> Result<()> {
                 out_dir: a.out,
                 quick: a.quick,
                 seed: a.seed,
+                physics: physics(&a.physics)?,
             };
             let report = pipeline::run_pipeline(&assets, &set, &mut renderer, &config, |line| {
                 println!("[{:6.0} s] {line}", start.elapsed().as_secs_f64())
             })?;
             println!("wrote {}", report.report_path.display());
         }
-        Some(Command::Gui(a)) => return gui(a, choice),
+        Some(Command::Gui(a)) => {
+            let physics = physics(&a.physics)?;
+            return gui(a, choice, physics);
+        }
         Some(Command::CheckPeaks {
             checkpoint,
             labels,
@@ -231,6 +262,7 @@ fn run(cli: Cli) -> Result<()> {
             return gui(
                 label_gui(PathBuf::from("data/labels"), ObjectSetArg::default()),
                 choice,
+                PhysicsParams::default(),
             );
         }
     }
@@ -241,6 +273,7 @@ fn bench_clutter(
     a: ClutterArgs,
     device: &dyn Fn() -> Result<RenderDevice>,
     assets: &Path,
+    physics: PhysicsParams,
 ) -> Result<()> {
     check_out_dir(&a.out)?;
     let set = open_set(&a.set)?;
@@ -264,6 +297,7 @@ fn bench_clutter(
         object_set: set.dir.clone(),
         out_dir: a.out.clone(),
         command_line: command_line(),
+        physics,
     };
     // Everything that can be wrong is said before the first bin (and before the GPU starts).
     config.validate()?;
@@ -298,12 +332,17 @@ fn bench_clutter(
     Ok(())
 }
 
-fn collect(a: CollectArgs, device: RenderDevice, assets: &Path) -> Result<()> {
+fn collect(
+    a: CollectArgs,
+    device: RenderDevice,
+    assets: &Path,
+    physics: PhysicsParams,
+) -> Result<()> {
     check_out_dir(&a.out)?;
     let set = open_set(&a.set)?;
     let (objects, extra_objects) = collect::collect_objects(&set, &a.objects, a.extras_per_scene)?;
     let all: Vec<String> = objects.iter().chain(&extra_objects).cloned().collect();
-    let mut sim = Sim::for_objects(assets, &set, &all)?;
+    let mut sim = Sim::for_objects(assets, &set, &all, physics)?;
     let mut renderer = Renderer::new(device);
     let config = collect::CollectConfig {
         objects,
@@ -331,11 +370,11 @@ fn collect(a: CollectArgs, device: RenderDevice, assets: &Path) -> Result<()> {
     Ok(())
 }
 
-fn label(a: LabelArgs, device: RenderDevice, assets: &Path) -> Result<()> {
+fn label(a: LabelArgs, device: RenderDevice, assets: &Path, physics: PhysicsParams) -> Result<()> {
     check_out_dir(&a.out)?;
     let set = open_set(&a.set)?;
     let objects = set.resolve_or_training(&a.objects)?;
-    let mut sim = Sim::for_objects(assets, &set, &objects)?;
+    let mut sim = Sim::for_objects(assets, &set, &objects, physics)?;
     let mut renderer = Renderer::new(device);
     let config = oracle_labels::LabelingConfig {
         objects: objects.clone(),
@@ -363,7 +402,7 @@ fn label(a: LabelArgs, device: RenderDevice, assets: &Path) -> Result<()> {
     Ok(())
 }
 
-fn eval(a: EvalArgs, device: RenderDevice, assets: &Path) -> Result<()> {
+fn eval(a: EvalArgs, device: RenderDevice, assets: &Path, physics: PhysicsParams) -> Result<()> {
     if let Some(out) = &a.out {
         check_out_dir(out)?;
     }
@@ -387,7 +426,7 @@ fn eval(a: EvalArgs, device: RenderDevice, assets: &Path) -> Result<()> {
         checkpoint: spec.checkpoint().map(PathBuf::from),
         command_line: command_line(),
     };
-    let mut sim = Sim::for_objects(assets, &set, &objects)?;
+    let mut sim = Sim::for_objects(assets, &set, &objects, physics)?;
     let mut renderer = Renderer::new(device);
     let print_attempt = &mut |r: &pickmap::evaluation::tasks::AttemptRecord, _: &Sim| {
         println!("attempt {}", r.summary_line())
@@ -476,7 +515,7 @@ fn train(a: TrainArgs) -> Result<()> {
     Ok(())
 }
 
-fn gui(a: GuiArgs, choice: RendererChoice) -> Result<()> {
+fn gui(a: GuiArgs, choice: RendererChoice, physics: PhysicsParams) -> Result<()> {
     use pickmap::gui::AppOptions;
     // A scripted run (screenshot or frame times) neither reads nor changes the remembered layout.
     let scripted = a.screenshot.is_some() || a.frame_times.is_some();
@@ -492,6 +531,7 @@ fn gui(a: GuiArgs, choice: RendererChoice) -> Result<()> {
         window_size: a.window_size,
         state_file: (!scripted).then(pickmap::gui::window_state_path).flatten(),
         cpu_renderer: choice == RendererChoice::Cpu,
+        physics,
         ..AppOptions::new(a.mode, a.labels, a.data)
     })
     .map_err(|e| anyhow::anyhow!("the desktop app failed: {e} (no display? use --headless subcommands, or run under xvfb-run)"))

@@ -35,9 +35,10 @@ pub fn time_physics(
     set: &ObjectSet,
     attempts: usize,
     seed: u64,
+    physics: crate::sim::PhysicsParams,
 ) -> Result<SimTimings, BenchError> {
     let names = set.names.clone();
-    let mut sim = Sim::for_objects(assets, set, &names)?;
+    let mut sim = Sim::for_objects(assets, set, &names, physics)?;
     let start = Instant::now();
     sim.reset(seed, &names)?;
     let (spawn_s, spawn_steps) = (start.elapsed().as_secs_f64(), sim.steps());

@@ -25,6 +25,8 @@ pub struct PipelineConfig {
     pub out_dir: PathBuf,
     pub quick: bool,
     pub seed: u64,
+    /// The physics recipe of every simulated step.
+    pub physics: crate::sim::PhysicsParams,
 }
 
 /// Affordance epochs of the quick pipeline: with the homework protocol (Adam 1e-3, augmentation,
@@ -137,7 +139,7 @@ pub fn run_pipeline(
         .iter()
         .map(|n| set.load(n))
         .collect::<Result<_, _>>()?;
-    let mut sim = Sim::new(Workcell::load(assets)?, models)?;
+    let mut sim = Sim::with_physics(Workcell::load(assets)?, models, config.physics.clone())?;
     let training = set.names_in(Split::Train)?;
     let testing = set.names_in(Split::Test)?;
 

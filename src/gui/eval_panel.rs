@@ -24,7 +24,7 @@ use crate::learning::model::IMPROVED_MODEL;
 use crate::policy::PolicySpec;
 use crate::render::{RenderDevice, Renderer};
 use crate::scene::{ObjectSet, SceneSnapshot};
-use crate::sim::Sim;
+use crate::sim::{PhysicsParams, Sim};
 use crate::util::background::spawn_low_priority;
 
 enum Message {
@@ -95,6 +95,8 @@ pub struct EvalPanel {
     device: Arc<RenderDevice>,
     data_dir: PathBuf,
     object_set: Option<PathBuf>,
+    /// The physics recipe of every evaluation run from here.
+    physics: PhysicsParams,
     /// "affordance", "affordance_improved", "action_regression" or "random".
     pub model: String,
     pub task: EvalTask,
@@ -127,11 +129,17 @@ pub struct EvalPanel {
 }
 
 impl EvalPanel {
-    pub fn new(device: Arc<RenderDevice>, data_dir: PathBuf, object_set: Option<PathBuf>) -> Self {
+    pub fn new(
+        device: Arc<RenderDevice>,
+        data_dir: PathBuf,
+        object_set: Option<PathBuf>,
+        physics: PhysicsParams,
+    ) -> Self {
         Self {
             device: device.clone(),
             data_dir,
             object_set,
+            physics,
             model: "affordance".into(),
             task: EvalTask::PickTraining,
             seed: EMPTY_BIN_SEED,
@@ -188,6 +196,7 @@ impl EvalPanel {
             self.n_past_actions,
         );
         let (checkpoint_choice, speed) = (self.checkpoint.clone(), self.speed.clone());
+        let physics = self.physics.clone();
         let (data_dir, set_dir) = (
             self.data_dir.clone(),
             self.object_set
@@ -212,9 +221,13 @@ impl EvalPanel {
                 }
                 let checkpoint = spec.checkpoint().map(PathBuf::from);
                 let mut policy = spec.build(n_past, seed).map_err(|e| e.to_string())?;
-                let mut sim =
-                    Sim::for_objects(&crate::scene::object_set::assets_dir(), &set, &objects)
-                        .map_err(|e| e.to_string())?;
+                let mut sim = Sim::for_objects(
+                    &crate::scene::object_set::assets_dir(),
+                    &set,
+                    &objects,
+                    physics,
+                )
+                .map_err(|e| e.to_string())?;
                 let mut renderer = Renderer::new((*device).clone());
                 let config = EvalConfig {
                     task,

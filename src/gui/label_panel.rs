@@ -19,7 +19,7 @@ use crate::learning::model::{ModelKind, Net};
 use crate::render::{RenderDevice, Renderer};
 use crate::scene::object_set::Split;
 use crate::scene::{ObjectSet, Workcell};
-use crate::sim::Sim;
+use crate::sim::{PhysicsParams, Sim};
 use crate::util::background::spawn_low_priority;
 use crate::vision::colormap::{strip_maximum, viridis_image};
 use crate::vision::overlay::{heatmap_in_camera_frame, heatmap_over_camera};
@@ -102,8 +102,9 @@ impl LabelPanel {
         labels_dir: PathBuf,
         data_dir: PathBuf,
         object_set: Option<PathBuf>,
+        physics: PhysicsParams,
     ) -> Self {
-        let (session, error) = match open_session(&device, labels_dir, object_set) {
+        let (session, error) = match open_session(&device, labels_dir, object_set, physics) {
             Ok(s) => (Some(s), None),
             Err(e) => (None, Some(e)),
         };
@@ -850,6 +851,7 @@ fn open_session(
     device: &RenderDevice,
     labels_dir: PathBuf,
     object_set: Option<PathBuf>,
+    physics: PhysicsParams,
 ) -> Result<LabelSession, String> {
     let dir = object_set.unwrap_or_else(ObjectSet::default_dir);
     let set = ObjectSet::open(&dir).map_err(|e| e.to_string())?;
@@ -861,7 +863,7 @@ fn open_session(
         .map_err(|e| e.to_string())?;
     let workcell =
         Workcell::load(&crate::scene::object_set::assets_dir()).map_err(|e| e.to_string())?;
-    let sim = Sim::new(workcell, models).map_err(|e| e.to_string())?;
+    let sim = Sim::with_physics(workcell, models, physics).map_err(|e| e.to_string())?;
     let renderer = Renderer::new(device.clone());
     LabelSession::new(
         sim,

@@ -78,6 +78,8 @@ pub struct AppOptions {
     /// Draw the camera images and scene views with the CPU rasteriser instead of eframe's wgpu
     /// device (the window itself is still painted by wgpu).
     pub cpu_renderer: bool,
+    /// The physics recipe of the label and eval panels' simulations.
+    pub physics: crate::sim::PhysicsParams,
 }
 
 impl AppOptions {
@@ -98,6 +100,7 @@ impl AppOptions {
             window_size: None,
             state_file: None,
             cpu_renderer: false,
+            physics: Default::default(),
         }
     }
 }
@@ -138,9 +141,15 @@ impl App {
                 options.labels_dir.clone(),
                 options.data_dir.clone(),
                 options.object_set.clone(),
+                options.physics.clone(),
             ),
             train: TrainPanel::new(options.labels_dir.clone(), options.data_dir.clone()),
-            eval: EvalPanel::new(device, options.data_dir.clone(), options.object_set.clone()),
+            eval: EvalPanel::new(
+                device,
+                options.data_dir.clone(),
+                options.object_set.clone(),
+                options.physics.clone(),
+            ),
             dataset: DatasetPanel::new(options.labels_dir.clone()),
             state: WindowState::default(),
             options,

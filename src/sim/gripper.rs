@@ -8,16 +8,12 @@ use rapier3d::prelude::{
     PhysicsWorld, PrismaticJointBuilder, RigidBodyBuilder, RigidBodyHandle,
 };
 
-use super::hold::{
-    ATTACH_FORCE_FRACTION, Hold, HoldLimits, PadSqueeze, RELEASE_FORCE_N, measure_squeeze,
-};
+use super::hold::{Hold, HoldLimits, PadSqueeze, measure_squeeze};
 use super::objects::SimObject;
-use super::params::*;
+use super::params::PhysicsParams;
 use super::{convert, groups, shapes};
 use crate::scene::Model;
 use crate::scene::chain::{JointPositions, link_poses};
-/// The fingers count as blocked once they lag the closing sweep by this much (m).
-const STALL_LAG_M: f64 = 0.003;
 /// The pads' friction wins over an object's lower one.
 const PAD_COMBINE_RULE: CoefficientCombineRule = CoefficientCombineRule::Max;
 
@@ -49,6 +45,7 @@ pub struct Gripper {
     hold: Option<Hold>,
     /// Closing and blocked: the fingers push with the force limit.
     squeezing: bool,
+    physics: PhysicsParams,
 }
 
 impl Gripper {
@@ -57,6 +54,7 @@ impl Gripper {
         world: &mut PhysicsWorld,
         model: &Model,
         world_from_flange: &Isometry3<f64>,
+        physics: &PhysicsParams,
     ) -> Self {
         let index = |name: &str| {
             model
@@ -90,7 +88,7 @@ impl Gripper {
         let pad_friction = model.links[model.joints[joints_urdf[0]].child]
             .contact
             .lateral_friction
-            .unwrap_or(PAD_FRICTION);
+            .unwrap_or(physics.pad_friction);
         for (k, &j) in joints_urdf.iter().enumerate() {
             let joint = &model.joints[j];
             let link = joint.child;
@@ -101,7 +99,7 @@ impl Gripper {
             );
             for c in shapes::colliders_with_mass(
                 &shapes::link_shapes(&model.links[link]),
-                FINGER_MASS_KG,
+                physics.finger_mass_kg,
                 pad_friction,
                 0.0,
             ) {
@@ -122,10 +120,10 @@ impl Gripper {
                 .contacts_enabled(false)
                 .motor_position(
                     travel_m as f32,
-                    FINGER_SERVO_STIFFNESS,
-                    FINGER_SERVO_DAMPING,
+                    physics.finger_servo_stiffness_n_m,
+                    physics.finger_servo_damping_n_s_m,
                 )
-                .motor_max_force(GRIP_FORCE_N);
+                .motor_max_force(physics.grip_force_n);
             joints[k] = world.insert_impulse_joint(palm, body, builder);
             fingers[k] = body;
         }
@@ -148,6 +146,7 @@ impl Gripper {
             pad_friction,
             hold: None,
             squeezing: false,
+            physics: physics.clone(),
         }
     }
 
@@ -174,7 +173,7 @@ impl Gripper {
     /// 2F-85's linkage does, so the grip is centred on the tool (the first finger to touch pushes the
     /// object to the middle). Opening ends any hold.
     pub fn control(&mut self, world: &mut PhysicsWorld) {
-        let step = FINGER_SPEED_M_S as f64 * DT_S;
+        let step = self.physics.finger_speed_m_s as f64 * self.physics.dt_s;
         self.target_travel_m = match self.command {
             GripperCommand::Open => (self.target_travel_m + step).min(self.travel_m),
             GripperCommand::Close => (self.target_travel_m - step).max(0.0),
@@ -190,7 +189,8 @@ impl Gripper {
         match self.command {
             GripperCommand::Open => self.squeezing = false,
             GripperCommand::Close => {
-                self.squeezing |= self.target_travel_m < mean_travel_m - STALL_LAG_M;
+                self.squeezing |=
+                    self.target_travel_m < mean_travel_m - self.physics.finger_stall_lag_m;
             }
         }
         let target_m = if self.squeezing {
@@ -203,8 +203,8 @@ impl Gripper {
                 j.data.set_motor_position(
                     JointAxis::LinX,
                     target_m as f32,
-                    FINGER_SERVO_STIFFNESS,
-                    FINGER_SERVO_DAMPING,
+                    self.physics.finger_servo_stiffness_n_m,
+                    self.physics.finger_servo_damping_n_s_m,
                 );
             }
         }
@@ -225,12 +225,13 @@ impl Gripper {
         });
         let difference_m = travel_m[0] - travel_m[1];
         let difference_m_s = speed[0] - speed[1];
-        let force_n = LINKAGE_STIFFNESS_N_M * difference_m + LINKAGE_DAMPING_N_S_M * difference_m_s;
+        let force_n = self.physics.linkage_stiffness_n_m * difference_m
+            + self.physics.linkage_damping_n_s_m * difference_m_s;
         for (k, sign) in [(0, -1.0), (1, 1.0)] {
             let direction = palm_rotation * self.axes[k];
             if let Some(b) = world.bodies.get_mut(self.fingers[k]) {
                 b.apply_impulse(
-                    convert::vector(&(direction * (sign * force_n * DT_S))),
+                    convert::vector(&(direction * (sign * force_n * self.physics.dt_s))),
                     true,
                 );
             }
@@ -253,7 +254,7 @@ impl Gripper {
             &self.finger_colliders,
             &object.colliders,
             &self.closing_axis(world),
-            DT_S,
+            self.physics.dt_s,
         )
     }
 
@@ -266,8 +267,8 @@ impl Gripper {
                 .get(hold.object)
                 .map(|o| self.squeeze(world, o))
                 .unwrap_or_default();
-            if squeeze.both_at_least(RELEASE_FORCE_N) {
-                hold.update(world, self.palm, &squeeze, opening_m, DT_S);
+            if squeeze.both_at_least(self.physics.hold_release_force_n) {
+                hold.update(world, self.palm, &squeeze, opening_m, self.physics.dt_s);
             } else {
                 tracing::debug!(
                     object = hold.object,
@@ -281,7 +282,7 @@ impl Gripper {
         if self.command != GripperCommand::Close {
             return;
         }
-        let attach_n = ATTACH_FORCE_FRACTION * GRIP_FORCE_N as f64;
+        let attach_n = self.physics.hold_attach_force_fraction * self.physics.grip_force_n as f64;
         // Only bodies the first finger touches can be squeezed by both.
         let touched: Vec<RigidBodyHandle> = self.finger_colliders[0]
             .iter()

@@ -16,10 +16,6 @@ use rapier3d::prelude::{
 
 use super::convert;
 
-/// Each pad must press the object with at least this share of the grip force before a hold forms.
-pub const ATTACH_FORCE_FRACTION: f64 = 0.5;
-/// Below this pad force (N) on either side the object is no longer squeezed and the hold ends.
-pub const RELEASE_FORCE_N: f64 = 1.0;
 /// Contact points are a patch's extremes; the mean lever arm of a uniform pressure over the patch
 /// is about this share of theirs (a disc 2/3, a line 1/2, a square about 0.54).
 const MEAN_LEVER_FRACTION: f64 = 0.6;

@@ -19,7 +19,7 @@ use self::arm::Arm;
 use self::gripper::Gripper;
 pub use self::gripper::GripperCommand;
 use self::objects::{SimObject, insert_object, spawn_pose};
-use self::params::*;
+pub use self::params::PhysicsParams;
 use crate::kinematics::ur5;
 use crate::scene::chain::{JointPositions, link_poses};
 use crate::scene::snapshot::BACKGROUND_MASK_ID;
@@ -66,27 +66,29 @@ pub struct Sim {
     steps: u64,
     /// Which objects lay outside both totes when [`Sim::objects_crossing_tote_bounds`] last looked.
     outside_totes: Vec<bool>,
+    physics: PhysicsParams,
 }
 
-fn new_world() -> PhysicsWorld {
+fn new_world(physics: &PhysicsParams) -> PhysicsWorld {
     let mut world = PhysicsWorld::new();
     world.gravity = rapier3d::math::Vector::new(0.0, 0.0, -9.81);
     let p = &mut world.integration_parameters;
-    p.dt = DT_S as f32;
-    p.num_solver_iterations = SOLVER_ITERATIONS;
+    p.dt = physics.dt_s as f32;
+    p.num_solver_iterations = physics.solver_iterations;
     // Stale recycled contacts let pads sink or stick.
     p.contact_recycling = false;
-    p.contact_softness.natural_frequency = CONTACT_NATURAL_FREQUENCY_HZ;
+    p.contact_softness.natural_frequency = physics.contact_natural_frequency_hz;
     world
 }
 
 impl Sim {
     /// A simulator over the workcell in `assets` that can spawn the objects `names` of `set` (each
-    /// loaded once, however often it is named).
+    /// loaded once, however often it is named), with the physics recipe `physics`.
     pub fn for_objects(
         assets: &std::path::Path,
         set: &crate::scene::ObjectSet,
         names: &[String],
+        physics: PhysicsParams,
     ) -> Result<Self, SimError> {
         let workcell = Workcell::load(assets)?;
         let mut models: Vec<Model> = Vec::new();
@@ -95,16 +97,26 @@ impl Sim {
                 models.push(set.load(name)?);
             }
         }
-        Self::new(workcell, models)
+        Self::with_physics(workcell, models, physics)
     }
 
-    /// A simulator over `workcell` that can spawn any of `models` (objects, by their URDF name).
+    /// A simulator over `workcell` that can spawn any of `models` (objects, by their URDF name),
+    /// with the shipped physics recipe.
     pub fn new(workcell: Workcell, models: Vec<Model>) -> Result<Self, SimError> {
+        Self::with_physics(workcell, models, PhysicsParams::default())
+    }
+
+    /// [`Sim::new`] with the physics recipe `physics`.
+    pub fn with_physics(
+        workcell: Workcell,
+        models: Vec<Model>,
+        physics: PhysicsParams,
+    ) -> Result<Self, SimError> {
         let flange_link = workcell
             .robot
             .link_index(ur5::FLANGE_LINK)
             .ok_or_else(|| SimError::MissingLink(ur5::FLANGE_LINK.into()))?;
-        let (world, arm, gripper) = Self::build_static(&workcell, flange_link);
+        let (world, arm, gripper) = Self::build_static(&workcell, flange_link, &physics);
         Ok(Self {
             world,
             workcell,
@@ -115,11 +127,21 @@ impl Sim {
             flange_link,
             steps: 0,
             outside_totes: Vec::new(),
+            physics,
         })
     }
 
-    fn build_static(workcell: &Workcell, flange_link: usize) -> (PhysicsWorld, Arm, Gripper) {
-        let mut world = new_world();
+    /// The physics recipe this simulator runs.
+    pub fn physics(&self) -> &PhysicsParams {
+        &self.physics
+    }
+
+    fn build_static(
+        workcell: &Workcell,
+        flange_link: usize,
+        physics: &PhysicsParams,
+    ) -> (PhysicsWorld, Arm, Gripper) {
+        let mut world = new_world(physics);
         let none = JointPositions::new();
         let mut fixed = |model: &Model, pose: Isometry3<f64>| {
             let poses = link_poses(model, &pose, &none);
@@ -152,7 +174,7 @@ impl Sim {
             &Isometry3::identity(),
             &crate::scene::workcell::arm_positions(&ur5::HOME_JOINTS_RAD),
         )[flange_link];
-        let gripper = Gripper::build(&mut world, &workcell.gripper, &flange);
+        let gripper = Gripper::build(&mut world, &workcell.gripper, &flange, physics);
         (world, arm, gripper)
     }
 
@@ -175,7 +197,8 @@ impl Sim {
                 })?;
             indices.push(i);
         }
-        let (world, arm, gripper) = Self::build_static(&self.workcell, self.flange_link);
+        let (world, arm, gripper) =
+            Self::build_static(&self.workcell, self.flange_link, &self.physics);
         (self.world, self.arm, self.gripper) = (world, arm, gripper);
         self.objects.clear();
         self.outside_totes.clear();
@@ -183,7 +206,12 @@ impl Sim {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         for (k, &model) in indices.iter().enumerate() {
             let pose = spawn_pose(&mut rng);
-            let (body, colliders) = insert_object(&mut self.world, &self.models[model], &pose);
+            let (body, colliders) = insert_object(
+                &mut self.world,
+                &self.models[model],
+                &pose,
+                self.physics.object_angular_damping_per_s,
+            );
             self.objects.push(SimObject {
                 name: self.models[model].name.clone(),
                 mask_id: k as u32 + 1,
@@ -191,10 +219,10 @@ impl Sim {
                 colliders,
                 model,
             });
-            self.settle(SETTLE_ONE_MAX_S);
+            self.settle(self.physics.settle_one_max_s);
             self.redrop_objects_out_of_tote(&mut rng);
         }
-        self.settle(SETTLE_ALL_MAX_S);
+        self.settle(self.physics.settle_all_max_s);
         self.redrop_objects_out_of_tote(&mut rng);
         let never_rested: Vec<String> = self
             .objects
@@ -225,7 +253,7 @@ impl Sim {
     /// Drops again, from fresh spawn poses, any object that bounced out of tote 1 while spawning, so
     /// a bin starts with every object in the tote and "lost" counts only what the robot did.
     fn redrop_objects_out_of_tote(&mut self, rng: &mut ChaCha8Rng) {
-        for _ in 0..MAX_SPAWN_REDROPS {
+        for _ in 0..self.physics.max_spawn_redrops {
             let out: Vec<usize> = (0..self.objects.len())
                 .filter(|&i| !Tote::One.contains(&self.object_position(&self.objects[i])))
                 .collect();
@@ -240,7 +268,7 @@ impl Sim {
                     b.set_linvel(Default::default(), true);
                     b.set_angvel(Default::default(), true);
                 }
-                self.settle(SETTLE_ONE_MAX_S);
+                self.settle(self.physics.settle_one_max_s);
             }
         }
     }
@@ -258,14 +286,15 @@ impl Sim {
             return true;
         };
         b.is_sleeping()
-            || (b.linvel().length() as f64) < REST_LINEAR_M_S
-                && (b.angvel().length() as f64) < REST_ANGULAR_RAD_S
+            || (b.linvel().length() as f64) < self.physics.rest_linear_m_s
+                && (b.angvel().length() as f64) < self.physics.rest_angular_rad_s
     }
 
     /// Steps until every object is at rest for a short while; false if `max_s` ran out first.
     pub fn settle(&mut self, max_s: f64) -> bool {
-        let max_steps = (max_s / DT_S).ceil() as u64;
-        let needed = (0.1 / DT_S) as u32; // at rest for 0.1 s
+        let dt_s = self.physics.dt_s;
+        let max_steps = (max_s / dt_s).ceil() as u64;
+        let needed = (0.1 / dt_s) as u32; // at rest for 0.1 s
         let mut calm = 0;
         for _ in 0..max_steps {
             self.step();
@@ -330,7 +359,7 @@ impl Sim {
     }
 
     pub fn time_s(&self) -> f64 {
-        self.steps as f64 * DT_S
+        self.steps as f64 * self.physics.dt_s
     }
 
     pub fn objects(&self) -> &[SimObject] {
@@ -525,7 +554,7 @@ impl Sim {
                 }
             }
         }
-        impulse_z / DT_S
+        impulse_z / self.physics.dt_s
     }
 
     /// Whether the palm or an arm link touches an object (a collision during a move).
@@ -546,7 +575,7 @@ impl Sim {
 
     /// What presses which object down, and where: one line per robot part and object, with the
     /// vertical force (N) and the highest solver contact point (world z, m). For debugging descents
-    /// stopped by [`params::DESCENT_FORCE_LIMIT_N`].
+    /// stopped by [`PhysicsParams::descent_force_limit_n`].
     pub fn vertical_push_report(&self) -> String {
         let parts = (self.arm.colliders.iter().map(|&c| ("arm".to_string(), c)))
             .chain(
@@ -570,7 +599,7 @@ impl Sim {
                 let Some(o) = self.objects.iter().find(|o| o.colliders.contains(&other)) else {
                     continue;
                 };
-                let push_n = convert::to_vector3(pair.total_impulse()).z.abs() / DT_S;
+                let push_n = convert::to_vector3(pair.total_impulse()).z.abs() / self.physics.dt_s;
                 if push_n < 1.0 {
                     continue;
                 }

@@ -5,7 +5,6 @@ use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 use rapier3d::prelude::{ColliderHandle, PhysicsWorld, RigidBodyBuilder, RigidBodyHandle};
 
-use super::params::OBJECT_ANGULAR_DAMPING;
 use super::{convert, groups, shapes};
 use crate::scene::Model;
 use crate::scene::workcell::{SPAWN_X_M, SPAWN_Y_M};
@@ -45,6 +44,7 @@ pub fn insert_object(
     world: &mut PhysicsWorld,
     model: &Model,
     pose: &Isometry3<f64>,
+    angular_damping_per_s: f32,
 ) -> (RigidBodyHandle, Vec<ColliderHandle>) {
     let link = &model.links[model.root];
     // Rapier has no rolling resistance: a little angular damping stops cans rolling forever.
@@ -52,7 +52,7 @@ pub fn insert_object(
         RigidBodyBuilder::dynamic()
             .pose(convert::pose(pose))
             .ccd_enabled(true)
-            .angular_damping(OBJECT_ANGULAR_DAMPING),
+            .angular_damping(angular_damping_per_s),
     );
     let mass = model.mass_kg().max(0.01);
     let friction = link.contact.lateral_friction.unwrap_or(0.8);

@@ -1,46 +1,290 @@
-//! The physics recipe (docs/ARCHITECTURE.md) as named constants: several rapier defaults silently
-//! break grasping.
+//! The physics recipe as one struct, like rapier's `IntegrationParameters`: every number the
+//! simulation tunes, with its unit and why it has the value it has. Several rapier defaults
+//! silently break grasping (docs/ARCHITECTURE.md, "Physics recipe").
+//!
+//! `Default` is the shipped recipe; [`PhysicsParams::set`] changes one field by name at run time
+//! (`pickmap --physics grip_force_n=80 ...`), so a sweep needs no rebuild.
 
-/// Physics step (s).
-pub const DT_S: f64 = 1.0 / 240.0;
-/// Solver iterations per step (8 jitters less than 4).
-pub const SOLVER_ITERATIONS: usize = 8;
-/// Contact softness natural frequency (Hz); rapier's default 30 lets light fingers punch through.
-pub const CONTACT_NATURAL_FREQUENCY_HZ: f32 = 100.0;
-/// Pad friction where the gripper URDF gives none (combined with Max); object friction comes from each URDF (0.8 for ours).
-pub const PAD_FRICTION: f64 = 1.0;
-/// Finger mass (kg).
-pub const FINGER_MASS_KG: f64 = 0.2;
-/// Closing speed of the finger motor (m/s).
-pub const FINGER_SPEED_M_S: f32 = 0.1;
-/// Grip-force limit of each finger's motor (N).
-pub const GRIP_FORCE_N: f32 = 100.0;
-/// Joint speed and acceleration limits of arm moves (rad/s, rad/s^2).
-pub const JOINT_SPEED_RAD_S: f64 = 3.0;
-pub const JOINT_ACCELERATION_RAD_S2: f64 = 10.0;
-/// Straight-line tool moves (descend, lift): speed (m/s) and acceleration (m/s^2).
-pub const LINEAR_SPEED_M_S: f64 = 1.0;
-pub const LINEAR_ACCELERATION_M_S2: f64 = 4.0;
-/// The descent stops where the hand presses objects down harder than this (N), as the UR5's force
-/// limit stops the arm: a kinematic arm would otherwise drive an object into the floor.
-pub const DESCENT_FORCE_LIMIT_N: f64 = 150.0;
-/// An object is at rest below these speeds (m/s, rad/s).
-pub const REST_LINEAR_M_S: f64 = 0.01;
-pub const REST_ANGULAR_RAD_S: f64 = 0.1;
-/// How many times spawning drops again an object that bounced out of tote 1.
-pub const MAX_SPAWN_REDROPS: usize = 3;
-/// Longest settling of one dropped object, and of the whole pile, before a warning (s).
-pub const SETTLE_ONE_MAX_S: f64 = 3.0;
-pub const SETTLE_ALL_MAX_S: f64 = 5.0;
-/// Linkage between the fingers' travels (N/m, N s/m): explicit forces, so the stiffness stays well
-/// inside what a 0.2 kg finger at 1/240 s integrates stably.
-pub const LINKAGE_STIFFNESS_N_M: f64 = 5_000.0;
-pub const LINKAGE_DAMPING_N_S_M: f64 = 40.0;
-/// Finger position servo (N/m, N s/m); with the force limit it closes at a bounded speed and grips at GRIP_FORCE_N.
-pub const FINGER_SERVO_STIFFNESS: f32 = 50_000.0;
-pub const FINGER_SERVO_DAMPING: f32 = 100.0;
-/// Joint speed and acceleration while carrying an object to tote 2 (rad/s, rad/s^2).
-pub const CARRY_SPEED_RAD_S: f64 = 1.5;
-pub const CARRY_ACCELERATION_RAD_S2: f64 = 1.5;
-/// Angular damping of objects (1/s), standing in for rolling resistance.
-pub const OBJECT_ANGULAR_DAMPING: f32 = 2.0;
+use serde::{Deserialize, Serialize};
+
+/// Every tunable of the simulation. Field names are the keys of `--physics KEY=VALUE`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PhysicsParams {
+    /// Physics step (s): 1/240 s, PyBullet's default and the homework's.
+    pub dt_s: f64,
+    /// Solver iterations per step: 8 jitters less than rapier's 4.
+    pub solver_iterations: usize,
+    /// Contact softness natural frequency (Hz); rapier's default 30 lets light fingers punch through.
+    pub contact_natural_frequency_hz: f32,
+    /// Pad friction where the gripper URDF gives none (combined with Max); object friction comes
+    /// from each URDF (0.8 for ours).
+    pub pad_friction: f64,
+    /// Mass of each finger (kg).
+    pub finger_mass_kg: f64,
+    /// Closing and opening speed of the fingers' servo target (m/s).
+    pub finger_speed_m_s: f32,
+    /// Grip-force limit of each finger's motor (N).
+    pub grip_force_n: f32,
+    /// Finger position servo stiffness (N/m); with the force limit it closes at a bounded speed
+    /// and grips at `grip_force_n`.
+    pub finger_servo_stiffness_n_m: f32,
+    /// Finger position servo damping (N s/m).
+    pub finger_servo_damping_n_s_m: f32,
+    /// The fingers count as blocked once they lag the closing sweep by this much (m).
+    pub finger_stall_lag_m: f64,
+    /// Linkage between the two fingers' travels (N/m): explicit forces, so the stiffness stays well
+    /// inside what a 0.2 kg finger at 1/240 s integrates stably.
+    pub linkage_stiffness_n_m: f64,
+    /// Damping of the linkage (N s/m).
+    pub linkage_damping_n_s_m: f64,
+    /// Each pad must press the object with at least this share of the grip force before the
+    /// friction hold forms (1).
+    pub hold_attach_force_fraction: f64,
+    /// Below this pad force on either side the object is no longer squeezed and the hold ends (N).
+    pub hold_release_force_n: f64,
+    /// Joint speed limit of arm moves without a load (rad/s).
+    pub joint_speed_rad_s: f64,
+    /// Joint acceleration limit of arm moves without a load (rad/s^2).
+    pub joint_acceleration_rad_s2: f64,
+    /// Joint speed while carrying an object to tote 2 (rad/s): gentler, so long objects held
+    /// off-centre do not swing out.
+    pub carry_speed_rad_s: f64,
+    /// Joint acceleration while carrying (rad/s^2).
+    pub carry_acceleration_rad_s2: f64,
+    /// Speed of the straight tool moves, descent and lift (m/s).
+    pub linear_speed_m_s: f64,
+    /// Acceleration of the straight tool moves (m/s^2).
+    pub linear_acceleration_m_s2: f64,
+    /// The descent stops where the hand presses objects down harder than this (N), as the UR5's
+    /// force limit stops the arm: a kinematic arm would otherwise drive an object into the floor.
+    pub descent_force_limit_n: f64,
+    /// Angular damping of objects (1/s), standing in for rolling resistance.
+    pub object_angular_damping_per_s: f32,
+    /// An object is at rest below this speed (m/s).
+    pub rest_linear_m_s: f64,
+    /// An object is at rest below this angular speed (rad/s).
+    pub rest_angular_rad_s: f64,
+    /// How many times spawning drops again an object that bounced out of tote 1.
+    pub max_spawn_redrops: usize,
+    /// Longest settling of one dropped object before a warning (s).
+    pub settle_one_max_s: f64,
+    /// Longest settling of the whole pile before a warning (s).
+    pub settle_all_max_s: f64,
+}
+
+impl Default for PhysicsParams {
+    fn default() -> Self {
+        Self {
+            dt_s: 1.0 / 240.0,
+            solver_iterations: 8,
+            contact_natural_frequency_hz: 100.0,
+            pad_friction: 1.0,
+            finger_mass_kg: 0.2,
+            finger_speed_m_s: 0.1,
+            grip_force_n: 100.0,
+            finger_servo_stiffness_n_m: 50_000.0,
+            finger_servo_damping_n_s_m: 100.0,
+            finger_stall_lag_m: 0.003,
+            linkage_stiffness_n_m: 5_000.0,
+            linkage_damping_n_s_m: 40.0,
+            hold_attach_force_fraction: 0.5,
+            hold_release_force_n: 1.0,
+            joint_speed_rad_s: 3.0,
+            joint_acceleration_rad_s2: 10.0,
+            carry_speed_rad_s: 1.5,
+            carry_acceleration_rad_s2: 1.5,
+            linear_speed_m_s: 1.0,
+            linear_acceleration_m_s2: 4.0,
+            descent_force_limit_n: 150.0,
+            object_angular_damping_per_s: 2.0,
+            rest_linear_m_s: 0.01,
+            rest_angular_rad_s: 0.1,
+            max_spawn_redrops: 3,
+            settle_one_max_s: 3.0,
+            settle_all_max_s: 5.0,
+        }
+    }
+}
+
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum ParamsError {
+    #[error("'{0}' is not KEY=VALUE (e.g. grip_force_n=80)")]
+    NotKeyValue(String),
+    #[error("there is no physics parameter '{key}'; the parameters are: {known}")]
+    UnknownKey { key: String, known: String },
+    #[error("physics parameter {key}={value}: {reason}")]
+    BadValue {
+        key: String,
+        value: String,
+        reason: String,
+    },
+}
+
+impl PhysicsParams {
+    /// The field names, in declaration order.
+    pub fn keys() -> Vec<String> {
+        match serde_json::to_value(Self::default()) {
+            Ok(serde_json::Value::Object(map)) => map.keys().cloned().collect(),
+            _ => Vec::new(),
+        }
+    }
+
+    /// Sets the field `key` to `value` (a number), checking its range.
+    pub fn set(&mut self, key: &str, value: &str) -> Result<(), ParamsError> {
+        let bad = |reason: String| ParamsError::BadValue {
+            key: key.into(),
+            value: value.into(),
+            reason,
+        };
+        let serde_json::Value::Object(mut map) =
+            serde_json::to_value(&*self).map_err(|e| bad(e.to_string()))?
+        else {
+            return Err(bad("the parameters do not serialise as a map".into()));
+        };
+        let Some(slot) = map.get_mut(key) else {
+            return Err(ParamsError::UnknownKey {
+                key: key.into(),
+                known: Self::keys().join(", "),
+            });
+        };
+        let parsed: serde_json::Value = serde_json::from_str(value.trim())
+            .map_err(|_| bad("not a number".into()))
+            .and_then(|v: serde_json::Value| {
+                if v.is_number() {
+                    Ok(v)
+                } else {
+                    Err(bad("not a number".into()))
+                }
+            })?;
+        *slot = parsed;
+        let updated: Self = serde_json::from_value(serde_json::Value::Object(map))
+            .map_err(|e| bad(format!("wrong kind of number ({e})")))?;
+        updated.check(key).map_err(bad)?;
+        *self = updated;
+        Ok(())
+    }
+
+    /// Applies `KEY=VALUE` overrides in order.
+    pub fn with_overrides<S: AsRef<str>>(mut self, overrides: &[S]) -> Result<Self, ParamsError> {
+        for item in overrides {
+            let item = item.as_ref();
+            let (key, value) = item
+                .split_once('=')
+                .ok_or_else(|| ParamsError::NotKeyValue(item.into()))?;
+            self.set(key.trim(), value)?;
+        }
+        Ok(self)
+    }
+
+    /// The fields that differ from the shipped recipe, as `key=value` (empty: the defaults).
+    pub fn overrides(&self) -> Vec<String> {
+        let (Ok(serde_json::Value::Object(now)), Ok(serde_json::Value::Object(shipped))) = (
+            serde_json::to_value(self),
+            serde_json::to_value(Self::default()),
+        ) else {
+            return Vec::new();
+        };
+        now.iter()
+            .filter(|(k, v)| shipped.get(*k) != Some(v))
+            .map(|(k, v)| format!("{k}={v}"))
+            .collect()
+    }
+
+    /// Checks the field `key` is in range (why a value is needed is in its doc).
+    fn check(&self, key: &str) -> Result<(), String> {
+        let value = match serde_json::to_value(self) {
+            Ok(serde_json::Value::Object(map)) => map.get(key).and_then(|v| v.as_f64()),
+            _ => None,
+        };
+        let Some(v) = value else {
+            return Err("not a number".into());
+        };
+        if !v.is_finite() {
+            return Err("not finite".into());
+        }
+        let (least, strictly) = match key {
+            "dt_s"
+            | "solver_iterations"
+            | "contact_natural_frequency_hz"
+            | "finger_mass_kg"
+            | "finger_speed_m_s"
+            | "grip_force_n"
+            | "finger_servo_stiffness_n_m"
+            | "finger_stall_lag_m"
+            | "joint_speed_rad_s"
+            | "joint_acceleration_rad_s2"
+            | "carry_speed_rad_s"
+            | "carry_acceleration_rad_s2"
+            | "linear_speed_m_s"
+            | "linear_acceleration_m_s2"
+            | "descent_force_limit_n"
+            | "rest_linear_m_s"
+            | "rest_angular_rad_s"
+            | "settle_one_max_s"
+            | "settle_all_max_s" => (0.0, true),
+            _ => (0.0, false),
+        };
+        if strictly && v <= least {
+            return Err(format!("must be above {least}"));
+        }
+        if v < least {
+            return Err(format!("must be at least {least}"));
+        }
+        if key == "dt_s" && v > 0.05 {
+            return Err("a step longer than 0.05 s cannot hold a grasp".into());
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn set_changes_one_field_and_overrides_name_it() {
+        let mut p = PhysicsParams::default();
+        p.set("grip_force_n", "80").unwrap();
+        assert_eq!(p.grip_force_n, 80.0);
+        assert_eq!(p.overrides(), vec!["grip_force_n=80.0".to_string()]);
+        let back = PhysicsParams::default()
+            .with_overrides(&["grip_force_n=80", "solver_iterations = 12"])
+            .unwrap();
+        assert_eq!(back.solver_iterations, 12);
+        assert_eq!(back.grip_force_n, 80.0);
+    }
+
+    #[test]
+    fn bad_overrides_are_clear_errors_and_change_nothing() {
+        let mut p = PhysicsParams::default();
+        let unknown = p.set("grip_force", "80").unwrap_err();
+        assert!(unknown.to_string().contains("grip_force_n"), "{unknown}");
+        for (key, value) in [
+            ("grip_force_n", "-1"),
+            ("grip_force_n", "strong"),
+            ("dt_s", "0"),
+            ("dt_s", "1"),
+            ("solver_iterations", "2.5"),
+            ("solver_iterations", "0"),
+            ("pad_friction", "-0.1"),
+        ] {
+            let e = p.set(key, value).unwrap_err();
+            assert!(
+                matches!(e, ParamsError::BadValue { .. }),
+                "{key}={value}: {e}"
+            );
+        }
+        assert_eq!(p, PhysicsParams::default());
+        assert!(matches!(
+            PhysicsParams::default().with_overrides(&["grip_force_n"]),
+            Err(ParamsError::NotKeyValue(_))
+        ));
+    }
+
+    #[test]
+    fn every_field_has_a_key_and_defaults_override_nothing() {
+        assert_eq!(PhysicsParams::keys().len(), 27);
+        assert!(PhysicsParams::default().overrides().is_empty());
+    }
+}

@@ -5,7 +5,7 @@ use std::collections::VecDeque;
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 use serde::Serialize;
 
-use super::params::*;
+use super::params::PhysicsParams;
 use super::{GripperCommand, Sim};
 use crate::geometry::grasp::WorldGrasp;
 use crate::kinematics::trajectory::{JointMove, Trapezoid};
@@ -110,12 +110,16 @@ enum Segment {
 }
 
 impl Segment {
-    fn line(from: Isometry3<f64>, to: Isometry3<f64>) -> Self {
+    fn line(from: Isometry3<f64>, to: Isometry3<f64>, physics: &PhysicsParams) -> Self {
         let d = (to.translation.vector - from.translation.vector).norm();
         Segment::Line {
             from,
             to,
-            profile: Trapezoid::new(d, LINEAR_SPEED_M_S, LINEAR_ACCELERATION_M_S2),
+            profile: Trapezoid::new(
+                d,
+                physics.linear_speed_m_s,
+                physics.linear_acceleration_m_s2,
+            ),
         }
     }
 }
@@ -177,6 +181,7 @@ impl Task {
     /// Plans the homework grasp: open, above (+0.3 m), descend, close, lift (+0.3 m), home. Errors when
     /// the approach or grasp pose has no joint solution.
     pub fn grasp(sim: &Sim, grasp: &WorldGrasp) -> Result<Self, Unreachable> {
+        let physics = sim.physics();
         let mut tip = grasp.position_m;
         tip.z = tool_tip_z(tip.z);
         // The jaw is symmetric: turn the wrist the shorter way.
@@ -230,11 +235,11 @@ impl Task {
             Segment::Joints(JointMove::new(
                 sim.arm_joints(),
                 q_above,
-                JOINT_SPEED_RAD_S,
-                JOINT_ACCELERATION_RAD_S2,
+                physics.joint_speed_rad_s,
+                physics.joint_acceleration_rad_s2,
             )),
         ));
-        segments.push_back((Phase::Descend, Segment::line(above, at_grasp)));
+        segments.push_back((Phase::Descend, Segment::line(above, at_grasp, physics)));
         segments.push_back((
             Phase::Close,
             Segment::Gripper {
@@ -243,13 +248,14 @@ impl Task {
                 max_s: 1.2,
             },
         ));
-        segments.push_back((Phase::Lift, Segment::line(at_grasp, above)));
+        segments.push_back((Phase::Lift, Segment::line(at_grasp, above, physics)));
         // The return home is planned when the lift ends (its start is wherever the arm is then).
         Ok(Self::new(Kind::Grasp, segments, sim))
     }
 
     /// Plans the homework place: above tote 2, open, home.
     pub fn place(sim: &Sim) -> Self {
+        let physics = sim.physics();
         let mut segments = VecDeque::new();
         // Carrying: gentler than empty moves, so long objects held off-centre do not swing out.
         segments.push_back((
@@ -257,8 +263,8 @@ impl Task {
             Segment::Joints(JointMove::new(
                 sim.arm_joints(),
                 ur5::PLACE_JOINTS_RAD,
-                CARRY_SPEED_RAD_S,
-                CARRY_ACCELERATION_RAD_S2,
+                physics.carry_speed_rad_s,
+                physics.carry_acceleration_rad_s2,
             )),
         ));
         segments.push_back((
@@ -275,8 +281,8 @@ impl Task {
             Segment::Joints(JointMove::new(
                 ur5::PLACE_JOINTS_RAD,
                 ur5::HOME_JOINTS_RAD,
-                JOINT_SPEED_RAD_S,
-                JOINT_ACCELERATION_RAD_S2,
+                physics.joint_speed_rad_s,
+                physics.joint_acceleration_rad_s2,
             )),
         ));
         let mut task = Self::new(Kind::Place, segments, sim);
@@ -306,7 +312,8 @@ impl Task {
             return TaskStatus::Finished(self.finish(sim));
         };
         let phase = *phase;
-        let t = self.elapsed_s + DT_S;
+        let dt_s = sim.physics().dt_s;
+        let t = self.elapsed_s + dt_s;
         let done = match segment {
             Segment::Gripper {
                 command,
@@ -319,9 +326,9 @@ impl Task {
                 let opening = sim.gripper_opening_m();
                 let still = self
                     .last_opening_m
-                    .is_some_and(|o| ((opening - o) / DT_S).abs() < 0.005);
+                    .is_some_and(|o| ((opening - o) / dt_s).abs() < 0.005);
                 self.last_opening_m = Some(opening);
-                self.calm_s = if still { self.calm_s + DT_S } else { 0.0 };
+                self.calm_s = if still { self.calm_s + dt_s } else { 0.0 };
                 t >= *max_s || (t >= *min_s && self.calm_s >= 0.05)
             }
             Segment::Joints(m) => {
@@ -352,7 +359,7 @@ impl Task {
         sim.step();
         if phase == Phase::Descend
             && !done
-            && sim.vertical_push_on_objects_n() > DESCENT_FORCE_LIMIT_N
+            && sim.vertical_push_on_objects_n() > sim.physics().descent_force_limit_n
         {
             self.stop_descent_here(sim, t);
             return TaskStatus::Running(phase);
@@ -391,8 +398,8 @@ impl Task {
                     let home = JointMove::new(
                         sim.arm_joints(),
                         ur5::HOME_JOINTS_RAD,
-                        JOINT_SPEED_RAD_S,
-                        JOINT_ACCELERATION_RAD_S2,
+                        sim.physics().joint_speed_rad_s,
+                        sim.physics().joint_acceleration_rad_s2,
                     );
                     self.segments
                         .push_back((Phase::GoHome, Segment::Joints(home)));
@@ -426,7 +433,7 @@ impl Task {
             if *phase == Phase::Lift
                 && let Segment::Line { to, .. } = segment
             {
-                *segment = Segment::line(here, *to);
+                *segment = Segment::line(here, *to, sim.physics());
             }
         }
     }
@@ -511,7 +518,7 @@ impl Task {
     /// from it; headless callers pass a no-op).
     pub fn run_observed(mut self, sim: &mut Sim, observer: &mut dyn FnMut(&Sim)) -> TaskResult {
         // Bounded: no sequence here takes a minute of simulated time.
-        for _ in 0..(60.0 / DT_S) as usize {
+        for _ in 0..(60.0 / sim.physics().dt_s) as usize {
             let status = self.step(sim);
             observer(sim);
             if let TaskStatus::Finished(r) = status {

@@ -8,6 +8,7 @@ mod common;
 mod cli_bench_clutter_rejects_bad_input;
 mod cli_error_messages_are_precise;
 mod cli_label_writes_homework_labels;
+mod cli_physics_overrides;
 mod cli_rejects_empty_counts_and_bad_rates;
 mod cli_render_writes_observation;
 mod pipeline_quick_runs_end_to_end;

@@ -24,6 +24,7 @@ fn quick_pipeline_writes_labels_models_evaluations_and_report() {
         out_dir: out.path().to_path_buf(),
         quick: true,
         seed: 0,
+        physics: Default::default(),
     };
     let report = run_pipeline(&common::assets(), &set, &mut renderer, &config, |l| {
         eprintln!("{l}")

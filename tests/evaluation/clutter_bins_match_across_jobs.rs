@@ -28,6 +28,7 @@ fn run(jobs: usize, out: &std::path::Path) -> ClutterReport {
         object_set: set.dir.clone(),
         out_dir: out.to_path_buf(),
         command_line: format!("test --jobs {jobs}"),
+        physics: Default::default(),
     };
     let device = common::render_device();
     let make_sim = || Sim::new(workcell.clone(), models.clone());

@@ -1,7 +1,7 @@
 //! The grip holds what friction at the pads can hold and no more: a heavy box between slippery pads
 //! falls out while the same box between rubber pads is carried; a heavy bar grasped at its far end
-//! turns in the jaw while one grasped at its middle stays level; fingers closing on nothing hold
-//! nothing.
+//! turns in the jaw while one grasped at its middle stays level; a grip force turned down at run
+//! time drops the box the shipped force carries; fingers closing on nothing hold nothing.
 
 use crate::common;
 
@@ -10,8 +10,8 @@ use std::path::Path;
 use nalgebra::{Point3, Vector3};
 use pickmap::geometry::grasp::WorldGrasp;
 use pickmap::scene::{ObjectSet, Workcell};
-use pickmap::sim::Sim;
 use pickmap::sim::task::FailureReason;
+use pickmap::sim::{PhysicsParams, Sim};
 
 /// Writes `<dir>/<name>/model.urdf`: one box of `size_m` and `mass_kg` with friction `friction`.
 fn write_box(dir: &Path, name: &str, size_m: [f64; 3], mass_kg: f64, friction: f64) {
@@ -39,6 +39,11 @@ fn write_box(dir: &Path, name: &str, size_m: [f64; 3], mass_kg: f64, friction: f
 
 /// A simulator whose pads have friction `pad_friction`, able to spawn `name` from `dir`.
 fn sim_for(dir: &Path, name: &str, pad_friction: f64) -> Sim {
+    sim_with_physics(dir, name, pad_friction, PhysicsParams::default())
+}
+
+/// [`sim_for`] with the physics recipe `physics`.
+fn sim_with_physics(dir: &Path, name: &str, pad_friction: f64, physics: PhysicsParams) -> Sim {
     let mut workcell = Workcell::load(&common::assets()).unwrap();
     for link in &mut workcell.gripper.links {
         if link.name.contains("finger") {
@@ -46,7 +51,7 @@ fn sim_for(dir: &Path, name: &str, pad_friction: f64) -> Sim {
         }
     }
     let set = ObjectSet::open(dir).unwrap();
-    Sim::new(workcell, vec![set.load(name).unwrap()]).unwrap()
+    Sim::with_physics(workcell, vec![set.load(name).unwrap()], physics).unwrap()
 }
 
 /// A grasp across the object's horizontal extent `along_m` from its centre on its long axis,
@@ -93,6 +98,28 @@ fn a_heavy_box_slips_out_of_slippery_pads_and_not_out_of_rubber_ones() {
     );
     assert_eq!(dropped.reason, Some(FailureReason::Slipped), "{dropped:?}");
     assert!(slippery.held_object().is_none());
+}
+
+#[test]
+fn a_grip_force_set_at_run_time_decides_whether_a_heavy_box_is_carried() {
+    let dir = common::temp_dir("weak-grip");
+    // 2 kg (19.6 N) between rubber pads (friction 1.0 against the box's 0.8, combined with Max):
+    // the shipped 100 N a pad carries about 200 N; 5 N a pad carries about 10 N, half the weight.
+    write_box(dir.path(), "HeavyBox", [0.05, 0.05, 0.05], 2.0, 0.8);
+    let names = vec!["HeavyBox".to_string()];
+    let weak = PhysicsParams::default()
+        .with_overrides(&["grip_force_n=5"])
+        .unwrap();
+    for (physics, carried) in [(PhysicsParams::default(), true), (weak, false)] {
+        let force = physics.grip_force_n;
+        let mut sim = sim_with_physics(dir.path(), "HeavyBox", 1.0, physics);
+        sim.reset(3, &names).unwrap();
+        let outcome = sim.execute_grasp(&grasp_across(&sim, 0.0));
+        assert_eq!(
+            outcome.success, carried,
+            "grip force {force} N a pad on 2 kg: {outcome:?}"
+        );
+    }
 }
 
 #[test]

@@ -46,6 +46,8 @@ pub struct ClutterConfig {
     pub object_set: PathBuf,
     pub out_dir: PathBuf,
     pub command_line: String,
+    /// The physics recipe every bin runs (recorded in the report).
+    pub physics: crate::sim::PhysicsParams,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -202,7 +204,7 @@ pub fn run_clutter_on_set(
     let models = (config.objects.iter())
         .map(|n| set.load(n))
         .collect::<Result<Vec<_>, _>>()?;
-    let make_sim = || Sim::new(workcell.clone(), models.clone());
+    let make_sim = || Sim::with_physics(workcell.clone(), models.clone(), config.physics.clone());
     run_clutter(config, device, &make_sim, on_bin)
 }
 

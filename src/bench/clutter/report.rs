@@ -245,6 +245,8 @@ pub struct ClutterReport {
     pub object_set: String,
     pub objects: Vec<String>,
     pub command_line: String,
+    /// The physics recipe the bins ran.
+    pub physics: crate::sim::PhysicsParams,
     pub jobs: usize,
     pub wall_s: f64,
     pub policies: Vec<PolicyResult>,
@@ -273,6 +275,7 @@ impl ClutterReport {
             object_set: config.object_set.display().to_string(),
             objects: config.objects.clone(),
             command_line: config.command_line.clone(),
+            physics: config.physics.clone(),
             jobs,
             wall_s,
             policies,
@@ -317,7 +320,7 @@ impl ClutterReport {
         };
         let mut s = format!(
             "# Clutter benchmark\n\n{} bins ({seeds}), {} objects each from {}, at most {} attempts, \
-             failure suppression K = {}, {} worker(s), {:.0} s wall.\n\n`{}`\n\n",
+             failure suppression K = {}, {} worker(s), {:.0} s wall; physics: {}.\n\n`{}`\n\n",
             self.bins,
             self.objects.len(),
             self.object_set,
@@ -325,6 +328,7 @@ impl ClutterReport {
             self.n_past_actions,
             self.jobs,
             self.wall_s,
+            physics_summary(&self.physics),
             self.command_line
         );
         s += "| policy | objects left: mean ± se | 95 % interval | worst | grasp success | declutter | lost per bin | transport | attempts per bin |\n";
@@ -453,5 +457,15 @@ impl ClutterReport {
             );
         }
         s
+    }
+}
+
+/// "the shipped recipe", or the fields that differ from it.
+fn physics_summary(physics: &crate::sim::PhysicsParams) -> String {
+    let overrides = physics.overrides();
+    if overrides.is_empty() {
+        "the shipped recipe".into()
+    } else {
+        overrides.join(", ")
     }
 }
