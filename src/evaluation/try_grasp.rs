@@ -78,7 +78,7 @@ pub fn try_grasp(
     }
     let image_grasp = match config.at {
         Some(g) => g,
-        None => oracle_planner::candidates(&before, &camera, 1)
+        None => oracle_planner::candidates(&before, &camera, 1, &sim.workcell().gripper_geometry)
             .first()
             .map(|c| c.grasp)
             .ok_or(TryGraspError::NoOracleGrasp { seed: config.seed })?,

@@ -417,7 +417,8 @@ impl EvalPanel {
                     // On a software renderer the live view paints a bounded number of pixels.
                     let budget = self.device.is_software().then_some(SOFTWARE_VIEW_PIXELS);
                     let size = budgeted_size(Vec2::new(w, h), budget);
-                    self.scene_view.ui(ui, &mut self.renderer, scene, size, &[]);
+                    self.scene_view
+                        .ui(ui, &mut self.renderer, scene, size, None);
                 }
                 if let Some(i) = self.selected
                     && let Some(a) = self.attempts.get(i)

@@ -284,11 +284,14 @@ impl LabelPanel {
         let Some(session) = self.session.as_ref() else {
             return;
         };
-        let Some(best) =
-            crate::policy::oracle_planner::candidates(session.observation(), session.camera(), 1)
-                .first()
-                .map(|c| c.grasp)
-        else {
+        let Some(best) = crate::policy::oracle_planner::candidates(
+            session.observation(),
+            session.camera(),
+            1,
+            &session.gripper(),
+        )
+        .first()
+        .map(|c| c.grasp) else {
             self.error = Some("the oracle finds no grasp on this scene".into());
             return;
         };
@@ -737,8 +740,14 @@ impl LabelPanel {
                 Some((world, c))
             })
             .collect();
-        self.scene
-            .ui(ui, session.renderer_mut(), &snapshot, size, &grasps);
+        let gripper = session.gripper();
+        self.scene.ui(
+            ui,
+            session.renderer_mut(),
+            &snapshot,
+            size,
+            Some((&gripper, &grasps)),
+        );
         ui.horizontal_wrapped(|ui| {
             if ui.button("reset view").clicked() {
                 self.scene.reset();

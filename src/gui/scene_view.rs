@@ -8,10 +8,10 @@ use nalgebra::{Point2, Point3, Vector3};
 use super::texture::TextureSlot;
 use crate::geometry::camera::OrbitCamera;
 use crate::geometry::grasp::WorldGrasp;
-use crate::policy::oracle_planner::{FINGER_INNER_M, FINGER_WIDTH_M};
 use crate::render::Renderer;
+use crate::scene::GripperGeometry;
 use crate::scene::SceneSnapshot;
-use crate::sim::task::{APPROACH_HEIGHT_M, PAD_HALF_HEIGHT_M, tool_tip_z};
+use crate::sim::task::APPROACH_HEIGHT_M;
 
 /// How close and how far the orbit camera may get (m).
 const DISTANCE_RANGE_M: (f64, f64) = (0.3, 8.0);
@@ -38,15 +38,15 @@ pub struct SceneView {
 }
 
 impl SceneView {
-    /// Renders `snapshot` at the panel's size and shows it with `grasps` drawn over it; input moves
-    /// the orbit camera.
+    /// Renders `snapshot` at the panel's size and shows it with `grasps` (drawn as the open pads of
+    /// `gripper`) over it; input moves the orbit camera.
     pub fn ui(
         &mut self,
         ui: &mut egui::Ui,
         renderer: &mut Renderer,
         snapshot: &SceneSnapshot,
         size: Vec2,
-        grasps: &[(WorldGrasp, Color32)],
+        grasps: Option<(&GripperGeometry, &[(WorldGrasp, Color32)])>,
     ) {
         let (rect, response) = ui.allocate_exact_size(size, Sense::click_and_drag());
         let (w, h) = (
@@ -102,8 +102,10 @@ impl SceneView {
                 Color32::WHITE,
             );
         }
-        for (g, color) in grasps {
-            for segment in grasp_segments(g) {
+        let (gripper, grasps) = grasps.unzip();
+        for (g, color) in grasps.unwrap_or_default() {
+            let Some(gripper) = gripper else { break };
+            for segment in grasp_segments(g, gripper) {
                 if let (Ok((a, _)), Ok((b, _))) =
                     (camera.project(&segment[0]), camera.project(&segment[1]))
                 {
@@ -124,15 +126,16 @@ impl SceneView {
 /// The line segments (world, m) that draw a planned grasp: the outline of each open pad's inner
 /// face where the tool tip will stop, the closing line between them, and the approach from 0.3 m
 /// above.
-pub fn grasp_segments(g: &WorldGrasp) -> Vec<[Point3<f64>; 2]> {
+pub fn grasp_segments(g: &WorldGrasp, gripper: &GripperGeometry) -> Vec<[Point3<f64>; 2]> {
     let mut tip = g.position_m;
-    tip.z = tool_tip_z(tip.z);
+    tip.z = gripper.tool_tip_z(tip.z);
     let across = g.closing_direction();
-    let along = Vector3::new(-across.y, across.x, 0.0) * (FINGER_WIDTH_M / 2.0);
-    let up = Vector3::z() * PAD_HALF_HEIGHT_M;
+    let along = Vector3::new(-across.y, across.x, 0.0) * (gripper.pad_width_m / 2.0);
+    let up = Vector3::z() * gripper.pad_half_height_m;
+    let inner_m = gripper.finger_travel_m;
     let mut segments = Vec::new();
     for side in [-1.0, 1.0] {
-        let face = tip + across * (side * FINGER_INNER_M);
+        let face = tip + across * (side * inner_m);
         let corners = [
             face - along - up,
             face + along - up,
@@ -143,7 +146,7 @@ pub fn grasp_segments(g: &WorldGrasp) -> Vec<[Point3<f64>; 2]> {
             segments.push([corners[k], corners[(k + 1) % 4]]);
         }
     }
-    segments.push([tip - across * FINGER_INNER_M, tip + across * FINGER_INNER_M]);
+    segments.push([tip - across * inner_m, tip + across * inner_m]);
     segments.push([tip + Vector3::z() * APPROACH_HEIGHT_M, tip]);
     segments
 }
@@ -173,15 +176,18 @@ mod tests {
             position_m: Point3::new(0.5, 0.0, 0.1),
             yaw_rad: 0.0,
         };
-        let s = grasp_segments(&g);
+        let gripper = crate::scene::Workcell::load(&crate::scene::object_set::assets_dir())
+            .unwrap()
+            .gripper_geometry;
+        let s = grasp_segments(&g, &gripper);
         assert_eq!(s.len(), 10);
         // The closing line spans the open jaw, 0.085 m, along x.
         let closing = s[8];
-        assert!(((closing[1] - closing[0]).norm() - 2.0 * FINGER_INNER_M).abs() < 1e-12);
+        assert!(((closing[1] - closing[0]).norm() - 0.085).abs() < 1e-12);
         assert!((closing[1] - closing[0]).y.abs() < 1e-12);
         // The approach comes straight down from 0.3 m above the tool tip.
         let approach = s[9];
         assert!((approach[0].z - approach[1].z - APPROACH_HEIGHT_M).abs() < 1e-12);
-        assert_eq!(approach[1].z, tool_tip_z(0.1));
+        assert_eq!(approach[1].z, gripper.tool_tip_z(0.1));
     }
 }

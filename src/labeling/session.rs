@@ -237,6 +237,11 @@ impl LabelSession {
         &self.observation
     }
 
+    /// The dimensions of the gripper the robot grasps with.
+    pub fn gripper(&self) -> crate::scene::GripperGeometry {
+        self.sim.workcell().gripper_geometry
+    }
+
     pub fn pending(&self) -> Option<ImageGrasp> {
         self.pending
     }

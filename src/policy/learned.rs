@@ -167,6 +167,7 @@ fn clear_in_depth(view: &PolicyView, grasp: &ImageGrasp) -> bool {
             (grasp.x, grasp.y),
             grasp.angle_deg,
             depth_m as f64,
+            &view.sim.workcell().gripper_geometry,
         )
     })
 }

@@ -65,12 +65,14 @@ impl Policy for OraclePolicy {
     fn choose(&mut self, view: &PolicyView) -> Result<Option<Choice>, PolicyError> {
         let failures = Self::failures(view);
         let (obs, camera) = (view.observation, view.camera);
+        let gripper = &view.sim.workcell().gripper_geometry;
         let pick = match self.without_clearance_last {
-            true => oracle_planner::next_pick(obs, camera, &failures, !self.whole_pixels),
+            true => oracle_planner::next_pick(obs, camera, &failures, !self.whole_pixels, gripper),
             false => {
                 let search = oracle_planner::Search {
                     check_clearance: true,
                     free_angle: !self.whole_pixels,
+                    gripper: *gripper,
                 };
                 oracle_planner::next_pick_with(obs, camera, &failures, search)
             }

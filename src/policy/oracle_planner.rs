@@ -4,8 +4,8 @@
 use crate::geometry::camera::Camera;
 use crate::geometry::grasp::{BIN_DEG, ImageGrasp, ROTATION_BINS, bin_angle_deg};
 use crate::geometry::observation::Observation;
+use crate::scene::GripperGeometry;
 use crate::scene::workcell::Tote;
-use crate::sim::task::{PAD_HALF_HEIGHT_M, tool_tip_z};
 
 /// Widest object section the oracle will try to close on (m); the jaw opens 0.085 m, and wider objects
 /// (the 0.079 m chips can) jam between the open fingers when released.
@@ -13,16 +13,6 @@ pub const MAX_GRASP_WIDTH_M: f64 = 0.075;
 /// Pixels within this depth of the object's nearest point count as its top (m); the sides that
 /// perspective shows below the top are left out of widths.
 pub const TOP_BAND_M: f64 = 0.025;
-
-/// Gripper footprint the oracle keeps clear (m): the palm's lowest part (the finger rail) sits this far
-/// above the tool tip, is this long along the closing axis and this wide across it; the open fingers
-/// come down this far from the centre, this wide.
-pub const PALM_ABOVE_TIP_M: f64 = 0.06;
-pub const RAIL_LENGTH_M: f64 = 0.125;
-pub const RAIL_WIDTH_M: f64 = 0.03;
-pub const FINGER_INNER_M: f64 = 0.0425;
-pub const FINGER_OUTER_M: f64 = 0.0565;
-pub const FINGER_WIDTH_M: f64 = 0.022;
 
 /// Depth of the band of an object's highest points whose centroid centres the grasp (m).
 pub const TOP_CENTROID_BAND_M: f64 = 0.006;
@@ -48,7 +38,7 @@ pub const SOLID_FILL: f64 = 0.7;
 pub const NOT_SQUARE_COST: f64 = 100.0;
 
 /// How the oracle searches for grasps.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Search {
     /// Keep only grasps whose descending gripper clears everything the depth image shows.
     pub check_clearance: bool,
@@ -56,6 +46,8 @@ pub struct Search {
     /// wrist to any angle; a 0.077 m foam brick fits the 0.085 m jaw only within a few degrees of
     /// square, and the nearest bin can be 11 degrees off). Labels stay on the bins.
     pub free_angle: bool,
+    /// The gripper whose footprint must clear the scene and whose pads must fit the object.
+    pub gripper: GripperGeometry,
 }
 
 /// A proposed grasp with the width it would close across.
@@ -187,10 +179,16 @@ fn top_fits_jaw(obs: &Observation, camera: &Camera, top: &[(f64, f64)]) -> bool 
 
 /// Candidate grasps on object `mask_id`, best first: points along the object's long axis, each closing
 /// across it in the nearest rotation bins, kept when the section fits the gripper.
-pub fn candidates(obs: &Observation, camera: &Camera, mask_id: u32) -> Vec<Candidate> {
+pub fn candidates(
+    obs: &Observation,
+    camera: &Camera,
+    mask_id: u32,
+    gripper: &GripperGeometry,
+) -> Vec<Candidate> {
     let search = Search {
         check_clearance: true,
         free_angle: false,
+        gripper: *gripper,
     };
     candidates_with(obs, camera, mask_id, search)
 }
@@ -354,7 +352,7 @@ fn propose(
                 // Pads that would touch only a sliver of a thin part (a scissors blade on the floor)
                 // push it down and away instead of squeezing it.
                 let square = square
-                    && pad_contact_height_m(camera, (px, py), angle, depth as f64)
+                    && pad_contact_height_m(camera, (px, py), angle, depth as f64, &search.gripper)
                         .is_some_and(|h| h >= MIN_PAD_CONTACT_HEIGHT_M);
                 // The whole silhouette (sides in perspective, about a pixel each) must fit the open jaw too:
                 // a lying can whose top band is narrow can still be too fat to let go of.
@@ -365,12 +363,18 @@ fn propose(
                 }
                 // Centre the pads on the object as it stands in the world, and leave both room to
                 // come down beside it.
-                let Some(((cx, cy), round_m)) =
-                    centred_in_world(obs, camera, mask_id, (cx, cy), angle, depth as f64)
-                else {
+                let Some(((cx, cy), round_m)) = centred_in_world(
+                    obs,
+                    camera,
+                    mask_id,
+                    (cx, cy),
+                    angle,
+                    depth as f64,
+                    &search.gripper,
+                ) else {
                     continue;
                 };
-                if round_m > 2.0 * (FINGER_INNER_M - PAD_ROOM_M) {
+                if round_m > 2.0 * (search.gripper.finger_travel_m - PAD_ROOM_M) {
                     continue;
                 }
                 let Ok(depth) = obs.depth_at(cx.round() as i64, cy.round() as i64) else {
@@ -380,7 +384,14 @@ fn propose(
                     continue;
                 }
                 if search.check_clearance
-                    && !clear_of_gripper(obs, camera, (cx, cy), angle, depth as f64)
+                    && !clear_of_gripper(
+                        obs,
+                        camera,
+                        (cx, cy),
+                        angle,
+                        depth as f64,
+                        &search.gripper,
+                    )
                 {
                     continue;
                 }
@@ -424,10 +435,12 @@ pub fn next_pick(
     camera: &Camera,
     failures: &[usize],
     free_angle: bool,
+    gripper: &GripperGeometry,
 ) -> Option<OraclePick> {
     let search = |check_clearance| Search {
         check_clearance,
         free_angle,
+        gripper: *gripper,
     };
     next_pick_with(obs, camera, failures, search(true))
         .or_else(|| next_pick_with(obs, camera, failures, search(false)))
@@ -493,11 +506,12 @@ fn pad_contact_height_m(
     pixel: (f64, f64),
     angle_deg: f64,
     depth_m: f64,
+    gripper: &GripperGeometry,
 ) -> Option<f64> {
     let surface = camera.pixel_to_world(pixel.0, pixel.1, depth_m).ok()?;
     let grasp = ImageGrasp::new(pixel.0, pixel.1, angle_deg);
     let world = camera.image_grasp_to_world(&grasp, depth_m).ok()?;
-    Some(surface.z - (tool_tip_z(world.position_m.z) - PAD_HALF_HEIGHT_M))
+    Some(surface.z - (gripper.tool_tip_z(world.position_m.z) - gripper.pad_half_height_m))
 }
 
 /// Where the grasp sequence puts the tool tip for a grasp, in the world.
@@ -512,7 +526,13 @@ struct GraspFrame {
 }
 
 impl GraspFrame {
-    fn new(camera: &Camera, pixel: (f64, f64), angle_deg: f64, depth_m: f64) -> Option<Self> {
+    fn new(
+        camera: &Camera,
+        pixel: (f64, f64),
+        angle_deg: f64,
+        depth_m: f64,
+        gripper: &GripperGeometry,
+    ) -> Option<Self> {
         let surface = camera.pixel_to_world(pixel.0, pixel.1, depth_m).ok()?;
         let grasp = ImageGrasp::new(pixel.0, pixel.1, angle_deg);
         let world = camera.image_grasp_to_world(&grasp, depth_m).ok()?;
@@ -521,7 +541,7 @@ impl GraspFrame {
             surface,
             closing: nalgebra::Vector2::new(c, s),
             normal: nalgebra::Vector2::new(-s, c),
-            tip_z_m: tool_tip_z(world.position_m.z),
+            tip_z_m: gripper.tool_tip_z(world.position_m.z),
         })
     }
 }
@@ -583,15 +603,16 @@ pub fn centred_in_world(
     pixel: (f64, f64),
     angle_deg: f64,
     depth_m: f64,
+    gripper: &GripperGeometry,
 ) -> Option<((f64, f64), f64)> {
-    let frame = GraspFrame::new(camera, pixel, angle_deg, depth_m)?;
-    let pad_bottom = frame.tip_z_m - PAD_HALF_HEIGHT_M;
+    let frame = GraspFrame::new(camera, pixel, angle_deg, depth_m, gripper)?;
+    let pad_bottom = frame.tip_z_m - gripper.pad_half_height_m;
     let camera_from_world = camera.camera_from_world();
     let points: Vec<(f64, f64, f64)> =
-        world_points_near(obs, camera, pixel, depth_m, &frame, FINGER_OUTER_M)
+        world_points_near(obs, camera, pixel, depth_m, &frame, gripper.finger_outer_m)
             .into_iter()
             .filter(|&(id, p, _, across)| {
-                id == mask_id && p.z > pad_bottom && across.abs() <= FINGER_WIDTH_M / 2.0
+                id == mask_id && p.z > pad_bottom && across.abs() <= gripper.pad_width_m / 2.0
             })
             .map(|(_, p, along, _)| (p.z, along, (camera_from_world * p).z))
             .collect();
@@ -623,19 +644,25 @@ pub fn clear_of_gripper(
     pixel: (f64, f64),
     angle_deg: f64,
     depth_m: f64,
+    gripper: &GripperGeometry,
 ) -> bool {
-    let Some(frame) = GraspFrame::new(camera, pixel, angle_deg, depth_m) else {
+    let Some(frame) = GraspFrame::new(camera, pixel, angle_deg, depth_m, gripper) else {
         return false;
     };
     let tip_z = frame.tip_z_m;
-    let palm_bottom = tip_z + PALM_ABOVE_TIP_M - 0.005;
-    let finger_bottom = tip_z - PAD_HALF_HEIGHT_M + 0.01;
-    let reach_m = (RAIL_LENGTH_M / 2.0).hypot(RAIL_WIDTH_M / 2.0);
+    let palm_bottom = tip_z + gripper.palm_above_tip_m - 0.005;
+    let finger_bottom = tip_z - gripper.pad_half_height_m + 0.01;
+    let (rail_half_length, rail_half_width) = (
+        gripper.palm_bottom_length_m / 2.0,
+        gripper.palm_bottom_width_m / 2.0,
+    );
+    let reach_m = rail_half_length.hypot(rail_half_width);
     let points = world_points_near(obs, camera, pixel, depth_m, &frame, reach_m);
     points.into_iter().all(|(_, p, along, across)| {
-        let under_rail = along.abs() <= RAIL_LENGTH_M / 2.0 && across.abs() <= RAIL_WIDTH_M / 2.0;
-        let under_finger = (FINGER_INNER_M..=FINGER_OUTER_M).contains(&along.abs())
-            && across.abs() <= FINGER_WIDTH_M / 2.0;
+        let under_rail = along.abs() <= rail_half_length && across.abs() <= rail_half_width;
+        let under_finger = (gripper.finger_travel_m..=gripper.finger_outer_m)
+            .contains(&along.abs())
+            && across.abs() <= gripper.pad_width_m / 2.0;
         !(under_rail && p.z > palm_bottom || under_finger && p.z > finger_bottom)
     })
 }
@@ -644,10 +671,20 @@ pub fn clear_of_gripper(
 mod tests {
     use super::*;
 
-    const NO_CLEARANCE: Search = Search {
-        check_clearance: false,
-        free_angle: false,
-    };
+    /// The shipped gripper's dimensions, read from its URDF.
+    fn gripper() -> GripperGeometry {
+        crate::scene::Workcell::load(&crate::scene::object_set::assets_dir())
+            .unwrap()
+            .gripper_geometry
+    }
+
+    fn no_clearance() -> Search {
+        Search {
+            check_clearance: false,
+            free_angle: false,
+            gripper: gripper(),
+        }
+    }
 
     /// A 128 x 128 observation with these masks and depths (black RGB).
     fn observation(mask: Vec<u32>, depth_m: Vec<f32>) -> Observation {
@@ -676,7 +713,7 @@ mod tests {
     fn closes_across_the_long_axis() {
         let camera = Camera::homework_top_down();
         for (long_axis, expected_bin) in [(0.0, 4usize), (90.0, 0), (45.0, 6), (135.0, 2)] {
-            let c = candidates(&bar(long_axis), &camera, 1);
+            let c = candidates(&bar(long_axis), &camera, 1, &gripper());
             assert!(!c.is_empty());
             let best = c[0].grasp;
             assert_eq!(
@@ -718,7 +755,7 @@ mod tests {
         // (plus a pixel of outline steps).
         let (cx, cy, r) = (64.0, 64.0, 8.0);
         let disc = object(|x, y| (x - cx).powi(2) + (y - cy).powi(2) <= r * r, 0.3);
-        let c = candidates(&disc, &Camera::homework_top_down(), 1);
+        let c = candidates(&disc, &Camera::homework_top_down(), 1, &gripper());
         assert!(!c.is_empty());
         let best = c[0].grasp;
         assert!(
@@ -755,7 +792,7 @@ mod tests {
             },
             0.3,
         );
-        let c = candidates(&bar45, &Camera::homework_top_down(), 1);
+        let c = candidates(&bar45, &Camera::homework_top_down(), 1, &gripper());
         for k in c.iter().filter(|k| k.cost < NOT_SQUARE_COST) {
             let misaligned = ((k.grasp.angle_deg - 135.0 + 90.0).rem_euclid(180.0) - 90.0).abs();
             assert!(misaligned <= 22.5 + 1e-9, "{k:?} is not across the bar");
@@ -771,7 +808,7 @@ mod tests {
             |x, y| (x - 64.0).abs() <= 12.0 && (y - 64.0).abs() <= 2.0,
             0.692,
         );
-        let c = candidates(&blade, &Camera::homework_top_down(), 1);
+        let c = candidates(&blade, &Camera::homework_top_down(), 1, &gripper());
         assert!(!c.is_empty());
         assert!(c.iter().all(|k| k.cost >= NOT_SQUARE_COST), "{:?}", c[0]);
         // The same outline 5 cm tall is squeezed.
@@ -779,7 +816,7 @@ mod tests {
             |x, y| (x - 64.0).abs() <= 12.0 && (y - 64.0).abs() <= 2.0,
             0.645,
         );
-        let c = candidates(&block, &Camera::homework_top_down(), 1);
+        let c = candidates(&block, &Camera::homework_top_down(), 1, &gripper());
         assert!(c[0].cost < NOT_SQUARE_COST, "{:?}", c[0]);
     }
 
@@ -792,13 +829,13 @@ mod tests {
             |x, y| (x - 64.0).powi(2) + (y - 64.0).powi(2) <= 5.9f64.powi(2),
             0.645,
         );
-        assert!(candidates_with(&lid, &camera, 1, NO_CLEARANCE).is_empty());
+        assert!(candidates_with(&lid, &camera, 1, no_clearance()).is_empty());
         // A lid 0.06 m across fits.
         let small = object(
             |x, y| (x - 64.0).powi(2) + (y - 64.0).powi(2) <= 3.6f64.powi(2),
             0.645,
         );
-        assert!(!candidates(&small, &camera, 1).is_empty());
+        assert!(!candidates(&small, &camera, 1, &gripper()).is_empty());
         // A hollow outline as wide as the big lid (a clamp's C, 2-px jaws) still has grasps on a jaw.
         let clamp = object(
             |x, y| {
@@ -809,7 +846,7 @@ mod tests {
             },
             0.645,
         );
-        let c = candidates_with(&clamp, &camera, 1, NO_CLEARANCE);
+        let c = candidates_with(&clamp, &camera, 1, no_clearance());
         assert!(c.iter().any(|k| k.cost < NOT_SQUARE_COST), "{c:?}");
     }
 
@@ -825,9 +862,9 @@ mod tests {
                 0.645,
             )
         };
-        assert!(next_pick(&block(64.0, 64.0), &camera, &[], false).is_some());
-        assert!(next_pick(&block(3.0, 3.0), &camera, &[], false).is_none());
-        assert!(next_pick(&block(64.0, 2.0), &camera, &[], false).is_none());
+        assert!(next_pick(&block(64.0, 64.0), &camera, &[], false, &gripper()).is_some());
+        assert!(next_pick(&block(3.0, 3.0), &camera, &[], false, &gripper()).is_none());
+        assert!(next_pick(&block(64.0, 2.0), &camera, &[], false, &gripper()).is_none());
     }
 
     /// The homework camera's view of a standing can (mask 1) of radius `r` and top height `top_z`
@@ -894,7 +931,7 @@ mod tests {
             (image_middle.0 - axis_px.x).hypot(image_middle.1 - axis_px.y) > 0.5,
             "the side should show: {image_middle:?} against the lid's centre {axis_px:?}"
         );
-        let c = candidates(&obs, &camera, 1);
+        let c = candidates(&obs, &camera, 1, &gripper());
         assert!(!c.is_empty());
         for k in c.iter().filter(|k| k.cost < NOT_SQUARE_COST) {
             let depth = obs
@@ -929,6 +966,7 @@ mod tests {
         let search = |free_angle| Search {
             check_clearance: true,
             free_angle,
+            gripper: gripper(),
         };
         let on_bins = candidates_with(&brick, &camera, 1, search(false));
         let free = candidates_with(&brick, &camera, 1, search(true));
@@ -951,6 +989,6 @@ mod tests {
 
     #[test]
     fn missing_object_gives_no_candidates() {
-        assert!(candidates(&bar(0.0), &Camera::homework_top_down(), 2).is_empty());
+        assert!(candidates(&bar(0.0), &Camera::homework_top_down(), 2, &gripper()).is_empty());
     }
 }

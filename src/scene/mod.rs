@@ -3,6 +3,7 @@
 pub mod chain;
 pub mod description;
 pub mod error;
+pub mod gripper_geometry;
 pub mod mesh;
 pub mod mesh_export;
 pub mod mesh_file;
@@ -17,6 +18,7 @@ pub mod workcell;
 
 pub use description::{Material, Model};
 pub use error::{SceneError, SceneResult};
+pub use gripper_geometry::GripperGeometry;
 pub use object_set::ObjectSet;
 pub use snapshot::{DrawItem, SceneSnapshot};
 pub use workcell::Workcell;

@@ -6,6 +6,7 @@ use nalgebra::{Isometry3, Point3};
 
 use super::description::Model;
 use super::error::SceneResult;
+use super::gripper_geometry::{GripperGeometry, LEFT_FINGER_JOINT};
 use super::snapshot::{BACKGROUND_MASK_ID, SceneSnapshot};
 use super::urdf::load_urdf;
 use crate::kinematics::ur5;
@@ -61,15 +62,21 @@ pub struct Workcell {
     pub tote: Model,
     pub robot: Model,
     pub gripper: Model,
+    /// The gripper's dimensions, read from `gripper` when loaded.
+    pub gripper_geometry: GripperGeometry,
 }
 
 impl Workcell {
     pub fn load(assets: &Path) -> SceneResult<Self> {
+        let gripper_path = assets.join("gripper/gripper.urdf");
+        let gripper = load_urdf(&gripper_path)?;
+        let gripper_geometry = GripperGeometry::from_model(&gripper, gripper_path)?;
         Ok(Self {
             ground: load_urdf(&assets.join("ground/ground.urdf"))?,
             tote: load_urdf(&assets.join("tote/tote.urdf"))?,
             robot: load_urdf(&assets.join("robot/ur5.urdf"))?,
-            gripper: load_urdf(&assets.join("gripper/gripper.urdf"))?,
+            gripper,
+            gripper_geometry,
         })
     }
 
@@ -94,11 +101,9 @@ impl Workcell {
     }
 
     /// How far each finger travels from closed to fully open (m): the upper limit of the gripper
-    /// URDF's `left_finger_joint` (0 when the URDF lacks it).
+    /// URDF's finger joint.
     pub fn open_finger_m(&self) -> f64 {
-        (self.gripper.joint_index("left_finger_joint"))
-            .and_then(|j| self.gripper.joints[j].limits)
-            .map_or(0.0, |l| l.upper)
+        self.gripper_geometry.finger_travel_m
     }
 
     /// The robot at `joints_rad` with the gripper on its flange, each finger open by `finger_m`.
@@ -116,7 +121,7 @@ impl Workcell {
             .map(|i| robot_poses[i])
             .unwrap_or_else(Isometry3::identity);
         let mut fingers = JointPositions::new();
-        fingers.insert("left_finger_joint".into(), finger_m);
+        fingers.insert(LEFT_FINGER_JOINT.into(), finger_m);
         s.add_model(
             &self.gripper,
             &link_poses(&self.gripper, &flange, &fingers),

@@ -12,8 +12,9 @@ use super::hold::{Hold, HoldLimits, PadSqueeze, measure_squeeze};
 use super::objects::SimObject;
 use super::params::PhysicsParams;
 use super::{convert, groups, shapes};
-use crate::scene::Model;
 use crate::scene::chain::{JointPositions, link_poses};
+use crate::scene::gripper_geometry::{LEFT_FINGER_JOINT, RIGHT_FINGER_JOINT};
+use crate::scene::{GripperGeometry, Model};
 /// The pads' friction wins over an object's lower one.
 const PAD_COMBINE_RULE: CoefficientCombineRule = CoefficientCombineRule::Max;
 
@@ -53,19 +54,17 @@ impl Gripper {
     pub fn build(
         world: &mut PhysicsWorld,
         model: &Model,
+        geometry: &GripperGeometry,
         world_from_flange: &Isometry3<f64>,
         physics: &PhysicsParams,
     ) -> Self {
-        let index = |name: &str| {
-            model
-                .joint_index(name)
-                .expect("gripper URDF has left/right finger joints")
-        };
-        let joints_urdf = [index("left_finger_joint"), index("right_finger_joint")];
-        // Each finger's travel from closed to fully open: the URDF's joint limit (the opening is twice it).
-        let travel_m = model.joints[joints_urdf[0]].limits.map_or(0.0, |l| l.upper);
+        // The workcell checked at load that these joints exist (GripperGeometry::from_model).
+        let joints_urdf = [LEFT_FINGER_JOINT, RIGHT_FINGER_JOINT]
+            .map(|name| model.joint_index(name).unwrap_or_default());
+        // Each finger's travel from closed to fully open (the opening is twice it).
+        let travel_m = geometry.finger_travel_m;
         let mut open = JointPositions::new();
-        open.insert("left_finger_joint".into(), travel_m);
+        open.insert(LEFT_FINGER_JOINT.into(), travel_m);
         let poses = link_poses(model, world_from_flange, &open);
 
         let palm = world.insert_body(
@@ -131,7 +130,7 @@ impl Gripper {
             .link_index("tool_tip")
             .map(|i| poses[i].translation.vector - world_from_flange.translation.vector)
             .map(|d| d.norm())
-            .unwrap_or(0.15);
+            .unwrap_or(geometry.tool_tip_m);
         Self {
             palm,
             fingers,

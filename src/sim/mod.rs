@@ -174,7 +174,13 @@ impl Sim {
             &Isometry3::identity(),
             &crate::scene::workcell::arm_positions(&ur5::HOME_JOINTS_RAD),
         )[flange_link];
-        let gripper = Gripper::build(&mut world, &workcell.gripper, &flange, physics);
+        let gripper = Gripper::build(
+            &mut world,
+            &workcell.gripper,
+            &workcell.gripper_geometry,
+            &flange,
+            physics,
+        );
         (world, arm, gripper)
     }
 

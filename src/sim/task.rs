@@ -10,19 +10,10 @@ use super::{GripperCommand, Sim};
 use crate::geometry::grasp::WorldGrasp;
 use crate::kinematics::trajectory::{JointMove, Trapezoid};
 use crate::kinematics::ur5::{self, Unreachable};
-use crate::scene::workcell::{TOTE_FLOOR_TOP_M, Tote};
+use crate::scene::workcell::Tote;
 
 /// Height of the approach and lift above the grasp (m), as in the homework.
 pub const APPROACH_HEIGHT_M: f64 = 0.3;
-/// Half the pad height (m): the tool tip is the pad centre.
-pub const PAD_HALF_HEIGHT_M: f64 = 0.0375 / 2.0;
-/// The tool tip never goes lower than this, so the pads stay clear of the tote floor (m).
-pub const MIN_TOOL_TIP_Z_M: f64 = TOTE_FLOOR_TOP_M + PAD_HALF_HEIGHT_M + 0.003;
-/// Where the tool tip goes for a grasp whose homework height is `grasp_z_m`: never below
-/// [`MIN_TOOL_TIP_Z_M`]. The oracle plans its clearance checks with the same rule.
-pub fn tool_tip_z(grasp_z_m: f64) -> f64 {
-    grasp_z_m.max(MIN_TOOL_TIP_Z_M)
-}
 
 /// A held object must be this high at home to count (m).
 pub const HELD_HEIGHT_M: f64 = 0.3;
@@ -183,7 +174,8 @@ impl Task {
     pub fn grasp(sim: &Sim, grasp: &WorldGrasp) -> Result<Self, Unreachable> {
         let physics = sim.physics();
         let mut tip = grasp.position_m;
-        tip.z = tool_tip_z(tip.z);
+        // Never so low that the pads touch the tote floor (the oracle plans with the same rule).
+        tip.z = sim.workcell().gripper_geometry.tool_tip_z(tip.z);
         // The jaw is symmetric: turn the wrist the shorter way.
         let current = ur5::world_from_flange(&sim.arm_joints());
         let current_x = current.rotation * Vector3::x();

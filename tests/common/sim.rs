@@ -31,8 +31,13 @@ pub fn oracle_world_grasp(
 ) -> Option<(WorldGrasp, Observation)> {
     let camera = Camera::homework_top_down();
     let obs = renderer.observe(&sim.snapshot(false), &camera).unwrap();
-    let c = pickmap::policy::oracle_planner::candidates(&obs, &camera, mask_id)
-        .first()
-        .copied()?;
+    let c = pickmap::policy::oracle_planner::candidates(
+        &obs,
+        &camera,
+        mask_id,
+        &sim.workcell().gripper_geometry,
+    )
+    .first()
+    .copied()?;
     Some((obs.world_grasp(&camera, &c.grasp).unwrap(), obs))
 }

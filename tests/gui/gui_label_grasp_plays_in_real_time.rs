@@ -34,7 +34,13 @@ fn an_oracle_grasp_plays_in_real_time_and_the_next_scene_follows() {
         .clone();
     let camera = pickmap::geometry::camera::Camera::homework_top_down();
     // A click lands on a whole pixel; the oracle's candidates are sub-pixel.
-    let best = pickmap::policy::oracle_planner::candidates(&obs, &camera, 1)[0].grasp;
+    let best = pickmap::policy::oracle_planner::candidates(
+        &obs,
+        &camera,
+        1,
+        &common::workcell().gripper_geometry,
+    )[0]
+    .grasp;
     let best =
         pickmap::geometry::grasp::ImageGrasp::new(best.x.round(), best.y.round(), best.angle_deg);
     common::gui::click_pixel(&mut h, best.x as u32, best.y as u32);

@@ -47,10 +47,15 @@ fn click_d_d_enter_hands_the_core_that_pixel_at_45_degrees() {
         .observation()
         .clone();
     let camera = pickmap::geometry::camera::Camera::homework_top_down();
-    let candidate = pickmap::policy::oracle_planner::candidates(&obs, &camera, 1)
-        .into_iter()
-        .find(|c| c.grasp.nearest_bin() == 2)
-        .map(|c| c.grasp);
+    let candidate = pickmap::policy::oracle_planner::candidates(
+        &obs,
+        &camera,
+        1,
+        &common::workcell().gripper_geometry,
+    )
+    .into_iter()
+    .find(|c| c.grasp.nearest_bin() == 2)
+    .map(|c| c.grasp);
     let (x, y) = candidate.map_or((64, 64), |g| (g.x.round() as u32, g.y.round() as u32));
     common::gui::click_pixel(&mut h, x, y);
     assert_eq!(pending(&h), Some(ImageGrasp::new(x as f64, y as f64, 0.0)));
