@@ -435,7 +435,7 @@ fn eval(a: EvalArgs, device: RenderDevice, assets: &Path, physics: PhysicsParams
         let summary = seeds::run_empty_bin_seeds(
             &mut sim,
             &mut renderer,
-            &mut |seed| build(seed).map_err(|e| e.to_string()),
+            &mut |seed| build(seed),
             &config,
             bins,
             &mut |seed| println!("== empty_bin seed {seed}"),

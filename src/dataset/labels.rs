@@ -30,21 +30,8 @@ pub enum LabelsError {
         index: usize,
         value: [f64; 3],
     },
-    #[error("cannot write {path}: {source}")]
-    Write {
-        path: PathBuf,
-        source: std::io::Error,
-    },
-    #[error("cannot write image {path}: {message}")]
-    Image { path: PathBuf, message: String },
-}
-
-impl From<FsError> for LabelsError {
-    fn from(e: FsError) -> Self {
-        match e {
-            FsError::Io { path, source } => Self::Write { path, source },
-        }
-    }
+    #[error(transparent)]
+    Fs(#[from] FsError),
 }
 
 /// A JSON object of label lists whose keys must be unique (serde would keep the last of two
@@ -114,11 +101,14 @@ pub fn save_frame_atomic(
     observation: &crate::geometry::observation::Observation,
     camera: &crate::geometry::camera::Camera,
 ) -> Result<(), LabelsError> {
-    save_png_atomic(
+    fs::save_png_atomic(
         &dir.join(height_image_name(rgb_name)),
         &observation.height_image(camera),
     )?;
-    save_png_atomic(&dir.join(rgb_name), &observation.rgb_image())
+    Ok(fs::save_png_atomic(
+        &dir.join(rgb_name),
+        &observation.rgb_image(),
+    )?)
 }
 
 impl Labels {
@@ -200,27 +190,6 @@ impl Labels {
         fs::write_atomic(&path, self.to_json().as_bytes())?;
         Ok(path)
     }
-}
-
-/// Writes an 8-bit image (RGB, or a grey height image) atomically as PNG.
-pub fn save_png_atomic<P>(
-    path: &Path,
-    image: &image::ImageBuffer<P, Vec<u8>>,
-) -> Result<(), LabelsError>
-where
-    P: image::PixelWithColorType<Subpixel = u8>,
-{
-    let mut bytes = Vec::new();
-    image
-        .write_to(
-            &mut std::io::Cursor::new(&mut bytes),
-            image::ImageFormat::Png,
-        )
-        .map_err(|e| LabelsError::Image {
-            path: path.to_path_buf(),
-            message: e.to_string(),
-        })?;
-    Ok(fs::write_atomic(path, &bytes)?)
 }
 
 #[cfg(test)]

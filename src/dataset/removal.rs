@@ -83,10 +83,7 @@ pub fn remove_entry(
         });
     }
     let removed_dir = dir.join(REMOVED_DIR);
-    std::fs::create_dir_all(&removed_dir).map_err(|source| LabelsError::Write {
-        path: removed_dir.clone(),
-        source,
-    })?;
+    crate::util::fs::create_dir_all(&removed_dir).map_err(LabelsError::from)?;
     let rgb = list.image_name(key, index);
     let stem = rgb.trim_end_matches("_rgb.png").to_string();
     let free = (0..)

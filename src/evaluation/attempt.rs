@@ -2,18 +2,18 @@
 //! the objects with the bin's seed, attempt until tote 1 is empty or the budget is spent): every loop
 //! that picks (eval, collect, labeling, the clutter benchmark, the desktop app) runs these.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::time::Instant;
 
 use serde::Serialize;
 
-use crate::dataset::labels::save_png_atomic;
 use crate::geometry::camera::Camera;
 use crate::geometry::grasp::{ImageGrasp, WorldGrasp};
 use crate::geometry::observation::Observation;
 use crate::policy::{Choice, Policy, PolicyError, PolicyView};
 use crate::render::{RenderError, Renderer};
 use crate::sim::{Sim, SimError};
+use crate::util::fs::save_png_atomic;
 
 /// One attempt, as reports record it.
 #[derive(Debug, Clone, Serialize)]
@@ -103,8 +103,8 @@ pub enum AttemptError {
         attempt: usize,
         source: Box<PolicyError>,
     },
-    #[error("cannot write {path}: {message}")]
-    Write { path: PathBuf, message: String },
+    #[error(transparent)]
+    Fs(#[from] crate::util::fs::FsError),
 }
 
 /// What one attempt is.
@@ -157,10 +157,7 @@ pub fn run_attempt(
     let visualisation = match spec.visualisation {
         Some(path) => {
             let image = choice.visualisation(&observation.rgb_image());
-            save_png_atomic(path, &image).map_err(|e| AttemptError::Write {
-                path: path.to_path_buf(),
-                message: e.to_string(),
-            })?;
+            save_png_atomic(path, &image)?;
             (path.file_name())
                 .map(|n| n.to_string_lossy().into_owned())
                 .unwrap_or_default()

@@ -90,8 +90,8 @@ pub enum PipelineError {
     Eval(#[from] EvalError),
     #[error(transparent)]
     EvalSeeds(#[from] EvalSeedsError),
-    #[error("cannot write {path}: {message}")]
-    Write { path: PathBuf, message: String },
+    #[error(transparent)]
+    Fs(#[from] crate::util::fs::FsError),
 }
 
 /// One trained model.
@@ -286,12 +286,7 @@ pub fn run_pipeline(
         &bin_summaries,
         out,
     );
-    crate::util::fs::write_atomic(&report_path, markdown.as_bytes()).map_err(|e| {
-        PipelineError::Write {
-            path: report_path.clone(),
-            message: e.to_string(),
-        }
-    })?;
+    crate::util::fs::write_atomic(&report_path, markdown.as_bytes())?;
     Ok(PipelineReport {
         labels,
         labeling_s,

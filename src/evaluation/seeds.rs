@@ -147,12 +147,15 @@ pub enum EvalSeedsError {
     NotEmptyBin { task: &'static str },
     #[error("no seeds to run")]
     NoSeeds,
-    #[error("cannot make the policy for seed {seed}: {message}")]
-    Policy { seed: u64, message: String },
+    #[error("cannot make the policy for seed {seed}: {source}")]
+    Policy {
+        seed: u64,
+        source: crate::policy::PolicySpecError,
+    },
     #[error("the report for seed {seed} has no objects-left count (not an empty_bin report)")]
     NotABinReport { seed: u64 },
-    #[error("cannot write {path}: {message}")]
-    Write { path: PathBuf, message: String },
+    #[error(transparent)]
+    Fs(#[from] crate::util::fs::FsError),
 }
 
 impl EmptyBinSeedsSummary {
@@ -203,10 +206,7 @@ impl EmptyBinSeedsSummary {
     pub fn write(&self, out_dir: &Path) -> Result<PathBuf, EvalSeedsError> {
         let path = out_dir.join(SUMMARY_FILE);
         let json = serde_json::to_string_pretty(self).expect("summary serialises");
-        write_atomic(&path, json.as_bytes()).map_err(|e| EvalSeedsError::Write {
-            path: path.clone(),
-            message: e.to_string(),
-        })?;
+        write_atomic(&path, json.as_bytes())?;
         Ok(path)
     }
 
@@ -292,7 +292,7 @@ fn meets_target(mean: f64, worst: usize) -> bool {
 pub fn run_empty_bin_seeds(
     sim: &mut Sim,
     renderer: &mut Renderer,
-    make_policy: &mut dyn FnMut(u64) -> Result<Box<dyn Policy>, String>,
+    make_policy: &mut dyn FnMut(u64) -> Result<Box<dyn Policy>, crate::policy::PolicySpecError>,
     template: &EvalConfig,
     seeds: &[u64],
     on_bin_start: &mut dyn FnMut(u64),
@@ -307,14 +307,7 @@ pub fn run_empty_bin_seeds(
         return Err(EvalSeedsError::NoSeeds);
     }
     let summary_path = template.out_dir.join(SUMMARY_FILE);
-    let write_err = |e: &dyn std::fmt::Display| EvalSeedsError::Write {
-        path: summary_path.clone(),
-        message: e.to_string(),
-    };
-    match std::fs::remove_file(&summary_path) {
-        Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(write_err(&e)),
-        _ => {}
-    }
+    crate::util::fs::remove_if_present(&summary_path)?;
     let mut reports = Vec::with_capacity(seeds.len());
     for &seed in seeds {
         on_bin_start(seed);
@@ -324,7 +317,7 @@ pub fn run_empty_bin_seeds(
             ..template.clone()
         };
         let mut policy =
-            make_policy(seed).map_err(|message| EvalSeedsError::Policy { seed, message })?;
+            make_policy(seed).map_err(|source| EvalSeedsError::Policy { seed, source })?;
         reports.push(run_eval(sim, renderer, policy.as_mut(), &config, observer)?);
     }
     let summary = EmptyBinSeedsSummary::from_reports(&reports, &template.out_dir)?;

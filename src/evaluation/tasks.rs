@@ -3,7 +3,7 @@
 //! per attempt and a `results.json` report, written atomically at the end.
 
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::Instant;
 
 use serde::Serialize;
@@ -122,8 +122,8 @@ pub enum EvalError {
     Render(#[from] RenderError),
     #[error(transparent)]
     Attempt(#[from] AttemptError),
-    #[error("cannot write {path}: {message}")]
-    Write { path: PathBuf, message: String },
+    #[error(transparent)]
+    Fs(#[from] crate::util::fs::FsError),
     #[error("no objects to evaluate on")]
     NoObjects,
     #[error("{what} is 0: there would be no attempt to evaluate")]
@@ -185,11 +185,7 @@ pub fn run_eval(
     let start = Instant::now();
     let vis_dir = config.out_dir.join(config.task.vis_dir_name());
     let results_path = vis_dir.join("results.json");
-    let write_err = |path: &Path, e: &dyn std::fmt::Display| EvalError::Write {
-        path: path.to_path_buf(),
-        message: e.to_string(),
-    };
-    std::fs::create_dir_all(&vis_dir).map_err(|e| write_err(&vis_dir, &e))?;
+    crate::util::fs::create_dir_all(&vis_dir)?;
     // A report from an earlier run must not pass for this one's if this one fails.
     let _ = std::fs::remove_file(&results_path);
     let camera = Camera::homework_top_down();
@@ -277,7 +273,7 @@ pub fn run_eval(
         wall_s: start.elapsed().as_secs_f64(),
     };
     let json = serde_json::to_string_pretty(&report).expect("report serialises");
-    write_atomic(&results_path, json.as_bytes()).map_err(|e| write_err(&results_path, &e))?;
+    write_atomic(&results_path, json.as_bytes())?;
     Ok(report)
 }
 

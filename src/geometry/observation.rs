@@ -32,8 +32,8 @@ pub enum ObservationError {
         width: u32,
         height: u32,
     },
-    #[error("cannot write {path}: {message}")]
-    Write { path: PathBuf, message: String },
+    #[error(transparent)]
+    Fs(#[from] crate::util::fs::FsError),
 }
 
 /// An image grasp that cannot become a world grasp on this observation.
@@ -132,29 +132,30 @@ impl Observation {
     /// Writes `rgb.png`, `depth.png` (viridis), `depth.npy` (float32 metres, shape [height, width]),
     /// `mask.png` (ids as grey values) and `mask_color.png` into `dir`.
     pub fn save(&self, dir: &Path) -> Result<Vec<PathBuf>, ObservationError> {
-        std::fs::create_dir_all(dir).map_err(|e| ObservationError::Write {
-            path: dir.to_path_buf(),
-            message: e.to_string(),
-        })?;
-        let write_err = |path: &Path, e: &dyn std::fmt::Display| ObservationError::Write {
-            path: path.to_path_buf(),
-            message: e.to_string(),
-        };
+        use crate::util::fs::{FsError, create_dir_all, save_png_atomic};
+        create_dir_all(dir)?;
         let mut written = Vec::new();
-        let mut save_png =
-            |name: &str, result: Result<(), image::ImageError>| -> Result<(), ObservationError> {
-                let path = dir.join(name);
-                result.map_err(|e| write_err(&path, &e))?;
-                written.push(path);
-                Ok(())
-            };
-        save_png("rgb.png", self.rgb_image().save(dir.join("rgb.png")))?;
-        save_png("depth.png", self.depth_image().save(dir.join("depth.png")))?;
-        save_png("mask.png", self.mask_id_image().save(dir.join("mask.png")))?;
-        save_png(
-            "mask_color.png",
-            self.mask_color_image().save(dir.join("mask_color.png")),
-        )?;
+        for (name, saved) in [
+            (
+                "rgb.png",
+                save_png_atomic(&dir.join("rgb.png"), &self.rgb_image()),
+            ),
+            (
+                "depth.png",
+                save_png_atomic(&dir.join("depth.png"), &self.depth_image()),
+            ),
+            (
+                "mask.png",
+                save_png_atomic(&dir.join("mask.png"), &self.mask_id_image()),
+            ),
+            (
+                "mask_color.png",
+                save_png_atomic(&dir.join("mask_color.png"), &self.mask_color_image()),
+            ),
+        ] {
+            saved?;
+            written.push(dir.join(name));
+        }
         let npy = dir.join("depth.npy");
         write_npy_f32(
             &npy,
@@ -162,7 +163,7 @@ impl Observation {
             self.height as usize,
             self.width as usize,
         )
-        .map_err(|e| write_err(&npy, &e))?;
+        .map_err(FsError::io(&npy))?;
         written.push(npy);
         Ok(written)
     }

@@ -132,8 +132,8 @@ pub enum TrainError {
         "the training loss became {loss} at epoch {epoch}; stopped, the last good checkpoint is kept"
     )]
     NotFinite { epoch: usize, loss: f64 },
-    #[error("cannot write {path}: {message}")]
-    Write { path: PathBuf, message: String },
+    #[error(transparent)]
+    Fs(#[from] crate::util::fs::FsError),
     #[error("{0} labels are too few for a 90/10 train/test split (at least 6 are needed)")]
     TooFew(usize),
     #[error("{} sees RGB only; input '{input}' is for the affordance network", model.name())]
@@ -329,10 +329,7 @@ pub fn train_with_preview(
     let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
     let test_batch = batch(kind, input, &test_set, None, &device)?;
     let vis_dir = config.out_dir.join("training_vis");
-    std::fs::create_dir_all(&vis_dir).map_err(|e| TrainError::Write {
-        path: vis_dir.clone(),
-        message: e.to_string(),
-    })?;
+    crate::util::fs::create_dir_all(&vis_dir)?;
     let history_path = config.out_dir.join("history.csv");
     let curve_path = config.out_dir.join("loss_curve.png");
     let mut history = String::from("epoch,train_loss,test_loss,learning_rate,saved\n");
@@ -416,11 +413,7 @@ pub fn train_with_preview(
                 failures_hash: failures_hash.clone(),
             };
             let json = serde_json::to_string_pretty(&info).expect("info serialises");
-            crate::util::fs::write_atomic(&config.out_dir.join("best.json"), json.as_bytes())
-                .map_err(|e| TrainError::Write {
-                    path: config.out_dir.join("best.json"),
-                    message: e.to_string(),
-                })?;
+            crate::util::fs::write_atomic(&config.out_dir.join("best.json"), json.as_bytes())?;
             let vis_path = vis_dir.join(format!("{epoch:03}.png"));
             match kind {
                 ModelKind::Affordance => {
@@ -435,23 +428,14 @@ pub fn train_with_preview(
             "{epoch},{train_loss:.6},{test_loss:.6},{:e},{saved}\n",
             opt.learning_rate()
         );
-        crate::util::fs::write_atomic(&history_path, history.as_bytes()).map_err(|e| {
-            TrainError::Write {
-                path: history_path.clone(),
-                message: e.to_string(),
-            }
-        })?;
+        crate::util::fs::write_atomic(&history_path, history.as_bytes())?;
         points.push(HistoryPoint {
             epoch,
             train_loss,
             test_loss,
             learning_rate: opt.learning_rate(),
         });
-        crate::dataset::labels::save_png_atomic(&curve_path, &loss_curve(&points, 640, 360))
-            .map_err(|e| TrainError::Write {
-                path: curve_path.clone(),
-                message: e.to_string(),
-            })?;
+        crate::util::fs::save_png_atomic(&curve_path, &loss_curve(&points, 640, 360))?;
         let _ = events.send(TrainEvent::Epoch {
             epoch,
             train_loss,
@@ -537,10 +521,7 @@ fn save_regression_vis(
         );
         image::imageops::replace(&mut canvas, &img, (i as u32 * w) as i64, 0);
     }
-    crate::dataset::labels::save_png_atomic(path, &canvas).map_err(|e| TrainError::Write {
-        path: path.to_path_buf(),
-        message: e.to_string(),
-    })
+    Ok(crate::util::fs::save_png_atomic(path, &canvas)?)
 }
 
 /// One row per test image: input | prediction | target (viridis).
@@ -571,10 +552,7 @@ fn save_vis(
             image::imageops::replace(&mut canvas, part, (k * w) as i64, (i * h) as i64);
         }
     }
-    crate::dataset::labels::save_png_atomic(path, &canvas).map_err(|e| TrainError::Write {
-        path: path.to_path_buf(),
-        message: e.to_string(),
-    })
+    Ok(crate::util::fs::save_png_atomic(path, &canvas)?)
 }
 
 /// Where the affordance map of a test image peaks, against its label.

@@ -4,7 +4,7 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-/// A file operation failed; `path` is the file or folder it was on.
+/// A file operation failed; `path` is the file or folder it was on, `source` why.
 #[derive(Debug, thiserror::Error)]
 pub enum FsError {
     #[error("cannot write {path}: {source}")]
@@ -12,6 +12,56 @@ pub enum FsError {
         path: PathBuf,
         source: std::io::Error,
     },
+    #[error("cannot encode the image {path}: {source}")]
+    Image {
+        path: PathBuf,
+        source: image::ImageError,
+    },
+}
+
+impl FsError {
+    /// The io error `source` on `path`.
+    pub fn io(path: &Path) -> impl FnOnce(std::io::Error) -> Self + '_ {
+        move |source| Self::Io {
+            path: path.to_path_buf(),
+            source,
+        }
+    }
+}
+
+/// Creates `dir` and its parents.
+pub fn create_dir_all(dir: &Path) -> Result<(), FsError> {
+    std::fs::create_dir_all(dir).map_err(FsError::io(dir))
+}
+
+/// Removes the file `path` if it is there (a report from an earlier run must not pass for this
+/// run's if this run fails).
+pub fn remove_if_present(path: &Path) -> Result<(), FsError> {
+    match std::fs::remove_file(path) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(FsError::io(path)(e)),
+        _ => Ok(()),
+    }
+}
+
+/// Encodes `image` as PNG and writes it to `path` atomically.
+pub fn save_png_atomic<P>(
+    path: &Path,
+    image: &image::ImageBuffer<P, Vec<u8>>,
+) -> Result<(), FsError>
+where
+    P: image::PixelWithColorType<Subpixel = u8>,
+{
+    let mut bytes = Vec::new();
+    image
+        .write_to(
+            &mut std::io::Cursor::new(&mut bytes),
+            image::ImageFormat::Png,
+        )
+        .map_err(|source| FsError::Image {
+            path: path.to_path_buf(),
+            source,
+        })?;
+    write_atomic(path, &bytes)
 }
 
 /// Writes `bytes` to `path` through a temporary file in the same folder and a rename, so a crash never

@@ -9,19 +9,24 @@ use std::path::{Path, PathBuf};
 use pickmap::evaluation::seeds::{EvalSeedsError, SUMMARY_FILE, bin_dir, run_empty_bin_seeds};
 use pickmap::evaluation::tasks::{AttemptRecord, EvalConfig, EvalTask, run_eval};
 use pickmap::learning::model::{ModelKind, Net};
-use pickmap::policy::{LearnedPolicy, Policy};
+use pickmap::policy::{LearnedPolicy, Policy, PolicySpec, PolicySpecError};
 use pickmap::sim::Sim;
 
 const MODEL: &str = "data/affordance_improved/best.safetensors";
 
-fn load_model() -> Result<Box<dyn Policy>, String> {
+fn load_model() -> Result<Box<dyn Policy>, PolicySpecError> {
     Net::load(
         ModelKind::Affordance,
         Path::new(MODEL),
         &candle_core::Device::Cpu,
     )
     .map(|(net, _)| -> Box<dyn Policy> { Box::new(LearnedPolicy::new(net, "affordance", 0, None)) })
-    .map_err(|e| e.to_string())
+    .map_err(|e| PolicySpecError::Load {
+        policy: "affordance".into(),
+        kind: "affordance",
+        path: MODEL.into(),
+        source: Box::new(e),
+    })
 }
 
 fn config(names: &[String], out: &Path) -> EvalConfig {
@@ -170,7 +175,13 @@ fn a_failed_run_leaves_no_summary_and_pick_tasks_are_refused() {
         &mut renderer,
         &mut |seed| {
             if seed == 8 {
-                Err("checkpoint went missing".into())
+                // The checkpoint went missing between bins.
+                PolicySpec::Model {
+                    label: "affordance".into(),
+                    kind: ModelKind::Affordance,
+                    checkpoint: out.path().join("missing/best.safetensors"),
+                }
+                .build(0, seed)
             } else {
                 load_model()
             }
@@ -182,7 +193,7 @@ fn a_failed_run_leaves_no_summary_and_pick_tasks_are_refused() {
     )
     .unwrap_err();
     assert!(
-        matches!(&err, EvalSeedsError::Policy { seed: 8, message } if message.contains("missing")),
+        matches!(&err, EvalSeedsError::Policy { seed: 8, source } if source.to_string().contains("missing")),
         "{err}"
     );
     assert!(

@@ -68,12 +68,15 @@ pub enum ClutterError {
     NoJobs,
     #[error("no objects to drop into the bins")]
     NoObjects,
-    #[error("cannot use the output folder {path}: {message}")]
-    Output { path: PathBuf, message: String },
+    #[error("cannot use the output folder {path}: {source}")]
+    Output {
+        path: PathBuf,
+        source: std::io::Error,
+    },
     #[error("the output {path} is a file, not a folder")]
     OutputIsFile { path: PathBuf },
-    #[error("cannot write {path}: {message}")]
-    Write { path: PathBuf, message: String },
+    #[error(transparent)]
+    Fs(#[from] crate::util::fs::FsError),
     #[error(transparent)]
     Policy(#[from] Box<PolicySpecError>),
     #[error(transparent)]
@@ -141,9 +144,9 @@ impl ClutterConfig {
 /// Creates the output folder and checks a file can be written there, so a folder that cannot take
 /// the report fails before the first bin and not after the last.
 fn prepare_output(dir: &std::path::Path) -> Result<(), ClutterError> {
-    let err = |e: std::io::Error| ClutterError::Output {
+    let err = |source: std::io::Error| ClutterError::Output {
         path: dir.to_path_buf(),
-        message: e.to_string(),
+        source,
     };
     std::fs::create_dir_all(dir).map_err(err)?;
     let probe = dir.join(format!(".pickmap-write-probe-{}", std::process::id()));
@@ -222,16 +225,7 @@ pub fn run_clutter(
     prepare_output(&config.out_dir)?;
     // A report from an earlier run must not pass for this one's if this one fails.
     for name in [report::JSON_FILE, report::MARKDOWN_FILE] {
-        let path = config.out_dir.join(name);
-        match std::fs::remove_file(&path) {
-            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
-                return Err(ClutterError::Write {
-                    path,
-                    message: e.to_string(),
-                });
-            }
-            _ => {}
-        }
+        crate::util::fs::remove_if_present(&config.out_dir.join(name))?;
     }
     let start = Instant::now();
     let (n_policies, n_bins) = (config.policies.len(), config.seeds.len());

@@ -285,16 +285,10 @@ impl ClutterReport {
 
     /// Writes `clutter.json` and `clutter.md` into `dir` (created if missing), each atomically.
     pub fn write(&self, dir: &Path) -> Result<(), ClutterError> {
-        let err = |path: PathBuf, e: &dyn std::fmt::Display| ClutterError::Write {
-            path,
-            message: e.to_string(),
-        };
-        std::fs::create_dir_all(dir).map_err(|e| err(dir.to_path_buf(), &e))?;
+        crate::util::fs::create_dir_all(dir)?;
         let json = serde_json::to_string_pretty(self).expect("the report serialises");
-        let path = dir.join(JSON_FILE);
-        write_atomic(&path, json.as_bytes()).map_err(|e| err(path.clone(), &e))?;
-        let path = dir.join(MARKDOWN_FILE);
-        write_atomic(&path, self.markdown().as_bytes()).map_err(|e| err(path.clone(), &e))?;
+        write_atomic(&dir.join(JSON_FILE), json.as_bytes())?;
+        write_atomic(&dir.join(MARKDOWN_FILE), self.markdown().as_bytes())?;
         Ok(())
     }
 
