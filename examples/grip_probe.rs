@@ -45,8 +45,8 @@ fn main() -> anyhow::Result<()> {
             yaw_rad,
         };
         let outcome = sim.execute_grasp(&grasp);
-        if !outcome.success {
-            println!("seed {seed}: grasp failed ({:?})", outcome.reason);
+        if let Err(reason) = outcome.result {
+            println!("seed {seed}: grasp failed ({reason})");
             continue;
         }
         lifted += 1;

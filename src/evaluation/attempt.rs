@@ -12,6 +12,7 @@ use crate::geometry::grasp::{ImageGrasp, WorldGrasp};
 use crate::geometry::observation::Observation;
 use crate::policy::{Choice, Policy, PolicyError, PolicyView};
 use crate::render::{RenderError, Renderer};
+use crate::sim::outcome::FailureReason;
 use crate::sim::{Sim, SimError};
 use crate::util::fs::save_png_atomic;
 
@@ -31,11 +32,10 @@ pub struct AttemptRecord {
     pub aimed_at: Option<String>,
     /// The camera mask id of [`Self::aimed_at`].
     pub aimed_mask: Option<u32>,
-    /// The object held at home.
+    /// The object lifted to home (successes only).
     pub object: Option<String>,
-    /// missed, slipped, unreachable, collision, stuck_in_gripper, or invalid_pixel (no depth /
-    /// outside the image).
-    pub failure_reason: Option<String>,
+    /// Why the attempt failed (failures only).
+    pub failure_reason: Option<FailureReason>,
     /// Whether the held object landed in tote 2 (attempts that place only).
     pub placed_in_tote_2: Option<bool>,
     /// Better-scored picks the policy passed over first because the arm could not make them.
@@ -77,7 +77,6 @@ impl AttemptRecord {
             self.image_grasp.angle_deg,
             if self.success { "success" } else { "fail" },
             self.failure_reason
-                .as_deref()
                 .map(|r| format!(" ({r})"))
                 .unwrap_or_default(),
             if self.skipped_picks > 0 {
@@ -193,7 +192,7 @@ pub fn run_attempt(
         Ok(w) => w,
         Err(e) => {
             tracing::warn!(attempt = spec.index, error = %e, "the chosen grasp has no usable pixel");
-            record.failure_reason = Some("invalid_pixel".into());
+            record.failure_reason = Some(FailureReason::InvalidPixel);
             return Ok(Some(Attempt {
                 record,
                 observation,
@@ -209,10 +208,10 @@ pub fn run_attempt(
         None => sim.execute_grasp_observed(&world, step),
     };
     record.timings.grasp_s = t.elapsed().as_secs_f64();
-    record.success = outcome.success;
-    record.object = outcome.object.clone();
-    record.failure_reason = outcome.reason.map(|r| r.name().to_string());
-    if spec.place && outcome.success {
+    record.success = outcome.success();
+    record.object = outcome.held_object().map(str::to_string);
+    record.failure_reason = outcome.failure();
+    if spec.place && outcome.success() {
         let t = Instant::now();
         let placed = sim.execute_place_observed(step);
         if !placed.in_tote_2 {
@@ -226,9 +225,8 @@ pub fn run_attempt(
         tracing::debug!(
             seed = spec.scene_seed,
             attempt = spec.index,
-            reason = ?outcome.reason,
+            result = ?outcome.result,
             placed_in_tote_2 = ?record.placed_in_tote_2,
-            object = ?outcome.object,
             lost = lost_after as i64 - lost_before as i64,
             "objects left both totes during this attempt"
         );

@@ -264,8 +264,9 @@ impl EmptyBinSeedsSummary {
 fn failure_counts(report: &EvalReport) -> BTreeMap<String, usize> {
     let mut counts = BTreeMap::new();
     for a in report.attempts.iter().filter(|a| !a.success) {
-        let reason = a.failure_reason.as_deref().unwrap_or("unknown");
-        *counts.entry(reason.to_string()).or_insert(0) += 1;
+        if let Some(reason) = a.failure_reason {
+            *counts.entry(reason.name().to_string()).or_insert(0) += 1;
+        }
     }
     counts
 }

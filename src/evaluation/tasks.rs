@@ -290,7 +290,7 @@ fn no_pick_record(spec: &AttemptSpec) -> AttemptRecord {
         aimed_at: None,
         aimed_mask: None,
         object: None,
-        failure_reason: Some("no_pick".into()),
+        failure_reason: Some(crate::sim::outcome::FailureReason::NoPick),
         placed_in_tote_2: None,
         skipped_picks: 0,
         visualisation: String::new(),

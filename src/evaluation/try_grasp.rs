@@ -93,7 +93,7 @@ pub fn try_grasp(
     let start = Instant::now();
     let outcome = sim.execute_grasp(&world_grasp);
     let grasp_s = start.elapsed().as_secs_f64();
-    let placed = (config.place && outcome.success).then(|| {
+    let placed = (config.place && outcome.success()).then(|| {
         let start = Instant::now();
         let placed = sim.execute_place();
         (placed, start.elapsed().as_secs_f64())
@@ -150,8 +150,14 @@ impl std::fmt::Display for TryGraspReport {
         )?;
         writeln!(
             f,
-            "grasp: success {} object {:?} reason {:?} opening {:.4} m, {:.2} s simulated in {:.3} s wall",
-            o.success, o.object, o.reason, o.opening_m, o.sim_time_s, self.grasp_s
+            "grasp: {} opening {:.4} m, {:.2} s simulated in {:.3} s wall",
+            match &o.result {
+                Ok(held) => format!("success, holding {}", held.object),
+                Err(reason) => format!("failed ({reason})"),
+            },
+            o.opening_m,
+            o.sim_time_s,
+            self.grasp_s
         )?;
         if let Some((placed, wall_s)) = &self.placed {
             writeln!(

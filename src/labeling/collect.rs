@@ -191,13 +191,12 @@ impl<P: FnMut(&CollectProgress)> BinObserver<CollectError> for LabelSaver<'_, P>
             self.report.wrong_object += 1;
         }
         // Unreachable and stuck-in-gripper attempts say nothing about the pixel tried.
-        let failure = [
-            FailureReason::Missed,
-            FailureReason::Slipped,
-            FailureReason::Collision,
-        ]
-        .into_iter()
-        .find(|r| record.failure_reason.as_deref() == Some(r.name()));
+        let failure = record.failure_reason.filter(|r| {
+            matches!(
+                r,
+                FailureReason::Missed | FailureReason::Slipped | FailureReason::Collision
+            )
+        });
         let out_dir = &self.config.out_dir;
         let camera = Camera::homework_top_down();
         let append = |list: &mut Labels, file, name_of: fn(&str, usize) -> String, key: &str| {

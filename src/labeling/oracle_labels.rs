@@ -216,15 +216,7 @@ fn label_scene(
             stats.new_labels += 1;
             return Ok((true, tries.len() + 1));
         }
-        let reason = [
-            FailureReason::Missed,
-            FailureReason::Slipped,
-            FailureReason::Unreachable,
-            FailureReason::Collision,
-        ]
-        .into_iter()
-        .find(|r| record.failure_reason.as_deref() == Some(r.name()));
-        match reason {
+        match record.failure_reason {
             Some(FailureReason::Slipped) => stats.slipped += 1,
             Some(FailureReason::Unreachable) => stats.unreachable += 1,
             Some(FailureReason::Collision) => stats.collision += 1,

@@ -15,6 +15,7 @@ use crate::geometry::grasp::{BIN_DEG, ImageGrasp};
 use crate::geometry::observation::Observation;
 use crate::render::{RenderError, Renderer};
 use crate::scene::SceneSnapshot;
+use crate::sim::outcome::FailureReason;
 use crate::sim::task::{Task, TaskResult, TaskStatus};
 use crate::sim::{Sim, SimError};
 
@@ -48,7 +49,7 @@ pub enum LabelEvent {
         index: usize,
     },
     Failed {
-        reason: String,
+        reason: FailureReason,
     },
     Undone {
         object: String,
@@ -331,7 +332,7 @@ impl LabelSession {
             Err(e) => {
                 self.message = format!("cannot grasp there: {e}");
                 return Ok(Some(LabelEvent::Failed {
-                    reason: "invalid_pixel".into(),
+                    reason: FailureReason::InvalidPixel,
                 }));
             }
         };
@@ -344,7 +345,7 @@ impl LabelSession {
             Err(e) => {
                 self.message = format!("unreachable: {e}");
                 Ok(Some(LabelEvent::Failed {
-                    reason: "unreachable".into(),
+                    reason: FailureReason::Unreachable,
                 }))
             }
         }
@@ -381,7 +382,7 @@ impl LabelSession {
         let TaskResult::Grasp(outcome) = result else {
             return Ok(None);
         };
-        if outcome.success && outcome.object.as_deref() == Some(name.as_str()) {
+        if outcome.held_object() == Some(name.as_str()) {
             let index = self.labels.count(&name);
             save_frame_atomic(
                 &self.out_dir,
@@ -410,9 +411,8 @@ impl LabelSession {
             }));
         }
         let reason = outcome
-            .reason
-            .map(|r| r.name().to_string())
-            .unwrap_or_else(|| "held another object".into());
+            .failure()
+            .unwrap_or(FailureReason::HeldAnotherObject);
         self.message = format!("grasp failed ({reason}); the same scene again");
         self.load_scene()?;
         Ok(Some(LabelEvent::Failed { reason }))

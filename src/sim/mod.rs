@@ -6,6 +6,7 @@ mod gripper;
 mod groups;
 mod hold;
 pub mod objects;
+pub mod outcome;
 pub mod params;
 mod shapes;
 pub mod task;

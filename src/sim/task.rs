@@ -5,6 +5,7 @@ use std::collections::VecDeque;
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 use serde::Serialize;
 
+pub use super::outcome::{FailureReason, GraspOutcome, Held, PlaceOutcome};
 use super::params::PhysicsParams;
 use super::{GripperCommand, Sim};
 use crate::geometry::grasp::WorldGrasp;
@@ -32,54 +33,6 @@ pub enum Phase {
     MoveToPlace,
     Release,
     Return,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum FailureReason {
-    /// The fingers closed on nothing.
-    Missed,
-    /// Something was between the pads after closing but not at home.
-    Slipped,
-    /// No joint solution for the grasp or approach pose.
-    Unreachable,
-    /// The object between the pads at home was already there with the jaw fully open, before the
-    /// descent: something wedged in the open jaw (a place cannot release it), so nothing was picked.
-    StuckInGripper,
-    /// The arm or palm hit an object on the way down, and the grasp failed.
-    Collision,
-}
-
-impl FailureReason {
-    /// The name used in reports (the same as its JSON form).
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Missed => "missed",
-            Self::Slipped => "slipped",
-            Self::Unreachable => "unreachable",
-            Self::StuckInGripper => "stuck_in_gripper",
-            Self::Collision => "collision",
-        }
-    }
-}
-
-/// The result of a grasp attempt.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct GraspOutcome {
-    pub success: bool,
-    /// Name of the object held at home.
-    pub object: Option<String>,
-    pub reason: Option<FailureReason>,
-    pub opening_m: f64,
-    pub sim_time_s: f64,
-}
-
-/// The result of a place: whether the held object ended in tote 2.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct PlaceOutcome {
-    pub object: Option<String>,
-    pub in_tote_2: bool,
-    pub sim_time_s: f64,
 }
 
 enum Segment {
@@ -454,35 +407,22 @@ impl Task {
         match self.kind {
             Kind::Grasp => {
                 let opening_m = sim.gripper_opening_m();
-                if self.unreachable.is_some() {
-                    return TaskResult::Grasp(GraspOutcome {
-                        success: false,
-                        object: None,
-                        reason: Some(FailureReason::Unreachable),
-                        opening_m,
-                        sim_time_s,
-                    });
-                }
                 let held = sim
                     .object_between_pads()
                     .filter(|&i| sim.object_position(&sim.objects()[i]).z > HELD_HEIGHT_M);
                 let stuck = held.is_some() && held == self.held_after_open;
-                let success = opening_m > CLOSED_OPENING_M && held.is_some() && !stuck;
-                let reason = if success {
-                    None
-                } else if stuck {
-                    Some(FailureReason::StuckInGripper)
-                } else if self.touched_on_descent {
-                    Some(FailureReason::Collision)
-                } else if self.held_after_close.is_some() {
-                    Some(FailureReason::Slipped)
-                } else {
-                    Some(FailureReason::Missed)
+                let result = match held {
+                    _ if self.unreachable.is_some() => Err(FailureReason::Unreachable),
+                    Some(i) if opening_m > CLOSED_OPENING_M && !stuck => Ok(Held {
+                        object: sim.objects()[i].name.clone(),
+                    }),
+                    _ if stuck => Err(FailureReason::StuckInGripper),
+                    _ if self.touched_on_descent => Err(FailureReason::Collision),
+                    _ if self.held_after_close.is_some() => Err(FailureReason::Slipped),
+                    _ => Err(FailureReason::Missed),
                 };
                 TaskResult::Grasp(GraspOutcome {
-                    success,
-                    object: held.map(|i| sim.objects()[i].name.clone()),
-                    reason,
+                    result,
                     opening_m,
                     sim_time_s,
                 })
@@ -545,9 +485,7 @@ impl Sim {
             Err(e) => {
                 tracing::debug!("{e}");
                 GraspOutcome {
-                    success: false,
-                    object: None,
-                    reason: Some(FailureReason::Unreachable),
+                    result: Err(FailureReason::Unreachable),
                     opening_m: self.gripper_opening_m(),
                     sim_time_s: 0.0,
                 }

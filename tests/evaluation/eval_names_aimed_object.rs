@@ -1,5 +1,6 @@
-//! An attempt names the object under its grasp pixel: an object's centre, projected through the
-//! camera model, is aimed at that object (unless another lies over it), and bare tote floor at none.
+//! An attempt names the object under its grasp pixel: object `k` of the spawn order has mask id
+//! `k + 1`, so the name is the spawn order's at the mask's id; an object's centre, projected
+//! through the camera model, is mostly its own; bare tote floor names none.
 
 use crate::common;
 
@@ -21,17 +22,23 @@ fn the_pixel_over_each_object_names_it() {
             .map(|i| list[(i + seed) % list.len()].to_string())
             .collect();
         sim.reset(seed as u64, &order).unwrap();
+        assert_eq!(sim.objects().len(), list.len(), "seed {seed}");
         let obs = renderer.observe(&sim.snapshot(false), &camera).unwrap();
         for o in sim.objects() {
             let pixel = camera.world_to_pixel(&sim.object_position(o)).unwrap();
             let grasp = ImageGrasp::new(pixel.x, pixel.y, 0.0);
             let aimed = aimed_object(&obs, &sim, &grasp);
+            // Whatever the rendered mask shows there (this object, one lying over it, or the
+            // floor) is what the attempt names, by the spawn order.
+            let id = obs
+                .mask_at(pixel.x.round() as i64, pixel.y.round() as i64)
+                .unwrap();
+            let expected = (id != 0).then(|| order[id as usize - 1].clone());
+            assert_eq!(aimed, expected, "seed {seed}, centre of {}", o.name);
             total += 1;
-            // Another object lying over this one's centre would be named instead; count, don't fail.
             named += (aimed.as_deref() == Some(o.name.as_str())) as usize;
         }
     }
-    assert_eq!(total, 18);
     assert!(
         named >= 15,
         "only {named} of {total} centres named their own object"

@@ -124,7 +124,10 @@ fn empty_bin_with_a_model_records_grasps_and_counts() {
     );
     for a in &report.attempts {
         assert!(a.affordance.is_some());
-        assert!(a.world_grasp.is_some() || a.failure_reason.as_deref() == Some("invalid_pixel"));
+        assert!(
+            a.world_grasp.is_some()
+                || a.failure_reason == Some(pickmap::sim::task::FailureReason::InvalidPixel)
+        );
     }
     // The homework layout: 4 rows of two (rotated image | heat map) pairs, 2 px grey separators.
     let vis = image::open(out.path().join("eval_empty_bin_vis/0.png")).unwrap();

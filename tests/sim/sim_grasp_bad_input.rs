@@ -19,8 +19,8 @@ fn unreachable_world_grasp_is_an_outcome() {
         yaw_rad: 0.0,
     };
     let outcome = sim.execute_grasp(&far);
-    assert!(!outcome.success);
-    assert_eq!(outcome.reason, Some(FailureReason::Unreachable));
+    assert!(!outcome.success());
+    assert_eq!(outcome.failure(), Some(FailureReason::Unreachable));
 }
 
 #[test]
@@ -37,7 +37,7 @@ fn a_descent_through_the_unreachable_zone_by_the_base_fails_before_the_arm_moves
     assert!(Task::grasp(&sim, &by_the_base).is_err());
     let before = sim.arm_joints();
     let outcome = sim.execute_grasp(&by_the_base);
-    assert_eq!(outcome.reason, Some(FailureReason::Unreachable));
+    assert_eq!(outcome.failure(), Some(FailureReason::Unreachable));
     assert_eq!(outcome.sim_time_s, 0.0);
     assert_eq!(sim.arm_joints(), before, "the arm must not have moved");
 }

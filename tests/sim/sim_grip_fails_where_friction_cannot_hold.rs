@@ -86,17 +86,21 @@ fn a_heavy_box_slips_out_of_slippery_pads_and_not_out_of_rubber_ones() {
     rubber.reset(3, &names).unwrap();
     let grasp = grasp_across(&rubber, 0.0);
     let held = rubber.execute_grasp(&grasp);
-    assert!(held.success, "rubber pads carry 4 kg: {held:?}");
+    assert!(held.success(), "rubber pads carry 4 kg: {held:?}");
 
     let mut slippery = sim_for(dir.path(), "HeavyBox", 0.1);
     slippery.reset(3, &names).unwrap();
     let grasp = grasp_across(&slippery, 0.0);
     let dropped = slippery.execute_grasp(&grasp);
     assert!(
-        !dropped.success,
+        !dropped.success(),
         "pads with friction 0.1 cannot lift 4 kg: {dropped:?}"
     );
-    assert_eq!(dropped.reason, Some(FailureReason::Slipped), "{dropped:?}");
+    assert_eq!(
+        dropped.failure(),
+        Some(FailureReason::Slipped),
+        "{dropped:?}"
+    );
     assert!(slippery.held_object().is_none());
 }
 
@@ -116,7 +120,8 @@ fn a_grip_force_set_at_run_time_decides_whether_a_heavy_box_is_carried() {
         sim.reset(3, &names).unwrap();
         let outcome = sim.execute_grasp(&grasp_across(&sim, 0.0));
         assert_eq!(
-            outcome.success, carried,
+            outcome.success(),
+            carried,
             "grip force {force} N a pad on 2 kg: {outcome:?}"
         );
     }
@@ -134,7 +139,7 @@ fn a_long_heavy_bar_turns_in_the_jaw_when_grasped_at_its_end() {
     sim.reset(5, &names).unwrap();
     assert!(tilt_deg(&sim) < 5.0, "the bar lies flat after the drop");
     let middle = sim.execute_grasp(&grasp_across(&sim, 0.0));
-    assert!(middle.success, "{middle:?}");
+    assert!(middle.success(), "{middle:?}");
     let level = tilt_deg(&sim);
     assert!(
         level < 5.0,
@@ -163,6 +168,10 @@ fn fingers_closing_on_nothing_hold_nothing() {
         yaw_rad: 0.0,
     };
     let outcome = sim.execute_grasp(&grasp);
-    assert_eq!(outcome.reason, Some(FailureReason::Missed), "{outcome:?}");
+    assert_eq!(
+        outcome.failure(),
+        Some(FailureReason::Missed),
+        "{outcome:?}"
+    );
     assert!(sim.held_object().is_none());
 }

@@ -22,8 +22,8 @@ fn oracle_grasps_lift_training_objects() {
             };
             tried += 1;
             let outcome = sim.execute_grasp(&grasp);
-            if outcome.success {
-                assert_eq!(outcome.object.as_deref(), Some(name));
+            if outcome.success() {
+                assert_eq!(outcome.held_object(), Some(name));
                 assert!(
                     outcome.opening_m > 0.002
                         && outcome.opening_m < 2.0 * common::workcell().open_finger_m(),
@@ -50,7 +50,7 @@ fn place_moves_the_held_object_to_tote_two_and_a_miss_holds_nothing() {
     sim.reset(401, &names(&["YcbTomatoSoupCan"])).unwrap();
     let (grasp, _) = oracle_world_grasp(&sim, &mut renderer, 1).unwrap();
     let outcome = sim.execute_grasp(&grasp);
-    assert!(outcome.success, "{outcome:?}");
+    assert!(outcome.success(), "{outcome:?}");
     let placed = sim.execute_place();
     assert!(placed.in_tote_2, "{placed:?}");
     assert_eq!(sim.counts().in_tote_2, 1);
@@ -62,6 +62,9 @@ fn place_moves_the_held_object_to_tote_two_and_a_miss_holds_nothing() {
     empty.position_m.y = -0.3;
     empty.position_m.z = 0.02;
     let miss = sim.execute_grasp(&empty);
-    assert!(!miss.success && miss.object.is_none(), "{miss:?}");
-    assert_eq!(miss.reason, Some(pickmap::sim::task::FailureReason::Missed));
+    assert!(!miss.success() && miss.held_object().is_none(), "{miss:?}");
+    assert_eq!(
+        miss.failure(),
+        Some(pickmap::sim::task::FailureReason::Missed)
+    );
 }

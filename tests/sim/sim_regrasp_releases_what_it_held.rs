@@ -5,25 +5,36 @@
 use crate::common;
 
 use common::sim::{names, oracle_world_grasp, sim_with};
+use pickmap::scene::workcell::Tote;
 use pickmap::sim::task::FailureReason;
 
 #[test]
 fn grasping_again_without_placing_drops_the_object_and_can_pick_it_again() {
+    let can = "YcbTomatoSoupCan";
     let mut renderer = common::renderer();
-    let mut sim = sim_with(&["YcbTomatoSoupCan"]);
-    sim.reset(401, &names(&["YcbTomatoSoupCan"])).unwrap();
+    let mut sim = sim_with(&[can]);
+    sim.reset(401, &names(&[can])).unwrap();
     let (grasp, _) = oracle_world_grasp(&sim, &mut renderer, 1).unwrap();
     let first = sim.execute_grasp(&grasp);
-    assert!(first.success, "{first:?}");
+    assert_eq!(first.held_object(), Some(can), "{first:?}");
     assert!(sim.object_between_pads().is_some());
 
     // The same grasp again, from home: the jaw opens first and the can falls out, so whatever
     // this grasp ends with, it is not an object wedged in the open jaw.
     let again = sim.execute_grasp(&grasp);
     assert_ne!(
-        again.reason,
+        again.failure(),
         Some(FailureReason::StuckInGripper),
         "a can that dropped out of the open jaw is not wedged: {again:?}"
     );
-    assert_eq!(FailureReason::StuckInGripper.name(), "stuck_in_gripper");
+    if again.success() {
+        return;
+    }
+    // It fell back into tote 1 and nothing holds it; a fresh grasp on where it lies now lifts it.
+    let lying = sim.object_position(&sim.objects()[0]);
+    assert!(Tote::One.contains(&lying), "the can fell to {lying:?}");
+    assert!(sim.object_between_pads().is_none(), "{again:?}");
+    let (fresh, _) = oracle_world_grasp(&sim, &mut renderer, 1).unwrap();
+    let third = sim.execute_grasp(&fresh);
+    assert_eq!(third.held_object(), Some(can), "{third:?}");
 }

@@ -46,7 +46,7 @@ fn phases_come_in_homework_order_and_match_the_headless_run() {
     headless.reset(401, &names(&["YcbTomatoSoupCan"])).unwrap();
     assert_eq!(headless.execute_grasp(&grasp), outcome);
     assert_eq!(headless.pose_bits(), stepped.pose_bits());
-    assert!(outcome.success, "{outcome:?}");
+    assert!(outcome.success(), "{outcome:?}");
     // Simulated time is the frames stepped at 240 Hz.
     assert!(
         (outcome.sim_time_s - frames as f64 / 240.0).abs() < 1.0 / 240.0 + 1e-9,

@@ -66,9 +66,8 @@ impl BinRecord {
         let mut failures = BTreeMap::new();
         let mut per_object: BTreeMap<String, Tally> = BTreeMap::new();
         for a in attempts {
-            if !a.success {
-                let reason = a.failure_reason.clone().unwrap_or_else(|| "unknown".into());
-                *failures.entry(reason).or_default() += 1;
+            if let (false, Some(reason)) = (a.success, a.failure_reason) {
+                *failures.entry(reason.name().to_string()).or_default() += 1;
             }
             if let Some(name) = a.counted_object() {
                 let t = per_object.entry(name.to_string()).or_default();
