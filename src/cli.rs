@@ -416,8 +416,8 @@ pub struct PipelineArgs {
 #[derive(Args, Default)]
 pub struct GuiArgs {
     /// The panel to open.
-    #[arg(long, value_enum, default_value_t = crate::gui::Tab::Label)]
-    pub mode: crate::gui::Tab,
+    #[arg(long, value_enum, default_value_t = Tab::Label)]
+    pub mode: Tab,
     /// Labels folder (homework format).
     #[arg(long, default_value = "data/labels")]
     pub labels: PathBuf,
@@ -488,5 +488,28 @@ mod tests {
         };
         assert_eq!(args.model, ModelKind::ActionRegression);
         assert!(Cli::try_parse_from(["pickmap", "eval", "--task", "pick"]).is_err());
+    }
+}
+
+/// Which panel of the desktop app is shown (`gui --mode`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+#[value(rename_all = "snake_case")]
+pub enum Tab {
+    #[default]
+    Label,
+    Train,
+    Eval,
+    Dataset,
+}
+
+impl Tab {
+    /// The name its panel's messages carry in the log.
+    pub fn source(self) -> &'static str {
+        match self {
+            Self::Label => "label",
+            Self::Train => "train",
+            Self::Eval => "eval",
+            Self::Dataset => "dataset",
+        }
     }
 }

@@ -15,16 +15,16 @@
 //!             └──── execute grasp / place ◄── camera: ImageGrasp + depth → WorldGrasp ◄────────────┘
 //! ```
 //!
-//! Modules present so far: [`camera`] (pure pinhole model and grasp conversions), [`grasp`],
-//! [`scene`] (URDF and mesh loading into plain descriptions, the workcell, snapshots),
-//! [`kinematics`] (URDF-chain and UR5 DH forward kinematics), [`render`] (the only module that
-//! names wgpu), [`observation`] and [`vision`].
+//! One line per module, the dependency direction and where to change what: docs/ARCHITECTURE.md.
+//! The desktop app ([`gui`]) is the default-on cargo feature `gui`; without it the library and
+//! the command line build without eframe, egui and winit.
 
 pub mod bench;
 pub mod cli;
 pub mod dataset;
 pub mod evaluation;
 pub mod geometry;
+#[cfg(feature = "gui")]
 pub mod gui;
 pub mod kinematics;
 pub mod labeling;

@@ -515,6 +515,15 @@ fn train(a: TrainArgs) -> Result<()> {
     Ok(())
 }
 
+#[cfg(not(feature = "gui"))]
+fn gui(_: GuiArgs, _: RendererChoice, _: PhysicsParams) -> Result<()> {
+    bail!(
+        "this pickmap was built without the desktop app (cargo feature `gui`): rebuild with the \
+         default features, or run a subcommand with --headless"
+    )
+}
+
+#[cfg(feature = "gui")]
 fn gui(a: GuiArgs, choice: RendererChoice, physics: PhysicsParams) -> Result<()> {
     use pickmap::gui::AppOptions;
     // A scripted run (screenshot or frame times) neither reads nor changes the remembered layout.

@@ -28,28 +28,7 @@ use std::sync::Arc;
 
 use crate::render::{Gpu, RenderDevice};
 
-/// Which panel is shown.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
-#[value(rename_all = "snake_case")]
-pub enum Tab {
-    #[default]
-    Label,
-    Train,
-    Eval,
-    Dataset,
-}
-
-impl Tab {
-    /// The name its panel's messages carry in the log.
-    pub fn source(self) -> &'static str {
-        match self {
-            Self::Label => "label",
-            Self::Train => "train",
-            Self::Eval => "eval",
-            Self::Dataset => "dataset",
-        }
-    }
-}
+pub use crate::cli::Tab;
 
 /// Options of a window.
 #[derive(Debug, Clone)]

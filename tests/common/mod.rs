@@ -2,6 +2,7 @@
 #![allow(dead_code)]
 
 pub mod fixture;
+#[cfg(feature = "gui")]
 pub mod gui;
 pub mod sim;
 
