@@ -94,6 +94,19 @@ pub struct ObjectSetArg {
     pub object_set: Option<PathBuf>,
 }
 
+/// The asset folder the command line uses: `$PICKMAP_ASSETS`, else `./assets` when run from a
+/// checkout, else the one the crate was built from.
+pub fn assets_dir() -> PathBuf {
+    if let Some(dir) = std::env::var_os("PICKMAP_ASSETS") {
+        return PathBuf::from(dir);
+    }
+    let local = PathBuf::from("assets");
+    if local.join("objects").is_dir() {
+        return local;
+    }
+    crate::scene::object_set::built_in_assets_dir()
+}
+
 /// `--physics KEY=VALUE`, on every command that simulates.
 #[derive(Args, Clone, Default)]
 pub struct PhysicsArg {
@@ -113,7 +126,7 @@ impl PhysicsArg {
 impl ObjectSetArg {
     /// The folder named, else the shipped set's.
     pub fn dir(&self) -> PathBuf {
-        (self.object_set.clone()).unwrap_or_else(ObjectSet::default_dir)
+        (self.object_set.clone()).unwrap_or_else(|| ObjectSet::shipped_dir(&assets_dir()))
     }
 }
 

@@ -19,7 +19,6 @@ use pickmap::learning::train::{PeakReport, TrainConfig, checkpoint_peaks};
 use pickmap::policy::PolicySpec;
 use pickmap::render::{RenderDevice, Renderer, RendererChoice};
 use pickmap::scene::ObjectSet;
-use pickmap::scene::object_set::assets_dir;
 use pickmap::sim::{PhysicsParams, Sim};
 use pickmap::util::messages::one_line;
 use pickmap::util::progress::Progress;
@@ -541,6 +540,7 @@ fn gui(a: GuiArgs, choice: RendererChoice, physics: PhysicsParams) -> Result<()>
         state_file: (!scripted).then(pickmap::gui::window_state_path).flatten(),
         cpu_renderer: choice == RendererChoice::Cpu,
         physics,
+        assets_dir: assets_dir(),
         ..AppOptions::new(a.mode, a.labels, a.data)
     })
     .map_err(|e| anyhow::anyhow!("the desktop app failed: {e} (no display? use --headless subcommands, or run under xvfb-run)"))

@@ -97,6 +97,8 @@ pub struct EvalPanel {
     object_set: Option<PathBuf>,
     /// The physics recipe of every evaluation run from here.
     physics: PhysicsParams,
+    /// The workcell's asset folder.
+    assets_dir: PathBuf,
     /// "affordance", "affordance_improved", "action_regression" or "random".
     pub model: String,
     pub task: EvalTask,
@@ -134,12 +136,14 @@ impl EvalPanel {
         data_dir: PathBuf,
         object_set: Option<PathBuf>,
         physics: PhysicsParams,
+        assets_dir: PathBuf,
     ) -> Self {
         Self {
             device: device.clone(),
             data_dir,
             object_set,
             physics,
+            assets_dir,
             model: "affordance".into(),
             task: EvalTask::PickTraining,
             seed: EMPTY_BIN_SEED,
@@ -196,12 +200,12 @@ impl EvalPanel {
             self.n_past_actions,
         );
         let (checkpoint_choice, speed) = (self.checkpoint.clone(), self.speed.clone());
-        let physics = self.physics.clone();
+        let (physics, assets_dir) = (self.physics.clone(), self.assets_dir.clone());
         let (data_dir, set_dir) = (
             self.data_dir.clone(),
             self.object_set
                 .clone()
-                .unwrap_or_else(ObjectSet::default_dir),
+                .unwrap_or_else(|| ObjectSet::shipped_dir(&self.assets_dir)),
         );
         // Random runs go to <data>/random/ (eval folders there are ignored by git like the others).
         self.vis_dir = data_dir.join(&model).join(task.vis_dir_name());
@@ -221,13 +225,8 @@ impl EvalPanel {
                 }
                 let checkpoint = spec.checkpoint().map(PathBuf::from);
                 let mut policy = spec.build(n_past, seed).map_err(|e| e.to_string())?;
-                let mut sim = Sim::for_objects(
-                    &crate::scene::object_set::assets_dir(),
-                    &set,
-                    &objects,
-                    physics,
-                )
-                .map_err(|e| e.to_string())?;
+                let mut sim = Sim::for_objects(&assets_dir, &set, &objects, physics)
+                    .map_err(|e| e.to_string())?;
                 let mut renderer = Renderer::new((*device).clone());
                 let config = EvalConfig {
                     task,

@@ -103,11 +103,13 @@ impl LabelPanel {
         data_dir: PathBuf,
         object_set: Option<PathBuf>,
         physics: PhysicsParams,
+        assets_dir: PathBuf,
     ) -> Self {
-        let (session, error) = match open_session(&device, labels_dir, object_set, physics) {
-            Ok(s) => (Some(s), None),
-            Err(e) => (None, Some(e)),
-        };
+        let (session, error) =
+            match open_session(&device, labels_dir, object_set, physics, &assets_dir) {
+                Ok(s) => (Some(s), None),
+                Err(e) => (None, Some(e)),
+            };
         Self {
             session,
             error,
@@ -861,8 +863,9 @@ fn open_session(
     labels_dir: PathBuf,
     object_set: Option<PathBuf>,
     physics: PhysicsParams,
+    assets_dir: &std::path::Path,
 ) -> Result<LabelSession, String> {
-    let dir = object_set.unwrap_or_else(ObjectSet::default_dir);
+    let dir = object_set.unwrap_or_else(|| ObjectSet::shipped_dir(assets_dir));
     let set = ObjectSet::open(&dir).map_err(|e| e.to_string())?;
     let names = set.names_in(Split::Train).map_err(|e| e.to_string())?;
     let models = names
@@ -870,8 +873,7 @@ fn open_session(
         .map(|n| set.load(n))
         .collect::<Result<Vec<_>, _>>()
         .map_err(|e| e.to_string())?;
-    let workcell =
-        Workcell::load(&crate::scene::object_set::assets_dir()).map_err(|e| e.to_string())?;
+    let workcell = Workcell::load(assets_dir).map_err(|e| e.to_string())?;
     let sim = Sim::with_physics(workcell, models, physics).map_err(|e| e.to_string())?;
     let renderer = Renderer::new(device.clone());
     LabelSession::new(

@@ -59,6 +59,8 @@ pub struct AppOptions {
     pub cpu_renderer: bool,
     /// The physics recipe of the label and eval panels' simulations.
     pub physics: crate::sim::PhysicsParams,
+    /// The workcell's asset folder (and the shipped objects' parent).
+    pub assets_dir: PathBuf,
 }
 
 impl AppOptions {
@@ -80,6 +82,7 @@ impl AppOptions {
             state_file: None,
             cpu_renderer: false,
             physics: Default::default(),
+            assets_dir: crate::scene::object_set::built_in_assets_dir(),
         }
     }
 }
@@ -121,6 +124,7 @@ impl App {
                 options.data_dir.clone(),
                 options.object_set.clone(),
                 options.physics.clone(),
+                options.assets_dir.clone(),
             ),
             train: TrainPanel::new(options.labels_dir.clone(), options.data_dir.clone()),
             eval: EvalPanel::new(
@@ -128,6 +132,7 @@ impl App {
                 options.data_dir.clone(),
                 options.object_set.clone(),
                 options.physics.clone(),
+                options.assets_dir.clone(),
             ),
             dataset: DatasetPanel::new(options.labels_dir.clone()),
             state: WindowState::default(),

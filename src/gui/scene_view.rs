@@ -176,9 +176,10 @@ mod tests {
             position_m: Point3::new(0.5, 0.0, 0.1),
             yaw_rad: 0.0,
         };
-        let gripper = crate::scene::Workcell::load(&crate::scene::object_set::assets_dir())
-            .unwrap()
-            .gripper_geometry;
+        let gripper =
+            crate::scene::Workcell::load(&crate::scene::object_set::built_in_assets_dir())
+                .unwrap()
+                .gripper_geometry;
         let s = grasp_segments(&g, &gripper);
         assert_eq!(s.len(), 10);
         // The closing line spans the open jaw, 0.085 m, along x.

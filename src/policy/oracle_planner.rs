@@ -673,7 +673,7 @@ mod tests {
 
     /// The shipped gripper's dimensions, read from its URDF.
     fn gripper() -> GripperGeometry {
-        crate::scene::Workcell::load(&crate::scene::object_set::assets_dir())
+        crate::scene::Workcell::load(&crate::scene::object_set::built_in_assets_dir())
             .unwrap()
             .gripper_geometry
     }

@@ -135,7 +135,7 @@ mod tests {
 
     #[test]
     fn the_shipped_gripper_has_the_2f85_like_dimensions_its_urdf_comment_states() {
-        let path = crate::scene::object_set::assets_dir().join("gripper/gripper.urdf");
+        let path = crate::scene::object_set::built_in_assets_dir().join("gripper/gripper.urdf");
         let model = crate::scene::urdf::load_urdf(&path).unwrap();
         let g = GripperGeometry::from_model(&model, path).unwrap();
         // The URDF's comment: 0.0425 m travel a finger (0.085 m opening), pads 0.022 m wide and
@@ -158,7 +158,7 @@ mod tests {
 
     #[test]
     fn a_gripper_without_finger_joints_is_an_error_naming_the_file() {
-        let path = crate::scene::object_set::assets_dir().join("tote/tote.urdf");
+        let path = crate::scene::object_set::built_in_assets_dir().join("tote/tote.urdf");
         let model = crate::scene::urdf::load_urdf(&path).unwrap();
         let e = GripperGeometry::from_model(&model, path).unwrap_err();
         assert!(

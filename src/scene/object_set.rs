@@ -44,22 +44,16 @@ pub struct ObjectSet {
     pub split: Vec<(String, Split)>,
 }
 
-/// The project's asset folder: `./assets` when run from the repository, else the one the crate was built from.
-pub fn assets_dir() -> PathBuf {
-    if let Ok(dir) = std::env::var("PICKMAP_ASSETS") {
-        return PathBuf::from(dir);
-    }
-    let local = PathBuf::from("assets");
-    if local.join("objects").is_dir() {
-        return local;
-    }
+/// The asset folder of the checkout this crate was built from (the command line chooses its own:
+/// `pickmap::cli::assets_dir`; the library takes whichever folder it is handed).
+pub fn built_in_assets_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("assets")
 }
 
 impl ObjectSet {
-    /// The shipped primitive objects.
-    pub fn default_dir() -> PathBuf {
-        assets_dir().join("objects")
+    /// The shipped objects of the asset folder `assets`.
+    pub fn shipped_dir(assets: &Path) -> PathBuf {
+        assets.join("objects")
     }
 
     pub fn open(dir: &Path) -> SceneResult<Self> {

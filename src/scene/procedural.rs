@@ -314,8 +314,10 @@ mod tests {
 
     #[test]
     fn too_many_objects_is_an_error_before_anything_is_written() {
-        let shipped =
-            crate::scene::ObjectSet::open(&crate::scene::ObjectSet::default_dir()).unwrap();
+        let shipped = crate::scene::ObjectSet::open(&crate::scene::ObjectSet::shipped_dir(
+            &crate::scene::object_set::built_in_assets_dir(),
+        ))
+        .unwrap();
         let dir = tempfile::tempdir().unwrap();
         let out = dir.path().join("set");
         let err =
@@ -329,8 +331,10 @@ mod tests {
 
     #[test]
     fn object_set_copies_the_shipped_objects_and_lists_the_new_ones_as_training() {
-        let shipped =
-            crate::scene::ObjectSet::open(&crate::scene::ObjectSet::default_dir()).unwrap();
+        let shipped = crate::scene::ObjectSet::open(&crate::scene::ObjectSet::shipped_dir(
+            &crate::scene::object_set::built_in_assets_dir(),
+        ))
+        .unwrap();
         let dir = tempfile::tempdir().unwrap();
         let out = dir.path().join("set");
         let names = write_object_set(&shipped, &out, 3, 1, false).unwrap();

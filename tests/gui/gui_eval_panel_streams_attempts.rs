@@ -15,7 +15,13 @@ use pickmap::gui::EvalPanel;
 fn a_random_pick_training_run_streams_scenes_and_lists_every_attempt() {
     let data = common::temp_dir("gui-eval-data");
     let device = Arc::new(common::render_device());
-    let mut panel = EvalPanel::new(device, data.path().into(), None, Default::default());
+    let mut panel = EvalPanel::new(
+        device,
+        data.path().into(),
+        None,
+        Default::default(),
+        common::assets(),
+    );
     panel.model = "random".into();
     panel.task = EvalTask::PickTraining;
     panel.set_speed(0.0);
