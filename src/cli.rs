@@ -371,6 +371,26 @@ pub struct TrainArgs {
     pub input: ModelInput,
 }
 
+impl TrainArgs {
+    /// The homework's training protocol for `--model`, with these options.
+    pub fn config(&self) -> crate::learning::train::TrainConfig {
+        let out =
+            (self.out.clone()).unwrap_or_else(|| PathBuf::from("data").join(self.model.name()));
+        let homework =
+            crate::learning::train::TrainConfig::homework(self.model, self.labels.clone(), out);
+        crate::learning::train::TrainConfig {
+            epochs: self.epochs.unwrap_or(homework.epochs),
+            augmentation: self.augmentation,
+            seed: self.seed,
+            learning_rate: self.learning_rate,
+            init_checkpoint: self.init.clone(),
+            ignore_failures: self.ignore_failures,
+            input: self.input,
+            ..homework
+        }
+    }
+}
+
 #[derive(Args)]
 pub struct EvalArgs {
     /// oracle, random (the baseline), affordance, action_regression, affordance_improved, or the path

@@ -15,7 +15,7 @@ use pickmap::evaluation::seeds::{self, SeedList};
 use pickmap::evaluation::tasks::{EvalConfig, run_eval};
 use pickmap::evaluation::{pipeline, try_grasp};
 use pickmap::labeling::{collect, oracle_labels};
-use pickmap::learning::train::{PeakReport, TrainConfig, checkpoint_peaks};
+use pickmap::learning::train::{PeakReport, checkpoint_peaks};
 use pickmap::policy::PolicySpec;
 use pickmap::render::{RenderDevice, Renderer, RendererChoice};
 use pickmap::scene::ObjectSet;
@@ -55,6 +55,11 @@ fn open_set(arg: &ObjectSetArg) -> Result<ObjectSet> {
     ObjectSet::open(&dir).with_context(|| format!("opening the object set {}", dir.display()))
 }
 
+/// The shipped physics recipe with the `--physics` changes.
+fn physics(arg: &PhysicsArg) -> Result<PhysicsParams> {
+    arg.params().context("reading --physics")
+}
+
 /// The whole command line, for the reports that record how they were made.
 fn command_line() -> String {
     std::env::args().collect::<Vec<_>>().join(" ")
@@ -68,11 +73,11 @@ fn run(cli: Cli) -> Result<()> {
     };
     let device = || -> Result<RenderDevice> { Ok(RenderDevice::choose(choice)?) };
     let assets = assets_dir();
-    let physics = |arg: &PhysicsArg| arg.params().context("reading --physics");
-    let label_gui = |labels: PathBuf, set: ObjectSetArg| GuiArgs {
+    let label_gui = |labels: PathBuf, set: ObjectSetArg, physics: PhysicsArg| GuiArgs {
         labels,
         data: PathBuf::from("data"),
         set,
+        physics,
         frames: 30,
         ..Default::default()
     };
@@ -89,18 +94,7 @@ fn run(cli: Cli) -> Result<()> {
                 &a.out,
                 a.view,
             )?;
-            let legend: Vec<String> = (names.iter().enumerate())
-                .map(|(i, n)| format!("{}={n}", i + 1))
-                .collect();
-            println!(
-                "seed {}: {} objects (mask ids {})",
-                a.seed,
-                names.len(),
-                legend.join(", ")
-            );
-            written
-                .iter()
-                .for_each(|p| println!("wrote {}", p.display()));
+            println!("{written}");
         }
         Some(Command::Bench(BenchCommand::Render {
             iterations,
@@ -127,7 +121,7 @@ fn run(cli: Cli) -> Result<()> {
                     &set,
                     attempts,
                     seed,
-                    physics(&changes)?
+                    physics(&changes)?,
                 )?
             );
         }
@@ -145,20 +139,13 @@ fn run(cli: Cli) -> Result<()> {
             };
             println!("{}", pickmap::bench::train::time_training(&config)?);
         }
-        Some(Command::Bench(BenchCommand::Clutter(a))) => {
-            let physics = physics(&a.physics)?;
-            bench_clutter(a, &device, &assets, physics)?
-        }
+        Some(Command::Bench(BenchCommand::Clutter(a))) => bench_clutter(a, &device, &assets)?,
         Some(Command::Info(set)) => {
             println!("assets: {}", assets.display());
             println!("{}", open_set(&set)?.describe()?);
             let device = device()?;
-            let software = if device.is_software() {
-                " [software]"
-            } else {
-                ""
-            };
-            println!("renderer: {}{software}", device.describe());
+            let kind = [" [software]", ""][!device.is_software() as usize];
+            println!("renderer: {}{kind}", device.describe());
         }
         Some(Command::Grasp(a)) => {
             let set = open_set(&a.set)?;
@@ -181,38 +168,21 @@ fn run(cli: Cli) -> Result<()> {
             println!("{}", serde_json::to_string_pretty(&physics(&a)?)?)
         }
         Some(Command::Label(a)) if !cli.headless => {
-            let physics = physics(&a.physics)?;
-            return gui(label_gui(a.out, a.set), choice, physics);
+            return gui(label_gui(a.out, a.set, a.physics), choice);
         }
-        Some(Command::Label(a)) => {
-            let physics = physics(&a.physics)?;
-            label(a, device()?, &assets, physics)?
-        }
-        Some(Command::Collect(a)) => {
-            let physics = physics(&a.physics)?;
-            collect(a, device()?, &assets, physics)?
-        }
+        Some(Command::Label(a)) => label(a, device()?, &assets)?,
+        Some(Command::Collect(a)) => collect(a, device()?, &assets)?,
         Some(Command::MakeObjects(a)) => {
             let shipped = open_set(&a.set)?;
             let names = pickmap::scene::procedural::write_object_set(
                 &shipped, &a.out, a.count, a.seed, a.meshes,
             )
             .with_context(|| format!("writing the object set {}", a.out.display()))?;
-            println!(
-                "wrote {} shipped and {} procedural objects ({} .. {}){} to {}",
-                shipped.names.len(),
-                names.len(),
-                names.first().map_or("-", String::as_str),
-                names.last().map_or("-", String::as_str),
-                if a.meshes { " as meshes" } else { "" },
-                a.out.display()
-            );
+            let summary = pickmap::scene::procedural::summary(&shipped, &names, a.meshes, &a.out);
+            println!("{summary}");
         }
         Some(Command::Train(a)) => train(a)?,
-        Some(Command::Eval(a)) => {
-            let physics = physics(&a.physics)?;
-            eval(a, device()?, &assets, physics)?
-        }
+        Some(Command::Eval(a)) => eval(a, device()?, &assets)?,
         Some(Command::Pipeline(a)) => {
             check_out_dir(&a.out)?;
             let set = open_set(&a.set)?;
@@ -230,8 +200,7 @@ fn run(cli: Cli) -> Result<()> {
             println!("wrote {}", report.report_path.display());
         }
         Some(Command::Gui(a)) => {
-            let physics = physics(&a.physics)?;
-            return gui(a, choice, physics);
+            return gui(a, choice);
         }
         Some(Command::CheckPeaks {
             checkpoint,
@@ -259,9 +228,8 @@ fn run(cli: Cli) -> Result<()> {
         None if cli.headless => bail!("nothing to do: name a subcommand (see `pickmap --help`)"),
         None => {
             return gui(
-                label_gui(PathBuf::from("data/labels"), ObjectSetArg::default()),
+                label_gui("data/labels".into(), Default::default(), Default::default()),
                 choice,
-                PhysicsParams::default(),
             );
         }
     }
@@ -272,7 +240,6 @@ fn bench_clutter(
     a: ClutterArgs,
     device: &dyn Fn() -> Result<RenderDevice>,
     assets: &Path,
-    physics: PhysicsParams,
 ) -> Result<()> {
     check_out_dir(&a.out)?;
     let set = open_set(&a.set)?;
@@ -296,7 +263,7 @@ fn bench_clutter(
         object_set: set.dir.clone(),
         out_dir: a.out.clone(),
         command_line: command_line(),
-        physics,
+        physics: physics(&a.physics)?,
     };
     // Everything that can be wrong is said before the first bin (and before the GPU starts).
     config.validate()?;
@@ -331,17 +298,12 @@ fn bench_clutter(
     Ok(())
 }
 
-fn collect(
-    a: CollectArgs,
-    device: RenderDevice,
-    assets: &Path,
-    physics: PhysicsParams,
-) -> Result<()> {
+fn collect(a: CollectArgs, device: RenderDevice, assets: &Path) -> Result<()> {
     check_out_dir(&a.out)?;
     let set = open_set(&a.set)?;
     let (objects, extra_objects) = collect::collect_objects(&set, &a.objects, a.extras_per_scene)?;
     let all: Vec<String> = objects.iter().chain(&extra_objects).cloned().collect();
-    let mut sim = Sim::for_objects(assets, &set, &all, physics)?;
+    let mut sim = Sim::for_objects(assets, &set, &all, physics(&a.physics)?)?;
     let mut renderer = Renderer::new(device);
     let config = collect::CollectConfig {
         objects,
@@ -369,11 +331,11 @@ fn collect(
     Ok(())
 }
 
-fn label(a: LabelArgs, device: RenderDevice, assets: &Path, physics: PhysicsParams) -> Result<()> {
+fn label(a: LabelArgs, device: RenderDevice, assets: &Path) -> Result<()> {
     check_out_dir(&a.out)?;
     let set = open_set(&a.set)?;
     let objects = set.resolve_or_training(&a.objects)?;
-    let mut sim = Sim::for_objects(assets, &set, &objects, physics)?;
+    let mut sim = Sim::for_objects(assets, &set, &objects, physics(&a.physics)?)?;
     let mut renderer = Renderer::new(device);
     let config = oracle_labels::LabelingConfig {
         objects: objects.clone(),
@@ -401,7 +363,7 @@ fn label(a: LabelArgs, device: RenderDevice, assets: &Path, physics: PhysicsPara
     Ok(())
 }
 
-fn eval(a: EvalArgs, device: RenderDevice, assets: &Path, physics: PhysicsParams) -> Result<()> {
+fn eval(a: EvalArgs, device: RenderDevice, assets: &Path) -> Result<()> {
     if let Some(out) = &a.out {
         check_out_dir(out)?;
     }
@@ -425,7 +387,7 @@ fn eval(a: EvalArgs, device: RenderDevice, assets: &Path, physics: PhysicsParams
         checkpoint: spec.checkpoint().map(PathBuf::from),
         command_line: command_line(),
     };
-    let mut sim = Sim::for_objects(assets, &set, &objects, physics)?;
+    let mut sim = Sim::for_objects(assets, &set, &objects, physics(&a.physics)?)?;
     let mut renderer = Renderer::new(device);
     let print_attempt = &mut |r: &pickmap::evaluation::tasks::AttemptRecord, _: &Sim| {
         println!("attempt {}", r.summary_line())
@@ -464,19 +426,8 @@ fn eval(a: EvalArgs, device: RenderDevice, assets: &Path, physics: PhysicsParams
 }
 
 fn train(a: TrainArgs) -> Result<()> {
-    let out = (a.out.clone()).unwrap_or_else(|| PathBuf::from("data").join(a.model.name()));
-    check_out_dir(&out)?;
-    let homework = TrainConfig::homework(a.model, a.labels.clone(), out);
-    let config = TrainConfig {
-        epochs: a.epochs.unwrap_or(homework.epochs),
-        augmentation: a.augmentation,
-        seed: a.seed,
-        learning_rate: a.learning_rate,
-        init_checkpoint: a.init.clone(),
-        ignore_failures: a.ignore_failures,
-        input: a.input,
-        ..homework
-    };
+    let config = a.config();
+    check_out_dir(&config.out_dir)?;
     let (tx, rx) = std::sync::mpsc::channel();
     let stop = Arc::new(AtomicBool::new(false));
     {
@@ -515,7 +466,7 @@ fn train(a: TrainArgs) -> Result<()> {
 }
 
 #[cfg(not(feature = "gui"))]
-fn gui(_: GuiArgs, _: RendererChoice, _: PhysicsParams) -> Result<()> {
+fn gui(_: GuiArgs, _: RendererChoice) -> Result<()> {
     bail!(
         "this pickmap was built without the desktop app (cargo feature `gui`): rebuild with the \
          default features, or run a subcommand with --headless"
@@ -523,7 +474,7 @@ fn gui(_: GuiArgs, _: RendererChoice, _: PhysicsParams) -> Result<()> {
 }
 
 #[cfg(feature = "gui")]
-fn gui(a: GuiArgs, choice: RendererChoice, physics: PhysicsParams) -> Result<()> {
+fn gui(a: GuiArgs, choice: RendererChoice) -> Result<()> {
     use pickmap::gui::AppOptions;
     // A scripted run (screenshot or frame times) neither reads nor changes the remembered layout.
     let scripted = a.screenshot.is_some() || a.frame_times.is_some();
@@ -539,7 +490,7 @@ fn gui(a: GuiArgs, choice: RendererChoice, physics: PhysicsParams) -> Result<()>
         window_size: a.window_size,
         state_file: (!scripted).then(pickmap::gui::window_state_path).flatten(),
         cpu_renderer: choice == RendererChoice::Cpu,
-        physics,
+        physics: physics(&a.physics)?,
         assets_dir: assets_dir(),
         ..AppOptions::new(a.mode, a.labels, a.data)
     })

@@ -18,15 +18,39 @@ pub enum SceneImagesError {
     Render(#[from] RenderError),
     #[error(transparent)]
     Observation(#[from] ObservationError),
-    #[error("cannot write {path}: {source}")]
-    Write {
-        path: PathBuf,
-        source: image::ImageError,
-    },
+    #[error(transparent)]
+    Fs(#[from] crate::util::fs::FsError),
+}
+
+/// What `pickmap render` wrote: the objects (object `i` has mask id `i + 1`) and the files.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SceneImages {
+    pub seed: u64,
+    pub names: Vec<String>,
+    pub written: Vec<PathBuf>,
+}
+
+impl std::fmt::Display for SceneImages {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let legend: Vec<String> = (self.names.iter().enumerate())
+            .map(|(i, n)| format!("{}={n}", i + 1))
+            .collect();
+        write!(
+            f,
+            "seed {}: {} objects (mask ids {})",
+            self.seed,
+            self.names.len(),
+            legend.join(", ")
+        )?;
+        for path in &self.written {
+            write!(f, "\nwrote {}", path.display())?;
+        }
+        Ok(())
+    }
 }
 
 /// Places `names` of `set` upright in tote 1 with `seed`, renders the observation into `out`, and,
-/// with `view_size`, `out/view.png`. Returns the files written; object `i` has mask id `i + 1`.
+/// with `view_size`, `out/view.png`.
 pub fn write_scene_images(
     device: RenderDevice,
     assets: &Path,
@@ -35,7 +59,7 @@ pub fn write_scene_images(
     seed: u64,
     out: &Path,
     view_size: Option<(u32, u32)>,
-) -> Result<Vec<PathBuf>, SceneImagesError> {
+) -> Result<SceneImages, SceneImagesError> {
     let scene = StaticScene::build(assets, set, names, seed)?;
     let mut renderer = Renderer::new(device);
     let observation = renderer.observe(&scene.camera_snapshot(), &Camera::homework_top_down())?;
@@ -49,11 +73,12 @@ pub fn write_scene_images(
         );
         let view = renderer.render_view(&snapshot, &OrbitCamera::default().camera(w, h))?;
         let path = out.join("view.png");
-        view.save(&path).map_err(|source| SceneImagesError::Write {
-            path: path.clone(),
-            source,
-        })?;
+        crate::util::fs::save_png_atomic(&path, &view)?;
         written.push(path);
     }
-    Ok(written)
+    Ok(SceneImages {
+        seed,
+        names: names.to_vec(),
+        written,
+    })
 }

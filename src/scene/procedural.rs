@@ -216,6 +216,19 @@ pub fn procedural_objects(count: usize, seed: u64) -> Vec<ProceduralObject> {
 /// object is generated in memory before anything is written.
 pub const MAX_PROCEDURAL_OBJECTS: usize = 10_000;
 
+/// One line on what [`write_object_set`] wrote (`names`: its procedural objects).
+pub fn summary(shipped: &super::ObjectSet, names: &[String], meshes: bool, out: &Path) -> String {
+    format!(
+        "wrote {} shipped and {} procedural objects ({} .. {}){} to {}",
+        shipped.names.len(),
+        names.len(),
+        names.first().map_or("-", String::as_str),
+        names.last().map_or("-", String::as_str),
+        if meshes { " as meshes" } else { "" },
+        out.display()
+    )
+}
+
 /// Writes a homework-layout object set at `out`: a copy of every object of `shipped` (and its
 /// `split.csv`), plus `count` procedural objects from `seed`, listed as training objects. With
 /// `meshes`, every object is written as meshes instead (see [`write_model_as_meshes`]), as the
