@@ -46,6 +46,7 @@ pub struct Gripper {
     hold: Option<Hold>,
     /// Closing and blocked: the fingers push with the force limit.
     squeezing: bool,
+    /// The recipe's finger, linkage and hold settings (and the step).
     physics: PhysicsParams,
 }
 
