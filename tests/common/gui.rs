@@ -82,3 +82,14 @@ pub fn copy_shipped_affordance(data: &std::path::Path) {
         std::fs::copy(shipped.join(name), to.join(name)).unwrap();
     }
 }
+
+/// The oracle's best grasp (sub-pixel) on object 1 of the label panel's current scene.
+pub fn oracle_best_on_label_scene(app: &App) -> pickmap::geometry::grasp::ImageGrasp {
+    let s = app
+        .label
+        .session
+        .as_ref()
+        .expect("the label panel has a session");
+    pickmap::policy::oracle_planner::candidates(s.observation(), s.camera(), 1, &s.gripper())[0]
+        .grasp
+}

@@ -24,23 +24,10 @@ fn an_oracle_grasp_plays_in_real_time_and_the_next_scene_follows() {
     assert_eq!(h.state().label.speed, 1.0, "1x by default");
 
     // The oracle's best grasp on the first scene (the hammer, seed 0), entered with a click and D.
-    let obs = h
-        .state()
-        .label
-        .session
-        .as_ref()
-        .unwrap()
-        .observation()
-        .clone();
+    let obs = (h.state().label.session.as_ref().unwrap().observation()).clone();
     let camera = pickmap::geometry::camera::Camera::homework_top_down();
     // A click lands on a whole pixel; the oracle's candidates are sub-pixel.
-    let best = pickmap::policy::oracle_planner::candidates(
-        &obs,
-        &camera,
-        1,
-        &common::workcell().gripper_geometry,
-    )[0]
-    .grasp;
+    let best = common::gui::oracle_best_on_label_scene(h.state());
     let best =
         pickmap::geometry::grasp::ImageGrasp::new(best.x.round(), best.y.round(), best.angle_deg);
     common::gui::click_pixel(&mut h, best.x as u32, best.y as u32);

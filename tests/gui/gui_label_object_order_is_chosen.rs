@@ -31,14 +31,7 @@ fn a_click_on_an_object_labels_it_next() {
     assert_eq!(session(&h), (Some("YcbMediumClamp".into()), Some(100)));
 
     // A label saved on the chosen object is the one an undo offers to remove, not the hammer's.
-    let s = h.state().label.session.as_ref().unwrap();
-    let best = pickmap::policy::oracle_planner::candidates(
-        s.observation(),
-        s.camera(),
-        1,
-        &common::workcell().gripper_geometry,
-    )[0]
-    .grasp;
+    let best = common::gui::oracle_best_on_label_scene(h.state());
     h.state_mut().label.try_oracle_grasp();
     h.run_steps(2);
     let saved = h.state().label.session.as_ref().unwrap().labels().clone();

@@ -23,15 +23,7 @@ fn saved(h: &Harness<'static, App>) -> usize {
 fn backspace_asks_before_it_removes_a_saved_label() {
     let (labels, mut h) = common::gui::instant_label_harness("gui-label-undo");
     // Save a label: the oracle's best grasp on the first scene, turned to its angle with D.
-    let obs = (h.state().label.session.as_ref().unwrap().observation()).clone();
-    let camera = pickmap::geometry::camera::Camera::homework_top_down();
-    let best = pickmap::policy::oracle_planner::candidates(
-        &obs,
-        &camera,
-        1,
-        &common::workcell().gripper_geometry,
-    )[0]
-    .grasp;
+    let best = common::gui::oracle_best_on_label_scene(h.state());
     common::gui::click_pixel(&mut h, best.x.round() as u32, best.y.round() as u32);
     for _ in 0..(best.angle_deg / 22.5).round() as usize {
         press(&mut h, Key::D);
