@@ -378,7 +378,7 @@ mod tests {
 
     #[test]
     fn target_needs_both_the_mean_and_the_worst_bin() {
-        // Five bins of mean 2.6 with one at 4: the mean misses the target.
+        // Five bins of mean 2.6, the worst at 4: the mean misses the target.
         let (mean, worst) = mean_and_worst([1, 4, 1, 3, 4].into_iter());
         assert!((mean - 2.6).abs() < 1e-12);
         assert_eq!(worst, 4);
