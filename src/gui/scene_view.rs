@@ -102,16 +102,14 @@ impl SceneView {
                 Color32::WHITE,
             );
         }
-        let (gripper, grasps) = grasps.unzip();
-        for (g, color) in grasps.unwrap_or_default() {
-            let Some(gripper) = gripper else { break };
-            for segment in grasp_segments(g, gripper) {
-                if let (Ok((a, _)), Ok((b, _))) =
-                    (camera.project(&segment[0]), camera.project(&segment[1]))
-                {
-                    let to_screen =
-                        |p: Point2<f64>| pos2(rect.min.x + p.x as f32, rect.min.y + p.y as f32);
-                    painter.line_segment([to_screen(a), to_screen(b)], Stroke::new(2.0, *color));
+        let to_screen = |p: Point2<f64>| pos2(rect.min.x + p.x as f32, rect.min.y + p.y as f32);
+        if let Some((gripper, grasps)) = grasps {
+            for (g, color) in grasps {
+                for [a, b] in grasp_segments(g, gripper) {
+                    if let (Ok((a, _)), Ok((b, _))) = (camera.project(&a), camera.project(&b)) {
+                        painter
+                            .line_segment([to_screen(a), to_screen(b)], Stroke::new(2.0, *color));
+                    }
                 }
             }
         }

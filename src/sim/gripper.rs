@@ -46,8 +46,6 @@ pub struct Gripper {
     hold: Option<Hold>,
     /// Closing and blocked: the fingers push with the force limit.
     squeezing: bool,
-    /// The recipe's finger, linkage and hold settings (and the step).
-    physics: PhysicsParams,
 }
 
 impl Gripper {
@@ -146,7 +144,6 @@ impl Gripper {
             pad_friction,
             hold: None,
             squeezing: false,
-            physics: physics.clone(),
         }
     }
 
@@ -172,8 +169,8 @@ impl Gripper {
     /// blocked they squeeze with the force limit. A linkage force ties their travels together, as the
     /// 2F-85's linkage does, so the grip is centred on the tool (the first finger to touch pushes the
     /// object to the middle). Opening ends any hold.
-    pub fn control(&mut self, world: &mut PhysicsWorld) {
-        let step = self.physics.finger_speed_m_s as f64 * self.physics.dt_s;
+    pub fn control(&mut self, world: &mut PhysicsWorld, physics: &PhysicsParams) {
+        let step = physics.finger_speed_m_s as f64 * physics.dt_s;
         self.target_travel_m = match self.command {
             GripperCommand::Open => (self.target_travel_m + step).min(self.travel_m),
             GripperCommand::Close => (self.target_travel_m - step).max(0.0),
@@ -189,8 +186,7 @@ impl Gripper {
         match self.command {
             GripperCommand::Open => self.squeezing = false,
             GripperCommand::Close => {
-                self.squeezing |=
-                    self.target_travel_m < mean_travel_m - self.physics.finger_stall_lag_m;
+                self.squeezing |= self.target_travel_m < mean_travel_m - physics.finger_stall_lag_m;
             }
         }
         let target_m = if self.squeezing {
@@ -203,17 +199,17 @@ impl Gripper {
                 j.data.set_motor_position(
                     JointAxis::LinX,
                     target_m as f32,
-                    self.physics.finger_servo_stiffness_n_m,
-                    self.physics.finger_servo_damping_n_s_m,
+                    physics.finger_servo_stiffness_n_m,
+                    physics.finger_servo_damping_n_s_m,
                 );
             }
         }
-        self.apply_linkage(world, travel_m);
+        self.apply_linkage(world, travel_m, physics);
     }
 
     /// Pushes the fingers (at `travel_m`) towards equal travel with a spring-damper on their
     /// difference (equal and opposite along the closing axis, so it moves the grip, not its squeeze).
-    fn apply_linkage(&self, world: &mut PhysicsWorld, travel_m: [f64; 2]) {
+    fn apply_linkage(&self, world: &mut PhysicsWorld, travel_m: [f64; 2], physics: &PhysicsParams) {
         let Some(palm) = world.bodies.get(self.palm) else {
             return;
         };
@@ -225,13 +221,13 @@ impl Gripper {
         });
         let difference_m = travel_m[0] - travel_m[1];
         let difference_m_s = speed[0] - speed[1];
-        let force_n = self.physics.linkage_stiffness_n_m * difference_m
-            + self.physics.linkage_damping_n_s_m * difference_m_s;
+        let force_n = physics.linkage_stiffness_n_m * difference_m
+            + physics.linkage_damping_n_s_m * difference_m_s;
         for (k, sign) in [(0, -1.0), (1, 1.0)] {
             let direction = palm_rotation * self.axes[k];
             if let Some(b) = world.bodies.get_mut(self.fingers[k]) {
                 b.apply_impulse(
-                    convert::vector(&(direction * (sign * force_n * self.physics.dt_s))),
+                    convert::vector(&(direction * (sign * force_n * physics.dt_s))),
                     true,
                 );
             }
@@ -248,27 +244,32 @@ impl Gripper {
     }
 
     /// How hard the pads press `object`.
-    pub fn squeeze(&self, world: &PhysicsWorld, object: &SimObject) -> PadSqueeze {
+    pub fn squeeze(&self, world: &PhysicsWorld, object: &SimObject, dt_s: f64) -> PadSqueeze {
         measure_squeeze(
             world,
             &self.finger_colliders,
             &object.colliders,
             &self.closing_axis(world),
-            self.physics.dt_s,
+            dt_s,
         )
     }
 
     /// After a physics step: keeps, caps or ends the hold from the pad forces just measured, or
     /// forms one while closing when both pads press one object with enough force.
-    pub fn update_hold(&mut self, world: &mut PhysicsWorld, objects: &[SimObject]) {
+    pub fn update_hold(
+        &mut self,
+        world: &mut PhysicsWorld,
+        objects: &[SimObject],
+        physics: &PhysicsParams,
+    ) {
         let opening_m = self.opening_m(world);
         if let Some(hold) = &self.hold {
             let squeeze = objects
                 .get(hold.object)
-                .map(|o| self.squeeze(world, o))
+                .map(|o| self.squeeze(world, o, physics.dt_s))
                 .unwrap_or_default();
-            if squeeze.both_at_least(self.physics.hold_release_force_n) {
-                hold.update(world, self.palm, &squeeze, opening_m, self.physics.dt_s);
+            if squeeze.both_at_least(physics.hold_release_force_n) {
+                hold.update(world, self.palm, &squeeze, opening_m, physics.dt_s);
             } else {
                 tracing::debug!(
                     object = hold.object,
@@ -282,7 +283,7 @@ impl Gripper {
         if self.command != GripperCommand::Close {
             return;
         }
-        let attach_n = self.physics.hold_attach_force_fraction * self.physics.grip_force_n as f64;
+        let attach_n = physics.hold_attach_force_fraction * physics.grip_force_n as f64;
         // Only bodies the first finger touches can be squeezed by both.
         let touched: Vec<RigidBodyHandle> = self.finger_colliders[0]
             .iter()
@@ -301,7 +302,7 @@ impl Gripper {
             if !touched.contains(&o.body) {
                 return None;
             }
-            let s = self.squeeze(world, o);
+            let s = self.squeeze(world, o, physics.dt_s);
             tracing::trace!(object = i, ?s, "squeeze while closing");
             s.both_at_least(attach_n).then_some((i, o, s))
         }) else {

@@ -320,9 +320,10 @@ impl Sim {
     /// One physics step: the arm and palm move to their targets, the fingers follow their motors,
     /// and the pads' friction hold follows what they squeeze.
     pub fn step(&mut self) {
-        self.gripper.control(&mut self.world);
+        self.gripper.control(&mut self.world, &self.physics);
         self.world.step();
-        self.gripper.update_hold(&mut self.world, &self.objects);
+        self.gripper
+            .update_hold(&mut self.world, &self.objects, &self.physics);
         self.steps += 1;
     }
 
