@@ -85,6 +85,14 @@ impl Policy for OraclePolicy {
             return Ok(None);
         };
         let candidate = pick.candidate();
+        tracing::debug!(
+            mask = pick.mask_id,
+            taken = pick.taken,
+            of = pick.candidates.len(),
+            cost = candidate.cost,
+            width_m = candidate.width_m,
+            "oracle pick"
+        );
         let grasp = match self.whole_pixels {
             true => ImageGrasp::new(
                 candidate.grasp.x.round(),

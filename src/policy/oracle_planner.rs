@@ -7,9 +7,12 @@ use crate::geometry::observation::Observation;
 use crate::scene::GripperGeometry;
 use crate::scene::workcell::Tote;
 
-/// Widest object section the oracle will try to close on (m); the jaw opens 0.085 m, and wider objects
-/// (the 0.079 m chips can) jam between the open fingers when released.
-pub const MAX_GRASP_WIDTH_M: f64 = 0.075;
+/// Widest top section the oracle will try to close on (m): the jaw opens 0.085 m, less a millimetre
+/// a side (a 0.077 m foam brick lying flat fits; at 0.075 the oracle left it in 13 of 30 bins).
+pub const MAX_GRASP_WIDTH_M: f64 = 0.083;
+/// Widest section of a part below a top too wide for the jaw (m): narrower, since chords across the
+/// edge of a wide top (a can's lid) are short too, and pads there only push the object.
+pub const MAX_PART_GRASP_WIDTH_M: f64 = 0.075;
 /// Pixels within this depth of the object's nearest point count as its top (m); the sides that
 /// perspective shows below the top are left out of widths.
 pub const TOP_BAND_M: f64 = 0.025;
@@ -215,7 +218,7 @@ pub fn candidates_with(
             &top,
             &whole,
             search,
-            0.0,
+            (0.0, MAX_GRASP_WIDTH_M),
             |_| top.clone(),
             &mut out,
         );
@@ -235,7 +238,15 @@ pub fn candidates_with(
                 .collect()
         };
         propose(
-            obs, camera, mask_id, &whole, &whole, search, 5.0, local, &mut out,
+            obs,
+            camera,
+            mask_id,
+            &whole,
+            &whole,
+            search,
+            (5.0, MAX_PART_GRASP_WIDTH_M),
+            local,
+            &mut out,
         );
     }
     out.sort_by(|a, b| a.cost.total_cmp(&b.cost));
@@ -243,7 +254,8 @@ pub fn candidates_with(
 }
 
 /// Candidates at points along the long axis of `axis_pixels`; `section(depth)` gives the pixels whose
-/// width is measured at a point of that depth; `whole` is the full silhouette for the jam check.
+/// width is measured at a point of that depth; `whole` is the full silhouette for the jam check;
+/// each candidate costs at least `penalty`, and sections wider than `max_width_m` are left out.
 #[allow(clippy::too_many_arguments)]
 fn propose(
     obs: &Observation,
@@ -252,7 +264,7 @@ fn propose(
     axis_pixels: &[(f64, f64)],
     whole: &[(f64, f64)],
     search: Search,
-    penalty: f64,
+    (penalty, max_width_m): (f64, f64),
     section: impl Fn(f64) -> Vec<(f64, f64)>,
     out: &mut Vec<Candidate>,
 ) {
@@ -340,7 +352,7 @@ fn propose(
                     continue;
                 }
                 let width_m = width_px(&pixels, (px, py), angle) * metres_per_px;
-                if width_m > MAX_GRASP_WIDTH_M || width_m <= 0.0 {
+                if width_m > max_width_m || width_m <= 0.0 {
                     continue;
                 }
                 // A pad on a corner or a flank squeezes the object out unless it turns square in the
@@ -357,7 +369,7 @@ fn propose(
                 // The whole silhouette (sides in perspective, about a pixel each) must fit the open jaw too:
                 // a lying can whose top band is narrow can still be too fat to let go of.
                 if width_px(whole, (px, py), angle) * metres_per_px
-                    > MAX_GRASP_WIDTH_M + 2.0 * metres_per_px
+                    > max_width_m + 2.0 * metres_per_px
                 {
                     continue;
                 }
@@ -428,7 +440,9 @@ impl OraclePick {
 /// The oracle's next pick in a cluttered tote: among objects with a feasible candidate, those it failed
 /// on least come first, then the one whose top is highest (least likely to be buried); on an object that
 /// failed `k` times it takes its `k`-th candidate (wrapping round). `failures[id]` counts failures on
-/// mask id `id`. When no grasp clears the gripper, it tries again without the clearance check.
+/// mask id `id`. An object with no grasp that clears the gripper takes one that does not, ranked as
+/// if it had failed once more (before, such grasps came only once no object had a clear one, and the
+/// oracle spent its last attempts on the cans that do not fit while a boxed-in brick waited).
 /// `free_angle` as in [`Search`].
 pub fn next_pick(
     obs: &Observation,
@@ -442,8 +456,14 @@ pub fn next_pick(
         free_angle,
         gripper: *gripper,
     };
-    next_pick_with(obs, camera, failures, search(true))
-        .or_else(|| next_pick_with(obs, camera, failures, search(false)))
+    best_pick(obs, failures, |id| {
+        // Grasps that clear the gripper; else the others, ranked as if the object had failed once
+        // more (the fingers may shove a neighbour aside).
+        match ranked_candidates(obs, camera, id, search(true)) {
+            Some(list) => Some((list, 0)),
+            None => ranked_candidates(obs, camera, id, search(false)).map(|list| (list, 1)),
+        }
+    })
 }
 
 /// [`next_pick`] with or without the gripper-clearance check, and no fallback (the homework
@@ -454,25 +474,29 @@ pub fn next_pick_with(
     failures: &[usize],
     search: Search,
 ) -> Option<OraclePick> {
+    best_pick(obs, failures, |id| {
+        ranked_candidates(obs, camera, id, search).map(|list| (list, 0))
+    })
+}
+
+/// The object to pick among those `list(id)` gives candidates for (with failures to add to its
+/// count): those with a square grasp first, then those failed on least, then the highest.
+fn best_pick(
+    obs: &Observation,
+    failures: &[usize],
+    list: impl Fn(u32) -> Option<(Vec<Candidate>, usize)>,
+) -> Option<OraclePick> {
     let ids: std::collections::BTreeSet<u32> =
         obs.mask.iter().copied().filter(|&m| m != 0).collect();
     let mut best: Option<((bool, usize), f32, OraclePick)> = None;
     for id in ids {
-        let mut list = candidates_with(obs, camera, id, search);
-        // An object outside tote 1 (dropped on the floor between the totes, seen at the image's
-        // edge) is lost, not part of the bin: the robot would only push it further.
-        list.retain(|c| grasp_is_over_tote_1(obs, camera, &c.grasp));
-        if list.is_empty() {
+        let Some((list, extra)) = list(id) else {
             continue;
-        }
+        };
         let failed = failures.get(id as usize).copied().unwrap_or(0);
-        let top = (0..obs.mask.len())
-            .filter(|&i| obs.mask[i] == id)
-            .map(|i| obs.depth_m[i])
-            .fold(f32::INFINITY, f32::min);
-        // Objects with a square grasp first; then those failed on least, then the highest.
+        let top = object_top_depth_m(obs, id);
         let square = list[0].cost < NOT_SQUARE_COST;
-        let key = (!square, failed);
+        let key = (!square, failed + extra);
         let better = match &best {
             None => true,
             Some((k, t, _)) => key < *k || (key == *k && top < *t),
@@ -491,6 +515,28 @@ pub fn next_pick_with(
         }
     }
     best.map(|(_, _, pick)| pick)
+}
+
+/// Candidates on object `id` that lie over tote 1, best first; `None` when there are none.
+fn ranked_candidates(
+    obs: &Observation,
+    camera: &Camera,
+    id: u32,
+    search: Search,
+) -> Option<Vec<Candidate>> {
+    let mut list = candidates_with(obs, camera, id, search);
+    // An object outside tote 1 (dropped on the floor between the totes, seen at the image's
+    // edge) is lost, not part of the bin: the robot would only push it further.
+    list.retain(|c| grasp_is_over_tote_1(obs, camera, &c.grasp));
+    (!list.is_empty()).then_some(list)
+}
+
+/// Depth of the nearest pixel of object `id` (m).
+fn object_top_depth_m(obs: &Observation, id: u32) -> f32 {
+    (0..obs.mask.len())
+        .filter(|&i| obs.mask[i] == id)
+        .map(|i| obs.depth_m[i])
+        .fold(f32::INFINITY, f32::min)
 }
 
 /// Whether the grasp's point lies over tote 1's floor, between its walls.
@@ -829,7 +875,8 @@ mod tests {
             |x, y| (x - 64.0).powi(2) + (y - 64.0).powi(2) <= 5.9f64.powi(2),
             0.645,
         );
-        assert!(candidates_with(&lid, &camera, 1, no_clearance()).is_empty());
+        let c = candidates_with(&lid, &camera, 1, no_clearance());
+        assert!(c.is_empty(), "{c:?}");
         // A lid 0.06 m across fits.
         let small = object(
             |x, y| (x - 64.0).powi(2) + (y - 64.0).powi(2) <= 3.6f64.powi(2),
@@ -990,5 +1037,72 @@ mod tests {
     #[test]
     fn missing_object_gives_no_candidates() {
         assert!(candidates(&bar(0.0), &Camera::homework_top_down(), 2, &gripper()).is_empty());
+    }
+
+    #[test]
+    fn a_brick_lying_flat_fits_across_its_short_side() {
+        // The foam brick lying flat: a 0.077 x 0.092 m top at depth 0.645 m (8.45 mm a pixel). The
+        // 0.085 m jaw closes across the 0.077 m side with 4 mm a side to spare.
+        let camera = Camera::homework_top_down();
+        let (half_w, half_l) = (0.0385 / 0.00845, 0.046 / 0.00845);
+        let brick = object(
+            |x, y| (x - 64.0).abs() <= half_w && (y - 64.0).abs() <= half_l,
+            0.645,
+        );
+        let c = candidates(&brick, &camera, 1, &gripper());
+        let square = c.iter().find(|k| k.cost < NOT_SQUARE_COST);
+        let square = square.unwrap_or_else(|| panic!("no square grasp: {c:?}"));
+        assert_eq!(square.grasp.angle_deg, 0.0, "{square:?}");
+        assert!((square.width_m - 0.077).abs() < 0.01, "{square:?}");
+    }
+
+    #[test]
+    fn an_object_boxed_in_comes_before_one_that_failed_twice() {
+        // Object 1, a 0.03 m cube top, stands between four raised blocks (no object, like the tote's
+        // walls): no grasp clears the fingers. Object 2, a bar, is free.
+        let camera = Camera::homework_top_down();
+        let px = |m: f64| m / 0.00845;
+        let (bx, by) = (40.0, 64.0);
+        let lids = [(1.0, 0.0), (-1.0, 0.0), (0.0, 1.0), (0.0, -1.0)]
+            .map(|(dx, dy)| (bx + dx * px(0.075), by + dy * px(0.075)));
+        let mut mask = vec![0u32; 128 * 128];
+        let mut depth_m = vec![0.695f32; 128 * 128];
+        for y in 0..128 {
+            for x in 0..128 {
+                let (fx, fy) = (x as f64, y as f64);
+                let i = y * 128 + x;
+                if (fx - bx).abs() <= px(0.015) && (fy - by).abs() <= px(0.015) {
+                    (mask[i], depth_m[i]) = (1, 0.645);
+                } else if (fx - 95.0).abs() <= 20.0 && (fy - 64.0).abs() <= 3.0 {
+                    (mask[i], depth_m[i]) = (2, 0.645);
+                } else if let Some(k) = lids.iter().position(|&(lx, ly)| {
+                    (fx - lx).powi(2) + (fy - ly).powi(2) <= px(0.055).powi(2)
+                }) {
+                    (mask[i], depth_m[i]) = (3 + k as u32, 0.58);
+                }
+            }
+        }
+        let obs = observation(mask, depth_m);
+        let g = gripper();
+        let clear = Search {
+            check_clearance: true,
+            free_angle: false,
+            gripper: g,
+        };
+        assert!(candidates_with(&obs, &camera, 1, clear).is_empty());
+        assert!(!candidates_with(&obs, &camera, 1, no_clearance()).is_empty());
+        let pick = |failures: &[usize]| next_pick(&obs, &camera, failures, false, &g).unwrap();
+        // The free bar first; once it has failed twice, the boxed-in cube (ranked as one failure).
+        // Before, the cube waited until no object had a clear grasp.
+        assert_eq!(pick(&[0, 0, 0]).mask_id, 2);
+        assert_eq!(pick(&[0, 0, 2]).mask_id, 1);
+        assert_eq!(pick(&[0, 2, 1]).mask_id, 2);
+        // The labeling's search takes clear grasps only: never the cube.
+        assert_eq!(
+            next_pick_with(&obs, &camera, &[0, 0, 2], clear)
+                .unwrap()
+                .mask_id,
+            2
+        );
     }
 }
