@@ -651,6 +651,8 @@ pub fn centred_in_world(
     depth_m: f64,
     gripper: &GripperGeometry,
 ) -> Option<((f64, f64), f64)> {
+    let (pixel, depth_m) =
+        centred_across(obs, camera, mask_id, pixel, angle_deg, depth_m, gripper)?;
     let frame = GraspFrame::new(camera, pixel, angle_deg, depth_m, gripper)?;
     let pad_bottom = frame.tip_z_m - gripper.pad_half_height_m;
     let camera_from_world = camera.camera_from_world();
@@ -680,6 +682,59 @@ pub fn centred_in_world(
     );
     let moved = camera.world_to_pixel(&centre).ok()?;
     Some(((moved.x, moved.y), 2.0 * half_m + 0.5 * spacing_m))
+}
+
+/// Largest sideways move [`centred_across`] makes (m): enough for a ball's crown seen a pixel or two
+/// off, too little to walk off a top.
+pub const MAX_ACROSS_SHIFT_M: f64 = 0.015;
+
+/// `pixel` moved across the closing line onto the middle of a compact top (a ball's crown, a
+/// standing can's lid) whose highest points lie wholly within the fingers' reach to either side,
+/// with the depth there. Pads that close off a round object's middle meet it on a slant and push
+/// it sideways (into a tote wall, up which it then rolls in the lift). A top that runs on beyond
+/// the reach (a bar closed across) stays where it is: the oracle chooses where along it to grasp.
+fn centred_across(
+    obs: &Observation,
+    camera: &Camera,
+    mask_id: u32,
+    pixel: (f64, f64),
+    angle_deg: f64,
+    depth_m: f64,
+    gripper: &GripperGeometry,
+) -> Option<((f64, f64), f64)> {
+    let frame = GraspFrame::new(camera, pixel, angle_deg, depth_m, gripper)?;
+    let reach_m = gripper.finger_outer_m;
+    let points: Vec<(f64, f64)> = world_points_near(obs, camera, pixel, depth_m, &frame, reach_m)
+        .into_iter()
+        .filter(|&(id, ..)| id == mask_id)
+        .map(|(_, p, _, across)| (p.z, across))
+        .collect();
+    let top_z = points.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max);
+    let crown: Vec<f64> = (points.iter())
+        .filter(|p| p.0 >= top_z - TOP_CENTROID_BAND_M)
+        .map(|p| p.1)
+        .collect();
+    let unchanged = Some((pixel, depth_m));
+    // A pixel's spacing short of the reach: a crown cut off by it is not compact.
+    let edge_m = reach_m - 2.0 * depth_m / camera.intrinsics.fx_px;
+    if crown.is_empty() || crown.iter().any(|a| a.abs() > edge_m) {
+        return unchanged;
+    }
+    let shift_m = crown.iter().sum::<f64>() / crown.len() as f64;
+    if shift_m.abs() > MAX_ACROSS_SHIFT_M {
+        return unchanged;
+    }
+    let centre = nalgebra::Point3::new(
+        frame.surface.x + shift_m * frame.normal.x,
+        frame.surface.y + shift_m * frame.normal.y,
+        frame.surface.z,
+    );
+    let moved = camera.world_to_pixel(&centre).ok()?;
+    let (x, y) = (moved.x.round() as i64, moved.y.round() as i64);
+    match (obs.mask_at(x, y), obs.depth_at(x, y)) {
+        (Ok(id), Ok(depth)) if id == mask_id => Some(((moved.x, moved.y), depth as f64)),
+        _ => unchanged,
+    }
 }
 
 /// Whether the descending gripper clears everything the depth image shows: nothing under the palm rail
@@ -1103,6 +1158,33 @@ mod tests {
                 .unwrap()
                 .mask_id,
             2
+        );
+    }
+
+    #[test]
+    fn a_compact_top_is_centred_across_the_closing_line_and_a_bar_is_not() {
+        // A lid 0.06 m across (3.55 px at 8.45 mm a pixel) centred at (64, 64), the grasp pixel
+        // 1.5 px (13 mm) off its middle across a closing line along x: the pads would meet it
+        // off its middle.
+        let camera = Camera::homework_top_down();
+        let g = gripper();
+        let lid = object(
+            |x, y| (x - 64.0).powi(2) + (y - 64.0).powi(2) <= 3.55f64.powi(2),
+            0.645,
+        );
+        let ((x, y), _) = centred_in_world(&lid, &camera, 1, (64.0, 65.5), 0.0, 0.645, &g).unwrap();
+        assert!(
+            (x - 64.0).abs() < 0.5 && (y - 64.0).abs() < 0.5,
+            "({x}, {y})"
+        );
+        // A bar closed across, 5 px from its middle along it: where along the bar is the oracle's
+        // choice, and stays.
+        let bar = bar(0.0);
+        let ((x, y), _) =
+            centred_in_world(&bar, &camera, 1, (69.0, 64.0), 90.0, 0.645, &g).unwrap();
+        assert!(
+            (x - 69.0).abs() < 0.5 && (y - 64.0).abs() < 0.5,
+            "({x}, {y})"
         );
     }
 }
