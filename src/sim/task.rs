@@ -340,12 +340,15 @@ impl Task {
                 Phase::Open => self.held_after_open = sim.object_between_pads(),
                 Phase::Close => self.held_after_close = sim.object_between_pads(),
                 Phase::Lift => {
-                    let home = JointMove::new(
-                        sim.arm_joints(),
-                        ur5::HOME_JOINTS_RAD,
-                        sim.physics().joint_speed_rad_s,
-                        sim.physics().joint_acceleration_rad_s2,
-                    );
+                    // Something between the pads goes home at the carry's speed: the empty
+                    // swing's 3 rad/s shook loose and threw objects the lift had held.
+                    let physics = sim.physics();
+                    let (speed, acceleration) = match sim.object_between_pads() {
+                        Some(_) => (physics.carry_speed_rad_s, physics.carry_acceleration_rad_s2),
+                        None => (physics.joint_speed_rad_s, physics.joint_acceleration_rad_s2),
+                    };
+                    let home =
+                        JointMove::new(sim.arm_joints(), ur5::HOME_JOINTS_RAD, speed, acceleration);
                     self.segments
                         .push_back((Phase::GoHome, Segment::Joints(home)));
                 }
