@@ -8,7 +8,8 @@ use crate::scene::GripperGeometry;
 use crate::scene::workcell::Tote;
 
 /// Widest top section the oracle will try to close on (m): the jaw opens 0.085 m, less a millimetre
-/// a side (a 0.077 m foam brick lying flat fits; at 0.075 the oracle left it in 13 of 30 bins).
+/// a side, so a 0.077 m foam brick lying flat fits (it can stay wedged in the open jaw if it turns
+/// a few degrees in the carry: 0.077 cos 5 + 0.092 sin 5 degrees is 0.085 m).
 pub const MAX_GRASP_WIDTH_M: f64 = 0.083;
 /// Widest section of a part below a top too wide for the jaw (m): narrower, since chords across the
 /// edge of a wide top (a can's lid) are short too, and pads there only push the object.
@@ -441,8 +442,8 @@ impl OraclePick {
 /// on least come first, then the one whose top is highest (least likely to be buried); on an object that
 /// failed `k` times it takes its `k`-th candidate (wrapping round). `failures[id]` counts failures on
 /// mask id `id`. An object with no grasp that clears the gripper takes one that does not, ranked as
-/// if it had failed once more (before, such grasps came only once no object had a clear one, and the
-/// oracle spent its last attempts on the cans that do not fit while a boxed-in brick waited).
+/// if it had failed once more: a boxed-in object gets its turn before the oracle spends attempt
+/// after attempt on objects that do not fit the jaw.
 /// `free_angle` as in [`Search`].
 pub fn next_pick(
     obs: &Observation,
@@ -1148,7 +1149,6 @@ mod tests {
         assert!(!candidates_with(&obs, &camera, 1, no_clearance()).is_empty());
         let pick = |failures: &[usize]| next_pick(&obs, &camera, failures, false, &g).unwrap();
         // The free bar first; once it has failed twice, the boxed-in cube (ranked as one failure).
-        // Before, the cube waited until no object had a clear grasp.
         assert_eq!(pick(&[0, 0, 0]).mask_id, 2);
         assert_eq!(pick(&[0, 0, 2]).mask_id, 1);
         assert_eq!(pick(&[0, 2, 1]).mask_id, 2);
