@@ -665,11 +665,7 @@ pub fn centred_in_world(
             })
             .map(|(_, p, along, _)| (p.z, along, (camera_from_world * p).z))
             .collect();
-    let top_z = points.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max);
-    let crown: Vec<f64> = (points.iter())
-        .filter(|p| p.0 >= top_z - TOP_CENTROID_BAND_M)
-        .map(|p| p.1)
-        .collect();
+    let crown = crown(points.iter().map(|p| (p.0, p.1)));
     if crown.is_empty() {
         return None;
     }
@@ -683,6 +679,18 @@ pub fn centred_in_world(
     );
     let moved = camera.world_to_pixel(&centre).ok()?;
     Some(((moved.x, moved.y), 2.0 * half_m + 0.5 * spacing_m))
+}
+
+/// Of `(height, value)` pairs, the values of those within [`TOP_CENTROID_BAND_M`] of the highest.
+fn crown(points: impl Iterator<Item = (f64, f64)> + Clone) -> Vec<f64> {
+    let top_z = points
+        .clone()
+        .map(|p| p.0)
+        .fold(f64::NEG_INFINITY, f64::max);
+    points
+        .filter(|p| p.0 >= top_z - TOP_CENTROID_BAND_M)
+        .map(|p| p.1)
+        .collect()
 }
 
 /// Largest sideways move [`centred_across`] makes (m): enough for a ball's crown seen a pixel or two
@@ -710,11 +718,7 @@ fn centred_across(
         .filter(|&(id, ..)| id == mask_id)
         .map(|(_, p, _, across)| (p.z, across))
         .collect();
-    let top_z = points.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max);
-    let crown: Vec<f64> = (points.iter())
-        .filter(|p| p.0 >= top_z - TOP_CENTROID_BAND_M)
-        .map(|p| p.1)
-        .collect();
+    let crown = crown(points.iter().copied());
     let unchanged = Some((pixel, depth_m));
     // A pixel's spacing short of the reach: a crown cut off by it is not compact.
     let edge_m = reach_m - 2.0 * depth_m / camera.intrinsics.fx_px;
