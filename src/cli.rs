@@ -488,6 +488,29 @@ pub struct GuiArgs {
     pub window_size: Option<[f32; 2]>,
 }
 
+/// Which panel of the desktop app is shown (`gui --mode`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+#[value(rename_all = "snake_case")]
+pub enum Tab {
+    #[default]
+    Label,
+    Train,
+    Eval,
+    Dataset,
+}
+
+impl Tab {
+    /// The name its panel's messages carry in the log.
+    pub fn source(self) -> &'static str {
+        match self {
+            Self::Label => "label",
+            Self::Train => "train",
+            Self::Eval => "eval",
+            Self::Dataset => "dataset",
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -521,28 +544,5 @@ mod tests {
         };
         assert_eq!(args.model, ModelKind::ActionRegression);
         assert!(Cli::try_parse_from(["pickmap", "eval", "--task", "pick"]).is_err());
-    }
-}
-
-/// Which panel of the desktop app is shown (`gui --mode`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
-#[value(rename_all = "snake_case")]
-pub enum Tab {
-    #[default]
-    Label,
-    Train,
-    Eval,
-    Dataset,
-}
-
-impl Tab {
-    /// The name its panel's messages carry in the log.
-    pub fn source(self) -> &'static str {
-        match self {
-            Self::Label => "label",
-            Self::Train => "train",
-            Self::Eval => "eval",
-            Self::Dataset => "dataset",
-        }
     }
 }

@@ -144,8 +144,8 @@ fn run(cli: Cli) -> Result<()> {
             println!("assets: {}", assets.display());
             println!("{}", open_set(&set)?.describe()?);
             let device = device()?;
-            let kind = [" [software]", ""][!device.is_software() as usize];
-            println!("renderer: {}{kind}", device.describe());
+            let software = device.is_software().then_some(" [software]");
+            println!("renderer: {}{}", device.describe(), software.unwrap_or(""));
         }
         Some(Command::Grasp(a)) => {
             let set = open_set(&a.set)?;

@@ -1123,7 +1123,7 @@ mod tests {
         let camera = Camera::homework_top_down();
         let px = |m: f64| m / 0.00845;
         let (bx, by) = (40.0, 64.0);
-        let lids = [(1.0, 0.0), (-1.0, 0.0), (0.0, 1.0), (0.0, -1.0)]
+        let blocks = [(1.0, 0.0), (-1.0, 0.0), (0.0, 1.0), (0.0, -1.0)]
             .map(|(dx, dy)| (bx + dx * px(0.075), by + dy * px(0.075)));
         let mut mask = vec![0u32; 128 * 128];
         let mut depth_m = vec![0.695f32; 128 * 128];
@@ -1135,10 +1135,10 @@ mod tests {
                     (mask[i], depth_m[i]) = (1, 0.645);
                 } else if (fx - 95.0).abs() <= 20.0 && (fy - 64.0).abs() <= 3.0 {
                     (mask[i], depth_m[i]) = (2, 0.645);
-                } else if let Some(k) = lids.iter().position(|&(lx, ly)| {
-                    (fx - lx).powi(2) + (fy - ly).powi(2) <= px(0.055).powi(2)
-                }) {
-                    (mask[i], depth_m[i]) = (3 + k as u32, 0.58);
+                } else if (blocks.iter())
+                    .any(|&(cx, cy)| (fx - cx).powi(2) + (fy - cy).powi(2) <= px(0.055).powi(2))
+                {
+                    depth_m[i] = 0.58;
                 }
             }
         }

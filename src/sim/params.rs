@@ -47,8 +47,9 @@ pub struct PhysicsParams {
     pub joint_speed_rad_s: f64,
     /// Joint acceleration limit of arm moves without a load (rad/s^2).
     pub joint_acceleration_rad_s2: f64,
-    /// Joint speed while carrying an object to tote 2 (rad/s): gentler, so long objects held
-    /// off-centre do not swing out.
+    /// Joint speed while carrying an object (rad/s): the swing home after a lift that holds
+    /// something, and the move to tote 2. Gentler, so objects held off-centre do not swing out
+    /// or shake loose.
     pub carry_speed_rad_s: f64,
     /// Joint acceleration while carrying (rad/s^2).
     pub carry_acceleration_rad_s2: f64,
