@@ -171,8 +171,15 @@ impl Gripper {
     /// object to the middle). Opening ends any hold.
     pub fn control(&mut self, world: &mut PhysicsWorld, physics: &PhysicsParams) {
         let step = physics.finger_speed_m_s as f64 * physics.dt_s;
+        let travel_m = [0, 1].map(|k| self.finger_travel_m(world, k));
+        let mean_travel_m = 0.5 * (travel_m[0] + travel_m[1]);
         self.target_travel_m = match self.command {
-            GripperCommand::Open => (self.target_travel_m + step).min(self.travel_m),
+            // Opening sweeps from where the fingers are: a sweep that starts from the closing
+            // sweep's end (below the fingers) would keep squeezing, then let go slowly, and a
+            // light object tilts on the pad that lets go last.
+            GripperCommand::Open => {
+                (self.target_travel_m.max(mean_travel_m) + step).min(self.travel_m)
+            }
             GripperCommand::Close => (self.target_travel_m - step).max(0.0),
         };
         if self.command == GripperCommand::Open {
@@ -181,12 +188,14 @@ impl Gripper {
         // The 2F-85 closes at its set speed until the fingers stop short of the requested position
         // (an object), then applies its set force. Here: once the fingers lag the sweep, the servo
         // target jumps beyond the closed stop so the force limit acts at once.
-        let travel_m = [0, 1].map(|k| self.finger_travel_m(world, k));
-        let mean_travel_m = 0.5 * (travel_m[0] + travel_m[1]);
         match self.command {
             GripperCommand::Open => self.squeezing = false,
             GripperCommand::Close => {
-                self.squeezing |= self.target_travel_m < mean_travel_m - physics.finger_stall_lag_m;
+                // Blocked: the fingers lag the sweep, or the sweep reached the closed stop with
+                // the fingers short of it (an object thinner than twice the lag; closing on
+                // nothing, they rest on the stop).
+                self.squeezing |= self.target_travel_m < mean_travel_m - physics.finger_stall_lag_m
+                    || self.target_travel_m <= 0.0;
             }
         }
         let target_m = if self.squeezing {
@@ -268,6 +277,7 @@ impl Gripper {
                 .get(hold.object)
                 .map(|o| self.squeeze(world, o, physics.dt_s))
                 .unwrap_or_default();
+            tracing::trace!(object = hold.object, ?squeeze, opening_m, "holding");
             if squeeze.both_at_least(physics.hold_release_force_n) {
                 hold.update(world, self.palm, &squeeze, opening_m, physics.dt_s);
             } else {
