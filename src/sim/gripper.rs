@@ -323,8 +323,26 @@ impl Gripper {
             return;
         }
         let limits = HoldLimits::new(friction, &squeeze, opening_m);
-        tracing::debug!(object = index, ?squeeze, ?limits, friction, "hold formed");
         let palm_from_grip = Isometry3::translation(0.0, 0.0, self.tool_tip_m);
+        if tracing::enabled!(tracing::Level::DEBUG) {
+            // Where the object's origin sits in the grip frame (x: closing, z: approach; m).
+            let grip_from_object = (world.bodies.get(self.palm))
+                .zip(world.bodies.get(object.body))
+                .map(|(p, o)| {
+                    (convert::to_isometry(p.position()) * palm_from_grip).inverse()
+                        * convert::to_isometry(o.position())
+                });
+            let offset_m = grip_from_object.map(|g| g.translation.vector);
+            tracing::debug!(
+                object = index,
+                ?squeeze,
+                ?limits,
+                friction,
+                opening_m,
+                ?offset_m,
+                "hold formed"
+            );
+        }
         let pads: Vec<ColliderHandle> = self.finger_colliders.iter().flatten().copied().collect();
         self.hold = Hold::attach(
             world,
