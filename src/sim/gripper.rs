@@ -4,7 +4,7 @@
 
 use nalgebra::{Isometry3, Vector3};
 use rapier3d::prelude::{
-    CoefficientCombineRule, ColliderHandle, ImpulseJointHandle, JointAxis, MotorModel,
+    ActiveHooks, CoefficientCombineRule, ColliderHandle, ImpulseJointHandle, JointAxis, MotorModel,
     PhysicsWorld, PrismaticJointBuilder, RigidBodyBuilder, RigidBodyHandle,
 };
 
@@ -103,6 +103,7 @@ impl Gripper {
             ) {
                 let c = c
                     .friction_combine_rule(PAD_COMBINE_RULE)
+                    .active_hooks(ActiveHooks::MODIFY_SOLVER_CONTACTS)
                     .collision_groups(groups::finger());
                 finger_colliders[k].push(world.insert_collider(c, Some(body)));
             }
@@ -377,6 +378,11 @@ impl Gripper {
         if let Some(hold) = self.hold.take() {
             hold.release(world);
         }
+    }
+
+    /// The body the hold carries, if any.
+    pub fn held_body(&self) -> Option<RigidBodyHandle> {
+        self.hold.as_ref().map(|h| h.body)
     }
 
     /// Index of the object the hold carries, if any.

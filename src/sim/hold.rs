@@ -141,7 +141,7 @@ pub fn patch_radius_m(points: &[Point3<f64>], normal: &Vector3<f64>) -> f64 {
 pub struct Hold {
     /// Index of the held object in the simulator's list.
     pub object: usize,
-    body: RigidBodyHandle,
+    pub body: RigidBodyHandle,
     joint: ImpulseJointHandle,
     /// Friction coefficient of the pads on this object.
     friction: f64,

@@ -7,6 +7,7 @@ mod groups;
 mod hold;
 pub mod objects;
 pub mod outcome;
+mod pad_contact;
 pub mod params;
 mod shapes;
 pub mod task;
@@ -321,7 +322,11 @@ impl Sim {
     /// and the pads' friction hold follows what they squeeze.
     pub fn step(&mut self) {
         self.gripper.control(&mut self.world, &self.physics);
-        self.world.step();
+        let hooks = pad_contact::PadContactHooks {
+            min_effective_mass_kg: self.physics.pad_contact_min_effective_mass_kg,
+            held_body: self.gripper.held_body(),
+        };
+        self.world.step_with_events(&hooks, &());
         self.gripper
             .update_hold(&mut self.world, &self.objects, &self.physics);
         self.steps += 1;

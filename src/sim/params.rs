@@ -43,6 +43,10 @@ pub struct PhysicsParams {
     pub hold_attach_force_fraction: f64,
     /// Below this pad force on either side the object is no longer squeezed and the hold ends (N).
     pub hold_release_force_n: f64,
+    /// While a hold lasts, the pads' contacts on a held object lighter than this (effective mass of
+    /// finger and object, kg) are made as stiff as on a pair this heavy (see `sim::pad_contact`);
+    /// 0 turns it off.
+    pub pad_contact_min_effective_mass_kg: f32,
     /// Joint speed limit of arm moves without a load (rad/s).
     pub joint_speed_rad_s: f64,
     /// Joint acceleration limit of arm moves without a load (rad/s^2).
@@ -91,6 +95,7 @@ impl Default for PhysicsParams {
             linkage_damping_n_s_m: 40.0,
             hold_attach_force_fraction: 0.5,
             hold_release_force_n: 1.0,
+            pad_contact_min_effective_mass_kg: 0.1,
             joint_speed_rad_s: 3.0,
             joint_acceleration_rad_s2: 10.0,
             carry_speed_rad_s: 1.5,
