@@ -4,8 +4,8 @@
 //! force sinks the pads about a centimetre into a 20 g object, whose faceted hull then meets the pad
 //! edges at a slant and is squeezed out of the jaw in the carry; a real object that light is no
 //! softer than a heavy one. While a hold lasts, the hook deepens each penetrating contact between a
-//! pad and the held object by `min_effective_mass / m_eff` before the solver sees it, so the solver
-//! pushes back as it would for a pair of that effective mass. Heavier pairs, speculative (separated)
+//! pad and the held object by `min_effective_mass / m_eff` before the solver sees it (over its
+//! first 2 mm), so the solver pushes back as it would for a pair of that effective mass. Heavier pairs, speculative (separated)
 //! contacts and every other contact stay as rapier makes them; closing on an object is unchanged
 //! (a stiff pad meeting a light object kicks it away).
 
@@ -25,6 +25,19 @@ pub struct PadContactHooks {
 pub fn depth_scale(min_effective_mass_kg: f32, inv_mass_kg: [f32; 2]) -> f32 {
     let inv_effective = inv_mass_kg[0] + inv_mass_kg[1];
     (min_effective_mass_kg * inv_effective).max(1.0)
+}
+
+/// Penetrations up to this depth (m) are deepened by the full scale, deeper ones by no more: a
+/// pad that was already deep in the object when the hold formed would otherwise push it out hard.
+pub const STIFFENED_DEPTH_M: f32 = 0.002;
+
+/// The separation the solver sees for a pad contact at separation `dist_m` (negative: penetrating).
+pub fn stiffened_dist_m(dist_m: f32, scale: f32) -> f32 {
+    if dist_m >= 0.0 {
+        return dist_m;
+    }
+    let depth = -dist_m;
+    -(depth + (scale - 1.0) * depth.min(STIFFENED_DEPTH_M))
 }
 
 fn inv_mass(bodies: &RigidBodySet, handle: Option<RigidBodyHandle>) -> f32 {
@@ -59,9 +72,7 @@ impl PhysicsHooks for PadContactHooks {
         }
         if let Some(manifold) = context.rigid_mut() {
             for contact in manifold.solver_contacts.iter_mut() {
-                if contact.dist < 0.0 {
-                    contact.dist *= scale;
-                }
+                contact.dist = stiffened_dist_m(contact.dist, scale);
             }
         }
     }
@@ -81,5 +92,10 @@ mod tests {
         assert_eq!(depth_scale(0.1, [1.0 / 0.2, 0.0]), 1.0);
         // Off.
         assert_eq!(depth_scale(0.0, [5.0, 50.0]), 1.0);
+        // Separated contacts stay; 1 mm looks 4 mm deep at scale 4; beyond 2 mm the extra stops
+        // growing (10 mm looks 16 mm deep).
+        assert_eq!(stiffened_dist_m(0.001, 4.0), 0.001);
+        assert!((stiffened_dist_m(-0.001, 4.0) + 0.004).abs() < 1e-7);
+        assert!((stiffened_dist_m(-0.010, 4.0) + 0.016).abs() < 1e-7);
     }
 }
