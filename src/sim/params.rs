@@ -290,7 +290,7 @@ mod tests {
 
     #[test]
     fn every_field_has_a_key_and_defaults_override_nothing() {
-        assert_eq!(PhysicsParams::keys().len(), 27);
+        assert_eq!(PhysicsParams::keys().len(), 28);
         assert!(PhysicsParams::default().overrides().is_empty());
     }
 }
