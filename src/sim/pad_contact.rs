@@ -5,9 +5,9 @@
 //! edges at a slant and is squeezed out of the jaw in the carry; a real object that light is no
 //! softer than a heavy one. While a hold lasts, the hook deepens each penetrating contact between a
 //! pad and the held object by `min_effective_mass / m_eff` before the solver sees it (over its
-//! first 2 mm), so the solver pushes back as it would for a pair of that effective mass. Heavier pairs, speculative (separated)
-//! contacts and every other contact stay as rapier makes them; closing on an object is unchanged
-//! (a stiff pad meeting a light object kicks it away).
+//! first 2 mm), so the solver pushes back as it would for a pair of that effective mass. Heavier
+//! pairs, speculative (separated) contacts and every other contact stay as rapier makes them;
+//! closing on an object is unchanged (a stiff pad meeting a light object kicks it away).
 
 use rapier3d::prelude::{ContactModificationContext, PhysicsHooks, RigidBodyHandle, RigidBodySet};
 
