@@ -273,17 +273,20 @@ impl Gripper {
         physics: &PhysicsParams,
     ) {
         let opening_m = self.opening_m(world);
-        if let Some(hold) = &self.hold {
+        if let Some(held) = self.held_object() {
             let squeeze = objects
-                .get(hold.object)
+                .get(held)
                 .map(|o| self.squeeze(world, o, physics.dt_s))
                 .unwrap_or_default();
-            tracing::trace!(object = hold.object, ?squeeze, opening_m, "holding");
+            tracing::trace!(object = held, ?squeeze, opening_m, "holding");
             if squeeze.both_at_least(physics.hold_release_force_n) {
-                hold.update(world, self.palm, &squeeze, opening_m, physics.dt_s);
+                let palm = self.palm;
+                if let Some(hold) = &mut self.hold {
+                    hold.update(world, palm, &squeeze, opening_m, physics.dt_s);
+                }
             } else {
                 tracing::debug!(
-                    object = hold.object,
+                    object = held,
                     ?squeeze,
                     "the pads no longer squeeze the held object: hold released"
                 );
@@ -380,9 +383,9 @@ impl Gripper {
         }
     }
 
-    /// The body the hold carries, if any.
-    pub fn held_body(&self) -> Option<RigidBodyHandle> {
-        self.hold.as_ref().map(|h| h.body)
+    /// The body the hold carries and the hold's age in steps, if any.
+    pub fn held_body(&self) -> Option<(RigidBodyHandle, u32)> {
+        self.hold.as_ref().map(|h| (h.body, h.age_steps))
     }
 
     /// Index of the object the hold carries, if any.

@@ -149,6 +149,8 @@ pub struct Hold {
     palm_from_grip: Isometry3<f64>,
     /// The pads' friction before the hold switched it off.
     pad_friction: Vec<(ColliderHandle, f32, CoefficientCombineRule)>,
+    /// Physics steps since the hold formed.
+    pub age_steps: u32,
 }
 
 impl Hold {
@@ -192,19 +194,21 @@ impl Hold {
             friction,
             palm_from_grip,
             pad_friction,
+            age_steps: 0,
         })
     }
 
     /// After a step: caps the hold at what `squeeze` can carry next step, and re-anchors it where
     /// the object slid to if any axis was at its cap.
     pub fn update(
-        &self,
+        &mut self,
         world: &mut PhysicsWorld,
         palm: RigidBodyHandle,
         squeeze: &PadSqueeze,
         opening_m: f64,
         dt_s: f64,
     ) {
+        self.age_steps = self.age_steps.saturating_add(1);
         let limits = HoldLimits::new(self.friction, squeeze, opening_m);
         let Some(joint) = world.impulse_joints.get(self.joint) else {
             return;

@@ -80,6 +80,8 @@ fn new_world(physics: &PhysicsParams) -> PhysicsWorld {
     // Stale recycled contacts let pads sink or stick.
     p.contact_recycling = false;
     p.contact_softness.natural_frequency = physics.contact_natural_frequency_hz;
+    // length_unit is 1 (metres), so the normalised cap is in m/s.
+    p.normalized_max_corrective_velocity = physics.max_corrective_velocity_m_s;
     world
 }
 
@@ -322,9 +324,17 @@ impl Sim {
     /// and the pads' friction hold follows what they squeeze.
     pub fn step(&mut self) {
         self.gripper.control(&mut self.world, &self.physics);
+        let held = self.gripper.held_body();
         let hooks = pad_contact::PadContactHooks {
             min_effective_mass_kg: self.physics.pad_contact_min_effective_mass_kg,
-            held_body: self.gripper.held_body(),
+            stiffened_depth_m: self.physics.pad_contact_stiffened_depth_m,
+            ramp: held.map_or(1.0, |(_, age_steps)| {
+                pad_contact::ramp(
+                    age_steps as f64 * self.physics.dt_s,
+                    self.physics.pad_contact_ramp_s as f64,
+                )
+            }),
+            held_body: held.map(|(body, _)| body),
         };
         self.world.step_with_events(&hooks, &());
         self.gripper

@@ -4,8 +4,9 @@
 //! force sinks the pads about a centimetre into a 20 g object, whose faceted hull then meets the pad
 //! edges at a slant and is squeezed out of the jaw in the carry; a real object that light is no
 //! softer than a heavy one. While a hold lasts, the hook deepens each penetrating contact between a
-//! pad and the held object by `min_effective_mass / m_eff` before the solver sees it (over its
-//! first 2 mm), so the solver pushes back as it would for a pair of that effective mass. Heavier
+//! pad and the held object by `min_effective_mass / m_eff` before the solver sees it, so the solver
+//! pushes back as it would for a pair of that effective mass. The scale ramps in over a short while
+//! after the hold forms: at once, a hold formed with the pads deep in a berry threw it. Heavier
 //! pairs, speculative (separated) contacts and every other contact stay as rapier makes them;
 //! closing on an object is unchanged (a stiff pad meeting a light object kicks it away).
 
@@ -18,6 +19,18 @@ pub struct PadContactHooks {
     /// Only contacts with this body (the held object) are stiffened: a stiff pad that meets a
     /// light object while closing kicks it away.
     pub held_body: Option<RigidBodyHandle>,
+    /// Penetrations up to this depth (m) are deepened by the full scale, deeper ones by no more.
+    pub stiffened_depth_m: f32,
+    /// Share of the extra depth applied now (0 to 1): it ramps in after the hold forms.
+    pub ramp: f32,
+}
+
+/// The share of the stiffening applied `age_s` after the hold formed, ramping in over `ramp_s`.
+pub fn ramp(age_s: f64, ramp_s: f64) -> f32 {
+    if ramp_s <= 0.0 {
+        return 1.0;
+    }
+    (age_s / ramp_s).clamp(0.0, 1.0) as f32
 }
 
 /// How much deeper a penetrating pad contact is made to look, for bodies of inverse masses
@@ -27,17 +40,14 @@ pub fn depth_scale(min_effective_mass_kg: f32, inv_mass_kg: [f32; 2]) -> f32 {
     (min_effective_mass_kg * inv_effective).max(1.0)
 }
 
-/// Penetrations up to this depth (m) are deepened by the full scale, deeper ones by no more: a
-/// pad that was already deep in the object when the hold formed would otherwise push it out hard.
-pub const STIFFENED_DEPTH_M: f32 = 0.002;
-
-/// The separation the solver sees for a pad contact at separation `dist_m` (negative: penetrating).
-pub fn stiffened_dist_m(dist_m: f32, scale: f32) -> f32 {
+/// The separation the solver sees for a pad contact at separation `dist_m` (negative:
+/// penetrating), deepened by `scale` over its first `stiffened_depth_m`.
+pub fn stiffened_dist_m(dist_m: f32, scale: f32, stiffened_depth_m: f32) -> f32 {
     if dist_m >= 0.0 {
         return dist_m;
     }
     let depth = -dist_m;
-    -(depth + (scale - 1.0) * depth.min(STIFFENED_DEPTH_M))
+    -(depth + (scale - 1.0) * depth.min(stiffened_depth_m))
 }
 
 fn inv_mass(bodies: &RigidBodySet, handle: Option<RigidBodyHandle>) -> f32 {
@@ -60,19 +70,20 @@ impl PhysicsHooks for PadContactHooks {
         {
             return;
         }
-        let scale = depth_scale(
+        let full_scale = depth_scale(
             self.min_effective_mass_kg,
             [
                 inv_mass(context.bodies, context.rigid_body1),
                 inv_mass(context.bodies, context.rigid_body2),
             ],
         );
+        let scale = 1.0 + (full_scale - 1.0) * self.ramp.clamp(0.0, 1.0);
         if scale <= 1.0 {
             return;
         }
         if let Some(manifold) = context.rigid_mut() {
             for contact in manifold.solver_contacts.iter_mut() {
-                contact.dist = stiffened_dist_m(contact.dist, scale);
+                contact.dist = stiffened_dist_m(contact.dist, scale, self.stiffened_depth_m);
             }
         }
     }
@@ -94,8 +105,15 @@ mod tests {
         assert_eq!(depth_scale(0.0, [5.0, 50.0]), 1.0);
         // Separated contacts stay; 1 mm looks 4 mm deep at scale 4; beyond 2 mm the extra stops
         // growing (10 mm looks 16 mm deep).
-        assert_eq!(stiffened_dist_m(0.001, 4.0), 0.001);
-        assert!((stiffened_dist_m(-0.001, 4.0) + 0.004).abs() < 1e-7);
-        assert!((stiffened_dist_m(-0.010, 4.0) + 0.016).abs() < 1e-7);
+        assert_eq!(stiffened_dist_m(0.001, 4.0, 0.002), 0.001);
+        assert!((stiffened_dist_m(-0.001, 4.0, 0.002) + 0.004).abs() < 1e-7);
+        assert!((stiffened_dist_m(-0.010, 4.0, 0.002) + 0.016).abs() < 1e-7);
+    }
+
+    #[test]
+    fn the_stiffening_ramps_in_after_the_hold_forms() {
+        assert_eq!(ramp(0.0, 0.0), 1.0);
+        assert_eq!(ramp(0.05, 0.2), 0.25);
+        assert_eq!(ramp(0.5, 0.2), 1.0);
     }
 }

@@ -17,6 +17,10 @@ pub struct PhysicsParams {
     pub solver_iterations: usize,
     /// Contact softness natural frequency (Hz); rapier's default 30 lets light fingers punch through.
     pub contact_natural_frequency_hz: f32,
+    /// The fastest the solver pushes penetrating bodies apart (m/s; rapier's default 3): deep
+    /// penetrations recover at no more than this, instead of exploding apart (1 m/s dropped more
+    /// mesh objects in the carry).
+    pub max_corrective_velocity_m_s: f32,
     /// Pad friction where the gripper URDF gives none (combined with Max); object friction comes
     /// from each URDF (0.8 for ours).
     pub pad_friction: f64,
@@ -47,6 +51,12 @@ pub struct PhysicsParams {
     /// finger and object, kg) are made as stiff as on a pair this heavy (see `sim::pad_contact`);
     /// 0 turns it off.
     pub pad_contact_min_effective_mass_kg: f32,
+    /// Penetrations up to this depth (m) are deepened by the stiffening's full scale, deeper ones
+    /// by no more (1: every depth; a 2 mm cap gave most of the mesh set's gain back).
+    pub pad_contact_stiffened_depth_m: f32,
+    /// The stiffening grows from none to its full scale over this long after the hold forms (s; 0:
+    /// at once), so a hold that forms with the pads deep in the object does not throw it.
+    pub pad_contact_ramp_s: f32,
     /// Joint speed limit of arm moves without a load (rad/s).
     pub joint_speed_rad_s: f64,
     /// Joint acceleration limit of arm moves without a load (rad/s^2).
@@ -84,6 +94,7 @@ impl Default for PhysicsParams {
             dt_s: 1.0 / 240.0,
             solver_iterations: 8,
             contact_natural_frequency_hz: 100.0,
+            max_corrective_velocity_m_s: 3.0,
             pad_friction: 1.0,
             finger_mass_kg: 0.2,
             finger_speed_m_s: 0.1,
@@ -96,6 +107,8 @@ impl Default for PhysicsParams {
             hold_attach_force_fraction: 0.5,
             hold_release_force_n: 1.0,
             pad_contact_min_effective_mass_kg: 0.1,
+            pad_contact_stiffened_depth_m: 1.0,
+            pad_contact_ramp_s: 0.1,
             joint_speed_rad_s: 3.0,
             joint_acceleration_rad_s2: 10.0,
             carry_speed_rad_s: 1.5,
@@ -213,6 +226,8 @@ impl PhysicsParams {
             "dt_s"
             | "solver_iterations"
             | "contact_natural_frequency_hz"
+            | "max_corrective_velocity_m_s"
+            | "pad_contact_stiffened_depth_m"
             | "finger_mass_kg"
             | "finger_speed_m_s"
             | "grip_force_n"
@@ -290,7 +305,7 @@ mod tests {
 
     #[test]
     fn every_field_has_a_key_and_defaults_override_nothing() {
-        assert_eq!(PhysicsParams::keys().len(), 28);
+        assert_eq!(PhysicsParams::keys().len(), 31);
         assert!(PhysicsParams::default().overrides().is_empty());
     }
 }

@@ -402,6 +402,11 @@ impl Task {
                 "{} the totes",
                 if outside { "left" } else { "came back into" }
             );
+            tracing::trace!(
+                "what touches the gripper and the arm then:\n{}{}",
+                sim.finger_contact_report(),
+                sim.arm_contact_report()
+            );
         }
     }
 
