@@ -15,7 +15,7 @@ use crate::learning::train::SplitPart;
 use crate::render::RendererChoice;
 use crate::scene::ObjectSet;
 use crate::sim::params::{ParamsError, PhysicsParams};
-use crate::util::parse::{at_least_one, pixel_size, positive_rate, window_size};
+use crate::util::parse::{at_least_one, non_negative_f32, pixel_size, positive_rate, window_size};
 
 #[derive(Parser)]
 #[command(
@@ -63,6 +63,10 @@ pub enum Command {
     Eval(EvalArgs),
     /// Oracle labels, training of both models and all evaluations in one go, with a Markdown report.
     Pipeline(PipelineArgs),
+    /// The self-supervised recipe in one resumable run: oracle labels in cluttered bins, rounds of
+    /// the network trying grasps itself (failures kept as negatives) and training on them, each
+    /// round's model on validation bins, the best one kept.
+    Improve(ImproveArgs),
     /// Open the desktop app (the default without a subcommand).
     Gui(GuiArgs),
     /// Check an affordance checkpoint on the test split: where each label's bin map peaks.
@@ -313,10 +317,33 @@ pub struct CollectArgs {
     /// Failure suppression for --policy: the last K attempts in the bin (alias --n_past_actions).
     #[arg(long, alias = "n_past_actions", default_value_t = 5)]
     pub n_past_actions: usize,
+    /// Exploration for --policy: draw each grasp from the heat maps raised to 1/T (0: the argmax).
+    #[arg(long, value_name = "T", default_value_t = 0.0, value_parser = non_negative_f32)]
+    pub explore: f32,
     /// Domain randomisation: add K procedural objects (the set's Proc* objects, from
     /// `make-objects`) to every bin, drawn with the bin's seed.
     #[arg(long, default_value_t = 0)]
     pub extras_per_scene: usize,
+}
+
+impl CollectArgs {
+    /// The collection these options describe, over `objects` and the procedural `extra_objects`.
+    pub fn config(
+        &self,
+        objects: Vec<String>,
+        extra_objects: Vec<String>,
+    ) -> crate::labeling::collect::CollectConfig {
+        crate::labeling::collect::CollectConfig {
+            objects,
+            extra_objects,
+            extras_per_scene: self.extras_per_scene,
+            scenes: self.scenes,
+            first_seed: self.first_seed,
+            attempts_per_scene: self.attempts,
+            base_dir: (!self.no_base).then(|| self.base.clone()),
+            out_dir: self.out.clone(),
+        }
+    }
 }
 
 #[derive(Args)]
@@ -444,6 +471,79 @@ pub struct PipelineArgs {
     pub set: ObjectSetArg,
     #[command(flatten)]
     pub physics: PhysicsArg,
+}
+
+#[derive(Args)]
+pub struct ImproveArgs {
+    /// Where every round's labels, model and validation bins go, `improve.md` and the chosen
+    /// `best.safetensors`; rerun with the same folder and options to resume.
+    #[arg(long, default_value = "out/improve")]
+    pub out: PathBuf,
+    /// Training seed (0 to 89); it also shifts the collection bins.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// What the network sees (RGB plus the height above the tote floor, or RGB only).
+    #[arg(long, value_enum, default_value_t = ModelInput::RgbHeight)]
+    pub input: ModelInput,
+    /// Self-supervised rounds after the oracle's round 0.
+    #[arg(long, default_value_t = 2)]
+    pub rounds: usize,
+    /// Bins the oracle empties for round 0.
+    #[arg(long, default_value_t = 25)]
+    pub oracle_bins: usize,
+    /// Bins the network empties in each later round.
+    #[arg(long, default_value_t = 40)]
+    pub bins_per_round: usize,
+    /// Attempts per collection bin.
+    #[arg(long, default_value_t = 15)]
+    pub attempts: usize,
+    /// Procedural objects added to every collection bin beside the five training objects.
+    #[arg(long, default_value_t = 10)]
+    pub extras_per_scene: usize,
+    /// Epochs of round 0, from scratch.
+    #[arg(long, default_value_t = 16)]
+    pub first_epochs: usize,
+    /// Epochs of each later round, from the previous round's weights on all data so far.
+    #[arg(long, default_value_t = 4)]
+    pub round_epochs: usize,
+    /// Exploration temperature of the network's own trials (0: its argmax).
+    #[arg(long, value_name = "T", default_value_t = 0.1, value_parser = non_negative_f32)]
+    pub explore: f32,
+    /// Validation bins (from seed 40000000) each round's model empties.
+    #[arg(long, default_value_t = 10)]
+    pub validation_bins: usize,
+    /// Worker threads of the validation bins (default: one per core).
+    #[arg(long)]
+    pub jobs: Option<usize>,
+    #[command(flatten)]
+    pub set: ObjectSetArg,
+    #[command(flatten)]
+    pub physics: PhysicsArg,
+}
+
+impl ImproveArgs {
+    /// The run these options describe, with the physics recipe `physics`.
+    pub fn config(&self, physics: crate::sim::PhysicsParams) -> crate::improve::ImproveConfig {
+        crate::improve::ImproveConfig {
+            out_dir: self.out.clone(),
+            seed: self.seed,
+            input: self.input,
+            rounds: self.rounds,
+            oracle_bins: self.oracle_bins,
+            bins_per_round: self.bins_per_round,
+            attempts_per_bin: self.attempts,
+            procedural_objects: 40,
+            extras_per_scene: self.extras_per_scene,
+            first_epochs: self.first_epochs,
+            round_epochs: self.round_epochs,
+            temperature: self.explore,
+            n_past_actions: 5,
+            validation_bins: self.validation_bins,
+            jobs: (self.jobs)
+                .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())),
+            physics,
+        }
+    }
 }
 
 #[derive(Args, Default)]

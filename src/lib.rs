@@ -26,6 +26,7 @@ pub mod evaluation;
 pub mod geometry;
 #[cfg(feature = "gui")]
 pub mod gui;
+pub mod improve;
 pub mod kinematics;
 pub mod labeling;
 pub mod learning;

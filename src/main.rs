@@ -18,7 +18,7 @@ use pickmap::labeling::{collect, oracle_labels};
 use pickmap::learning::train::{PeakReport, checkpoint_peaks};
 use pickmap::policy::PolicySpec;
 use pickmap::render::{RenderDevice, Renderer, RendererChoice};
-use pickmap::scene::ObjectSet;
+use pickmap::scene::{ObjectSet, procedural};
 use pickmap::sim::{PhysicsParams, Sim};
 use pickmap::util::messages::one_line;
 use pickmap::util::progress::Progress;
@@ -131,12 +131,8 @@ fn run(cli: Cli) -> Result<()> {
             python,
             profile,
         })) => {
-            let config = pickmap::bench::train::TrainBenchConfig {
-                steps,
-                stock,
-                python,
-                profile,
-            };
+            let config =
+                pickmap::bench::train::TrainBenchConfig::new(steps, stock, python, profile);
             println!("{}", pickmap::bench::train::time_training(&config)?);
         }
         Some(Command::Bench(BenchCommand::Clutter(a))) => bench_clutter(a, &device, &assets)?,
@@ -174,15 +170,14 @@ fn run(cli: Cli) -> Result<()> {
         Some(Command::Collect(a)) => collect(a, device()?, &assets)?,
         Some(Command::MakeObjects(a)) => {
             let shipped = open_set(&a.set)?;
-            let names = pickmap::scene::procedural::write_object_set(
-                &shipped, &a.out, a.count, a.seed, a.meshes,
-            )
-            .with_context(|| format!("writing the object set {}", a.out.display()))?;
-            let summary = pickmap::scene::procedural::summary(&shipped, &names, a.meshes, &a.out);
+            let names = procedural::write_object_set(&shipped, &a.out, a.count, a.seed, a.meshes)
+                .with_context(|| format!("writing the object set {}", a.out.display()))?;
+            let summary = procedural::summary(&shipped, &names, a.meshes, &a.out);
             println!("{summary}");
         }
         Some(Command::Train(a)) => train(a)?,
         Some(Command::Eval(a)) => eval(a, device()?, &assets)?,
+        Some(Command::Improve(a)) => improve(a, device()?, &assets)?,
         Some(Command::Pipeline(a)) => {
             check_out_dir(&a.out)?;
             let set = open_set(&a.set)?;
@@ -305,17 +300,8 @@ fn collect(a: CollectArgs, device: RenderDevice, assets: &Path) -> Result<()> {
     let all: Vec<String> = objects.iter().chain(&extra_objects).cloned().collect();
     let mut sim = Sim::for_objects(assets, &set, &all, physics(&a.physics)?)?;
     let mut renderer = Renderer::new(device);
-    let config = collect::CollectConfig {
-        objects,
-        extra_objects,
-        extras_per_scene: a.extras_per_scene,
-        scenes: a.scenes,
-        first_seed: a.first_seed,
-        attempts_per_scene: a.attempts,
-        base_dir: (!a.no_base).then(|| a.base.clone()),
-        out_dir: a.out.clone(),
-    };
-    let mut policy = collect::collect_policy(a.policy.as_deref(), a.n_past_actions)
+    let config = a.config(objects, extra_objects);
+    let mut policy = collect::collect_policy(a.policy.as_deref(), a.n_past_actions, a.explore)
         .with_context(|| format!("loading the --policy checkpoint {:?}", a.policy))?;
     let start = Instant::now();
     let report = collect::collect_labels(&mut sim, &mut renderer, &config, policy.as_mut(), |p| {
@@ -429,15 +415,7 @@ fn train(a: TrainArgs) -> Result<()> {
     let config = a.config();
     check_out_dir(&config.out_dir)?;
     let (tx, rx) = std::sync::mpsc::channel();
-    let stop = Arc::new(AtomicBool::new(false));
-    {
-        // Ctrl-C finishes the running epoch and stops; the best checkpoint so far stays.
-        let stop = stop.clone();
-        let _ = ctrlc::set_handler(move || {
-            eprintln!("stopping after this epoch (the best checkpoint so far is kept)");
-            stop.store(true, Ordering::Relaxed);
-        });
-    }
+    let stop = stop_on_ctrl_c("stopping after this epoch (the best checkpoint so far is kept)");
     let worker = {
         let (config, stop) = (config.clone(), stop.clone());
         std::thread::spawn(move || pickmap::learning::train::train(&config, &tx, &stop))
@@ -462,6 +440,29 @@ fn train(a: TrainArgs) -> Result<()> {
     worker
         .join()
         .map_err(|_| anyhow::anyhow!("the training thread panicked"))??;
+    Ok(())
+}
+
+/// A flag Ctrl-C raises (after printing `message`), for work that stops cleanly between steps.
+fn stop_on_ctrl_c(message: &'static str) -> Arc<AtomicBool> {
+    let stop = Arc::new(AtomicBool::new(false));
+    let flag = stop.clone();
+    let _ = ctrlc::set_handler(move || {
+        eprintln!("{message}");
+        flag.store(true, Ordering::Relaxed);
+    });
+    stop
+}
+
+fn improve(a: ImproveArgs, device: RenderDevice, assets: &Path) -> Result<()> {
+    let config = a.config(physics(&a.physics)?);
+    let shipped = open_set(&a.set)?;
+    let stop = stop_on_ctrl_c("stopping after this epoch (rerun the same command to resume)");
+    let start = Instant::now();
+    let say = |line: &str| println!("[{:6.0} s] {line}", start.elapsed().as_secs_f64());
+    let report = pickmap::improve::run_improve(&config, assets, &shipped, &device, &say, &stop)
+        .with_context(|| format!("running the recipe in {}", config.out_dir.display()))?;
+    println!("\n{}", std::fs::read_to_string(&report.report_path)?);
     Ok(())
 }
 

@@ -25,6 +25,17 @@ pub struct TrainBenchConfig {
     pub profile: bool,
 }
 
+impl TrainBenchConfig {
+    pub fn new(steps: usize, stock: bool, python: String, profile: bool) -> Self {
+        Self {
+            steps,
+            stock,
+            python,
+            profile,
+        }
+    }
+}
+
 /// One profiled pass: its wall time and the custom ops' totals, largest first.
 #[derive(Debug, Clone)]
 pub struct ProfileTable {

@@ -313,12 +313,13 @@ pub fn collect_objects(
 }
 
 /// The grasp chooser of a collection run: the oracle, or (self-supervised) the affordance checkpoint
-/// at `checkpoint` with failure suppression of the last `n_past_actions` attempts and a memory of
-/// failed grasps. It has no clearance check: the grasps that check would pass over are negatives
-/// worth collecting.
+/// at `checkpoint` with failure suppression of the last `n_past_actions` attempts, a memory of
+/// failed grasps and grasps drawn from its heat maps at `temperature` (0: their argmax). It has no
+/// clearance check: the grasps that check would pass over are negatives worth collecting.
 pub fn collect_policy(
     checkpoint: Option<&std::path::Path>,
     n_past_actions: usize,
+    temperature: f32,
 ) -> Result<Box<dyn Policy>, crate::learning::model::ModelError> {
     use crate::learning::model::{ModelKind, Net};
     Ok(match checkpoint {
@@ -332,7 +333,8 @@ pub fn collect_policy(
                     n_past_actions,
                     Some(path.to_path_buf()),
                 )
-                .with_failure_memory(),
+                .with_failure_memory()
+                .with_exploration(temperature),
             )
         }
     })

@@ -4,6 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
+use super::exploration::Exploration;
 use super::failure_memory::FailureMemory;
 use super::{Choice, Explanation, Policy, PolicyError, PolicyView};
 use crate::geometry::grasp::ImageGrasp;
@@ -31,6 +32,8 @@ pub struct LearnedPolicy {
     /// Pass over picks whose descending gripper would land on something the depth image shows
     /// ([`crate::policy::oracle_planner::clear_of_gripper`], depth only).
     check_clearance: bool,
+    /// Self-supervised collection: grasps drawn from the heat maps instead of their argmax.
+    exploration: Option<Exploration>,
     checkpoint: Option<PathBuf>,
 }
 
@@ -48,6 +51,7 @@ impl LearnedPolicy {
             n_past_actions,
             memory: None,
             check_clearance: false,
+            exploration: None,
             checkpoint,
         }
     }
@@ -75,6 +79,13 @@ impl LearnedPolicy {
         self
     }
 
+    /// Draws each grasp from the heat maps at `temperature` ([`Exploration`]; 0: the argmax), with a
+    /// stream restarted from every bin's seed.
+    pub fn with_exploration(mut self, temperature: f32) -> Self {
+        self.exploration = (temperature > 0.0).then(|| Exploration::new(temperature, 0));
+        self
+    }
+
     /// Where the network's weights came from, if from a file.
     pub fn checkpoint(&self) -> Option<&Path> {
         self.checkpoint.as_deref()
@@ -84,6 +95,12 @@ impl LearnedPolicy {
 impl Policy for LearnedPolicy {
     fn name(&self) -> &str {
         &self.name
+    }
+
+    fn begin_bin(&mut self, seed: u64) {
+        if let Some(exploration) = &mut self.exploration {
+            exploration.begin_bin(seed);
+        }
     }
 
     fn choose(&mut self, view: &PolicyView) -> Result<Option<Choice>, PolicyError> {
@@ -106,6 +123,11 @@ impl Policy for LearnedPolicy {
                     past.extend(memory.suppressed(view.history, view.observation));
                 }
                 let mut maps = predict_affordance(model, frame, &past).map_err(failed)?;
+                if let Some(exploration) = &mut self.exploration {
+                    // The maps shown are then the perturbed ones the draw took its argmax of.
+                    exploration.perturb(&mut maps.heatmaps);
+                    maps.pick(&past);
+                }
                 // Like any bin picker, pass over picks the arm cannot reach (or whose pixel has no
                 // depth), taking the next best: otherwise a static scene repeats the same dead pick.
                 let plan = |g: &ImageGrasp| {

@@ -1,6 +1,7 @@
 //! Who chooses the grasps: one [`Policy`] trait for the oracle, the random baseline and the trained
 //! networks, and [`PolicySpec`], a policy as the command line names it.
 
+mod exploration;
 mod failure_memory;
 mod learned;
 mod oracle;
@@ -10,6 +11,7 @@ mod spec;
 
 use image::RgbImage;
 
+pub use exploration::Exploration;
 pub use failure_memory::FailureMemory;
 pub use learned::{LearnedPolicy, MAX_SKIPPED_PICKS};
 pub use oracle::OraclePolicy;

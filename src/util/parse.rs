@@ -19,6 +19,15 @@ pub fn positive_rate(s: &str) -> Result<f64, String> {
     }
 }
 
+/// A temperature or weight that must be a finite number at least 0.
+pub fn non_negative_f32(s: &str) -> Result<f32, String> {
+    match s.trim().parse::<f32>() {
+        Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),
+        Ok(v) => Err(format!("must be a finite number at least 0, not {v}")),
+        Err(_) => Err(format!("'{s}' is not a number")),
+    }
+}
+
 /// An image size in pixels, `WxH`.
 pub fn pixel_size(s: &str) -> Result<(u32, u32), String> {
     let (w, h) = s
@@ -58,6 +67,8 @@ mod tests {
         assert!(at_least_one("-1").is_err());
         assert_eq!(positive_rate("1e-3"), Ok(1e-3));
         assert!(positive_rate("0").is_err() && positive_rate("NaN").is_err());
+        assert_eq!(non_negative_f32("0"), Ok(0.0));
+        assert!(non_negative_f32("-0.1").is_err() && non_negative_f32("inf").is_err());
         assert_eq!(pixel_size("640x480"), Ok((640, 480)));
         assert!(pixel_size("640").is_err());
         assert_eq!(window_size("1920X1080"), Ok([1920.0, 1080.0]));

@@ -11,4 +11,5 @@ mod cli_label_writes_homework_labels;
 mod cli_physics_overrides;
 mod cli_rejects_empty_counts_and_bad_rates;
 mod cli_render_writes_observation;
+mod improve_runs_resumes_and_keeps_the_validated_model;
 mod pipeline_quick_runs_end_to_end;
