@@ -24,6 +24,39 @@ use crate::util::background::spawn_low_priority;
 use crate::vision::colormap::{strip_maximum, viridis_image};
 use crate::vision::overlay::{heatmap_in_camera_frame, heatmap_over_camera};
 
+/// The shipped model a prediction uses (unless a checkpoint is typed): its kind and data folder.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PredictModel {
+    /// The homework-protocol model.
+    Affordance,
+    /// The best shipped affordance network (`data/affordance_improved`).
+    AffordanceImproved,
+    ActionRegression,
+}
+
+impl PredictModel {
+    pub const ALL: [Self; 3] = [
+        Self::AffordanceImproved,
+        Self::Affordance,
+        Self::ActionRegression,
+    ];
+
+    pub fn kind(self) -> ModelKind {
+        match self {
+            Self::Affordance | Self::AffordanceImproved => ModelKind::Affordance,
+            Self::ActionRegression => ModelKind::ActionRegression,
+        }
+    }
+
+    /// The folder under the data folder that holds its `best.safetensors`.
+    pub fn folder(self) -> &'static str {
+        match self {
+            Self::AffordanceImproved => "affordance_improved",
+            kind => kind.kind().name(),
+        }
+    }
+}
+
 /// Which image the camera view shows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum CameraImage {
@@ -48,7 +81,7 @@ pub struct LabelPanel {
     failures_on_scene: usize,
     prediction: Option<(AffordancePrediction, String)>,
     predicted: Option<ImageGrasp>,
-    model_kind: ModelKind,
+    model: PredictModel,
     /// Checkpoint to predict with; empty means `<data>/<model>/best.safetensors`.
     pub checkpoint: String,
     data_dir: PathBuf,
@@ -123,7 +156,7 @@ impl LabelPanel {
             last_event: None,
             prediction: None,
             predicted: None,
-            model_kind: ModelKind::Affordance,
+            model: PredictModel::AffordanceImproved,
             checkpoint: String::new(),
             data_dir,
             camera_dirty: true,
@@ -333,10 +366,10 @@ impl LabelPanel {
         if self.predicting.is_some() {
             return;
         }
-        let path = chosen_checkpoint(&self.checkpoint, self.model_kind.name(), &self.data_dir);
+        let path = chosen_checkpoint(&self.checkpoint, self.model.folder(), &self.data_dir);
         let image = session.observation().rgb_image();
         let height_mm = session.observation().height_image(session.camera());
-        let kind = self.model_kind;
+        let kind = self.model.kind();
         let (tx, rx) = std::sync::mpsc::channel();
         let job_path = path.clone();
         let job = move || {
@@ -638,12 +671,9 @@ impl LabelPanel {
         ui.separator();
         ui.horizontal_wrapped(|ui| {
             ui.label("predict with");
-            ui.selectable_value(&mut self.model_kind, ModelKind::Affordance, "affordance");
-            ui.selectable_value(
-                &mut self.model_kind,
-                ModelKind::ActionRegression,
-                "action regression",
-            );
+            for model in PredictModel::ALL {
+                ui.selectable_value(&mut self.model, model, model.folder().replace('_', " "));
+            }
             if ui.button("predict").clicked() {
                 self.pending_predict = true;
             }

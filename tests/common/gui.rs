@@ -73,13 +73,18 @@ pub fn instant_label_harness(name: &str) -> (tempfile::TempDir, Harness<'static,
     (labels, app_harness(app))
 }
 
-/// Copies the shipped affordance model into `<data>/affordance/`.
+/// Copies the shipped affordance models into `<data>/affordance/` and
+/// `<data>/affordance_improved/` (the label panel predicts with the latter unless told otherwise).
 pub fn copy_shipped_affordance(data: &std::path::Path) {
-    let to = data.join("affordance");
-    std::fs::create_dir_all(&to).unwrap();
-    let shipped = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/affordance");
-    for name in ["best.safetensors", "best.json"] {
-        std::fs::copy(shipped.join(name), to.join(name)).unwrap();
+    for folder in ["affordance", "affordance_improved"] {
+        let to = data.join(folder);
+        std::fs::create_dir_all(&to).unwrap();
+        let shipped = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("data")
+            .join(folder);
+        for name in ["best.safetensors", "best.json"] {
+            std::fs::copy(shipped.join(name), to.join(name)).unwrap();
+        }
     }
 }
 

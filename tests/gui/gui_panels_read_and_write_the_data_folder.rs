@@ -20,7 +20,8 @@ fn predict_reads_the_data_folder() {
     let mut h = common::gui::app_harness(common::gui::app_with_data(Tab::Label, &labels, &data));
     h.state_mut().label.animate = false;
     common::gui::predict_and_wait(&mut h);
-    let expected = data.join("affordance").join("best.safetensors");
+    // The label tab predicts with the best shipped network by default.
+    let expected = data.join("affordance_improved").join("best.safetensors");
     let error = h.state().label.error().unwrap_or_default().to_string();
     assert!(
         error.contains(&expected.display().to_string()),
