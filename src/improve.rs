@@ -334,6 +334,10 @@ fn run_round(
         stop.load(std::sync::atomic::Ordering::Relaxed)
             .then_some(ImproveError::Stopped { round })
     };
+    // Ctrl-C is honoured between stages too (a collection or a validation runs to its end).
+    if let Some(e) = stopped() {
+        return Err(e);
+    }
     if record.collect.is_none() {
         let labels = dir.join("labels");
         remove_dir_if_present(&labels)?;
@@ -347,7 +351,6 @@ fn run_round(
             (round, &labels),
             (base, policy),
             say,
-            stop,
         )?);
         if let Some(e) = stopped() {
             return Err(e);
@@ -364,6 +367,9 @@ fn run_round(
         save_record(&record_path, &record)?;
     }
     if record.validation.is_none() {
+        if let Some(e) = stopped() {
+            return Err(e);
+        }
         record.validation = Some(validate_round(config, assets, shipped, device, round, say)?);
         save_record(&record_path, &record)?;
     }
@@ -379,7 +385,6 @@ fn collect_round(
     (round, labels): (usize, &Path),
     (base, policy_checkpoint): (Option<PathBuf>, Option<PathBuf>),
     say: &(dyn Fn(&str) + Sync),
-    stop: &Arc<AtomicBool>,
 ) -> Result<CollectRecord, ImproveError> {
     let start = Instant::now();
     let (objects, extra_objects) = collect::collect_objects(set, &[], config.extras_per_scene)?;
@@ -429,8 +434,6 @@ fn collect_round(
             }
         },
     )?;
-    // The collection has no stop of its own: a stop is honoured between stages.
-    let _ = stop;
     crate::util::fs::write_atomic(
         &labels.join("collect_report.json"),
         serde_json::to_string_pretty(&report)
