@@ -484,6 +484,8 @@ fn train_round(
         seed: config.seed,
         init_checkpoint: (round > 0).then(|| round_checkpoint(&config.out_dir, round - 1)),
         input: config.input,
+        // A round of a few epochs keeps its best epoch, not only epoch 0.
+        checkpoint_every: 1,
         ..homework
     };
     say(&format!(

@@ -33,6 +33,9 @@ use crate::vision::draw::draw_grasp;
 use crate::vision::plot::{HistoryPoint, loss_curve};
 use crate::vision::warp::{Image8, WarpPixel};
 
+/// The homework saves a checkpoint every 5th epoch (when the test loss improved).
+pub const HOMEWORK_CHECKPOINT_EVERY: usize = 5;
+
 /// Options of a training run.
 #[derive(Debug, Clone, Serialize)]
 pub struct TrainConfig {
@@ -54,6 +57,9 @@ pub struct TrainConfig {
     /// What the network sees: RGB (the homework), or RGB and height (every label then needs its
     /// height image).
     pub input: ModelInput,
+    /// A checkpoint is saved at epochs that are multiples of this, when the test loss improved
+    /// (the homework: 5; 1 saves whenever it improves).
+    pub checkpoint_every: usize,
 }
 
 impl TrainConfig {
@@ -71,6 +77,7 @@ impl TrainConfig {
             init_checkpoint: None,
             ignore_failures: false,
             input: ModelInput::Rgb,
+            checkpoint_every: HOMEWORK_CHECKPOINT_EVERY,
         }
     }
 }
@@ -392,7 +399,7 @@ pub fn train_with_preview(
         // ReduceLROnPlateau(patience 3, factor 0.1) on the test loss, PyTorch's rule.
         let next_rate = plateau.step(test_loss, opt.learning_rate());
         opt.set_learning_rate(next_rate);
-        let saved = epoch % 5 == 0 && test_loss < best_saved;
+        let saved = epoch % config.checkpoint_every.max(1) == 0 && test_loss < best_saved;
         let prediction = match kind {
             ModelKind::Affordance => candle_nn::ops::sigmoid(&test_out)?,
             ModelKind::ActionRegression => test_out,
