@@ -391,11 +391,7 @@ fn collect_round(
     let all: Vec<String> = objects.iter().chain(&extra_objects).cloned().collect();
     let mut sim = Sim::for_objects(assets, set, &all, config.physics.clone())?;
     let mut renderer = Renderer::new(device.clone());
-    let bins = if round == 0 {
-        config.oracle_bins
-    } else {
-        config.bins_per_round
-    };
+    let bins = first_or_later(round, config.oracle_bins, config.bins_per_round);
     let collect_config = CollectConfig {
         objects,
         extra_objects,
@@ -473,11 +469,7 @@ fn train_round(
     let start = Instant::now();
     let model_dir = dir.join("model");
     let homework = TrainConfig::homework(ModelKind::Affordance, dir.join("labels"), model_dir);
-    let epochs = if round == 0 {
-        config.first_epochs
-    } else {
-        config.round_epochs
-    };
+    let epochs = first_or_later(round, config.first_epochs, config.round_epochs);
     let train_config = TrainConfig {
         epochs,
         augmentation: true,
@@ -585,6 +577,11 @@ fn validate_round(
         record.lost_mean
     ));
     Ok(record)
+}
+
+/// `first` for the oracle's round 0, `later` for the network's rounds.
+fn first_or_later<T>(round: usize, first: T, later: T) -> T {
+    if round == 0 { first } else { later }
 }
 
 /// The round with the fewest objects left on the validation bins (then fewer lost, then earlier).
