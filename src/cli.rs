@@ -521,6 +521,11 @@ pub struct ImproveArgs {
     pub physics: PhysicsArg,
 }
 
+/// `--jobs` if given, else one worker per core.
+pub fn jobs_or_cores(jobs: Option<usize>) -> usize {
+    jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+}
+
 impl ImproveArgs {
     /// The run these options describe, with the physics recipe `physics`.
     pub fn config(&self, physics: crate::sim::PhysicsParams) -> crate::improve::ImproveConfig {
@@ -539,8 +544,7 @@ impl ImproveArgs {
             temperature: self.explore,
             n_past_actions: 5,
             validation_bins: self.validation_bins,
-            jobs: (self.jobs)
-                .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())),
+            jobs: jobs_or_cores(self.jobs),
             physics,
         }
     }

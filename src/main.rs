@@ -246,8 +246,7 @@ fn bench_clutter(
         Some(SeedList(seeds)) => seeds,
         None => consecutive_seeds(a.first_seed, a.bins)?,
     };
-    let jobs =
-        (a.jobs).unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let jobs = jobs_or_cores(a.jobs);
     let config = ClutterConfig {
         policies,
         seeds,

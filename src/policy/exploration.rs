@@ -22,10 +22,6 @@ impl Exploration {
         }
     }
 
-    pub fn temperature(&self) -> f32 {
-        self.temperature
-    }
-
     /// Restarts the stream for the bin with scene seed `seed`.
     pub fn begin_bin(&mut self, seed: u64) {
         self.rng = rng(seed);
