@@ -224,9 +224,12 @@ impl Gripper {
             return;
         };
         let palm_rotation = convert::to_isometry(palm.position()).rotation;
+        // Each finger's travel rate: its velocity relative to the palm at its own position (the
+        // palm's own motion in a swing is no difference between the fingers).
         let speed = [0, 1].map(|k| {
             world.bodies.get(self.fingers[k]).map_or(0.0, |b| {
-                convert::to_vector3(b.linvel()).dot(&(palm_rotation * self.axes[k]))
+                let relative = b.linvel() - palm.velocity_at_point(b.translation());
+                convert::to_vector3(relative).dot(&(palm_rotation * self.axes[k]))
             })
         });
         let difference_m = travel_m[0] - travel_m[1];

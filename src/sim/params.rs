@@ -28,7 +28,8 @@ pub struct PhysicsParams {
     pub finger_mass_kg: f64,
     /// Closing and opening speed of the fingers' servo target (m/s).
     pub finger_speed_m_s: f32,
-    /// Grip-force limit of each finger's motor (N).
+    /// Grip-force limit of each finger's motor (N; the 2F-85 is set between 20 and 235): 70 N
+    /// squeezes light objects out of the pads less often than 100 N and still carries a 1 kg drill.
     pub grip_force_n: f32,
     /// Finger position servo stiffness (N/m); with the force limit it closes at a bounded speed
     /// and grips at `grip_force_n`.
@@ -40,7 +41,9 @@ pub struct PhysicsParams {
     /// Linkage between the two fingers' travels (N/m): explicit forces, so the stiffness stays well
     /// inside what a 0.2 kg finger at 1/240 s integrates stably.
     pub linkage_stiffness_n_m: f64,
-    /// Damping of the linkage (N s/m).
+    /// Damping of the linkage (N s/m). 0: as an explicit force it is unstable with a light object
+    /// between the pads (40 shook a berry loose at 120 Hz in the carry); the servo's own damping,
+    /// which the solver applies implicitly, damps the linkage enough.
     pub linkage_damping_n_s_m: f64,
     /// Each pad must press the object with at least this share of the grip force before the
     /// friction hold forms (1).
@@ -98,12 +101,12 @@ impl Default for PhysicsParams {
             pad_friction: 1.0,
             finger_mass_kg: 0.2,
             finger_speed_m_s: 0.1,
-            grip_force_n: 100.0,
+            grip_force_n: 70.0,
             finger_servo_stiffness_n_m: 50_000.0,
             finger_servo_damping_n_s_m: 100.0,
             finger_stall_lag_m: 0.003,
             linkage_stiffness_n_m: 5_000.0,
-            linkage_damping_n_s_m: 40.0,
+            linkage_damping_n_s_m: 0.0,
             hold_attach_force_fraction: 0.5,
             hold_release_force_n: 1.0,
             pad_contact_min_effective_mass_kg: 0.1,

@@ -20,7 +20,7 @@ fn overrides_show_in_the_recipe_and_bad_ones_are_refused() {
     let shipped: serde_json::Value = serde_json::from_slice(&shipped.stdout).unwrap();
     // The homework's PyBullet step and the 2F-85's grip force.
     assert_eq!(shipped["dt_s"], serde_json::json!(1.0 / 240.0));
-    assert_eq!(shipped["grip_force_n"], serde_json::json!(100.0));
+    assert_eq!(shipped["grip_force_n"], serde_json::json!(70.0));
 
     let changed = pickmap(&[
         "physics",
