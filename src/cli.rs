@@ -506,6 +506,9 @@ pub struct ImproveArgs {
     /// Epochs of each later round, from the previous round's weights on all data so far.
     #[arg(long, default_value_t = 4)]
     pub round_epochs: usize,
+    /// Adam's starting learning rate in the later rounds (round 0 uses the homework's 1e-3).
+    #[arg(long, value_name = "LR", default_value_t = 1e-3, value_parser = positive_rate)]
+    pub round_learning_rate: f64,
     /// Exploration temperature of the network's own trials (0: its argmax).
     #[arg(long, value_name = "T", default_value_t = 0.1, value_parser = non_negative_f32)]
     pub explore: f32,
@@ -541,6 +544,7 @@ impl ImproveArgs {
             extras_per_scene: self.extras_per_scene,
             first_epochs: self.first_epochs,
             round_epochs: self.round_epochs,
+            round_learning_rate: self.round_learning_rate,
             temperature: self.explore,
             n_past_actions: 5,
             validation_bins: self.validation_bins,

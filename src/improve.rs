@@ -67,6 +67,10 @@ pub struct ImproveConfig {
     pub first_epochs: usize,
     /// Epochs of each later round (from the previous round's weights, on all data so far).
     pub round_epochs: usize,
+    /// Adam's starting learning rate in the later rounds (round 0 keeps the homework's 1e-3): a
+    /// smaller step fine-tunes the previous weights instead of moving them as far as from scratch.
+    #[serde(default = "homework_learning_rate")]
+    pub round_learning_rate: f64,
     /// Exploration temperature of the network's own trials (0: its argmax).
     pub temperature: f32,
     /// Failure suppression of the network's trials (the last K attempts of the bin).
@@ -209,6 +213,11 @@ impl ImproveConfig {
     fn collect_first_seed(&self, round: usize) -> u64 {
         COLLECT_FIRST_SEED + self.seed * SEED_STRIDE + round as u64 * ROUND_STRIDE
     }
+}
+
+/// The homework's Adam rate, which runs recorded before the later rounds had their own rate used.
+fn homework_learning_rate() -> f64 {
+    TrainConfig::homework(ModelKind::Affordance, PathBuf::new(), PathBuf::new()).learning_rate
 }
 
 /// The checkpoint round `round` trained, under `out_dir`.
@@ -475,6 +484,10 @@ fn train_round(
         augmentation: true,
         seed: config.seed,
         init_checkpoint: (round > 0).then(|| round_checkpoint(&config.out_dir, round - 1)),
+        learning_rate: match round {
+            0 => homework.learning_rate,
+            _ => config.round_learning_rate,
+        },
         input: config.input,
         // A round of a few epochs keeps its best epoch, not only epoch 0.
         checkpoint_every: 1,
@@ -605,7 +618,7 @@ fn report_markdown(config: &ImproveConfig, rounds: &[RoundRecord], chosen: usize
     let mut out = format!(
         "# Self-supervised rounds\n\nTraining seed {}, input {}, {} rounds after the oracle's; \
          collection bins of the five training objects plus {} procedural objects each, {} attempts \
-         a bin, exploration temperature {}; validation on {} bins from seed {VALIDATION_FIRST_SEED} \
+         a bin, exploration temperature {}, later rounds' learning rate {}; validation on {} bins from seed {VALIDATION_FIRST_SEED} \
          (all 15 objects, 25 attempts).\n\n\
          | round | chooser | bins | attempts | labels (new) | failures (new) | epochs | best test loss | \
          validation left ± se | worst | grasp success | lost a bin | wall s |\n\
@@ -616,6 +629,7 @@ fn report_markdown(config: &ImproveConfig, rounds: &[RoundRecord], chosen: usize
         config.extras_per_scene,
         config.attempts_per_bin,
         config.temperature,
+        config.round_learning_rate,
         config.validation_bins
     );
     let mut total_s = 0.0;

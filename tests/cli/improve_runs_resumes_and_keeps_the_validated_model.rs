@@ -25,6 +25,7 @@ fn config(out: &std::path::Path) -> ImproveConfig {
         extras_per_scene: 3,
         first_epochs: 1,
         round_epochs: 1,
+        round_learning_rate: 3e-4,
         temperature: 0.1,
         n_past_actions: 5,
         validation_bins: 1,
