@@ -507,13 +507,14 @@ pub struct ImproveArgs {
     #[arg(long, default_value_t = 4)]
     pub round_epochs: usize,
     /// Adam's starting learning rate in the later rounds (round 0 uses the homework's 1e-3).
-    #[arg(long, value_name = "LR", default_value_t = 1e-3, value_parser = positive_rate)]
+    #[arg(long, value_name = "LR", default_value_t = 3e-4, value_parser = positive_rate)]
     pub round_learning_rate: f64,
     /// Exploration temperature of the network's own trials (0: its argmax).
     #[arg(long, value_name = "T", default_value_t = 0.1, value_parser = non_negative_f32)]
     pub explore: f32,
-    /// Validation bins (from seed 40000000) each round's model empties.
-    #[arg(long, default_value_t = 10)]
+    /// Validation bins (from seed 40000000) each round's model empties (10 ranked two seeds' models
+    /// the other way round from the 30 evaluation bins).
+    #[arg(long, default_value_t = 30)]
     pub validation_bins: usize,
     /// Worker threads of the validation bins (default: one per core).
     #[arg(long)]

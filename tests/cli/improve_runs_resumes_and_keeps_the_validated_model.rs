@@ -96,6 +96,17 @@ fn improve_collects_trains_validates_and_resumes() {
         assert!((0.0..=15.0).contains(&v.left_mean));
         assert!(r.train.as_ref().unwrap().best_test_loss.is_finite());
     }
+    // Round 0 trains from scratch at the homework's rate, round 1 fine-tunes at its own.
+    for (round, rate) in [(0, 1e-3), (1, config.round_learning_rate)] {
+        let history = out.path().join(format!("round{round}/model/history.csv"));
+        let history = std::fs::read_to_string(&history).unwrap();
+        let first_epoch = history.lines().nth(1).unwrap();
+        let logged: f64 = first_epoch.split(',').nth(3).unwrap().parse().unwrap();
+        assert!(
+            (logged - rate).abs() < 1e-9 * rate.max(1.0),
+            "round {round}: {first_epoch}"
+        );
+    }
     // The kept weights are the chosen round's, with its sidecar.
     let chosen = out
         .path()

@@ -1,5 +1,6 @@
 //! A labels folder with `failures.json` trains the affordance map down where grasps failed: one
-//! epoch from the shipped model, with its own first choices on eight images recorded as failed,
+//! epoch from an RGB network trained on the shipped clutter labels (a fixture: the shipped
+//! `affordance_improved` sees height too), with its own first choices on eight images recorded as failed,
 //! leaves those spots far lower than the same epoch on the same labels without the failures. A
 //! failure whose image is missing is a clear error naming the file.
 
@@ -19,7 +20,9 @@ use pickmap::learning::model::{ModelKind, Net};
 use pickmap::learning::train::{TrainConfig, TrainError, TrainEvent, train};
 
 const SHIPPED: &str = "data/labels_clutter";
-const MODEL: &str = "data/affordance_improved/best.safetensors";
+/// The RGB network once shipped as `affordance_improved`, trained on `data/labels_clutter` (which
+/// has no height images), kept as a fixture.
+const MODEL: &str = "tests/fixtures/affordance_rgb_clutter/best.safetensors";
 
 fn shipped_model() -> Net {
     Net::load(ModelKind::Affordance, Path::new(MODEL), &Device::Cpu)
