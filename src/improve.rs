@@ -484,10 +484,7 @@ fn train_round(
         augmentation: true,
         seed: config.seed,
         init_checkpoint: (round > 0).then(|| round_checkpoint(&config.out_dir, round - 1)),
-        learning_rate: match round {
-            0 => homework.learning_rate,
-            _ => config.round_learning_rate,
-        },
+        learning_rate: first_or_later(round, homework.learning_rate, config.round_learning_rate),
         input: config.input,
         // A round of a few epochs keeps its best epoch, not only epoch 0.
         checkpoint_every: 1,
@@ -618,8 +615,8 @@ fn report_markdown(config: &ImproveConfig, rounds: &[RoundRecord], chosen: usize
     let mut out = format!(
         "# Self-supervised rounds\n\nTraining seed {}, input {}, {} rounds after the oracle's; \
          collection bins of the five training objects plus {} procedural objects each, {} attempts \
-         a bin, exploration temperature {}, later rounds' learning rate {}; validation on {} bins from seed {VALIDATION_FIRST_SEED} \
-         (all 15 objects, 25 attempts).\n\n\
+         a bin, exploration temperature {}, later rounds' learning rate {}; validation on {} bins \
+         from seed {VALIDATION_FIRST_SEED} (all 15 objects, 25 attempts).\n\n\
          | round | chooser | bins | attempts | labels (new) | failures (new) | epochs | best test loss | \
          validation left ± se | worst | grasp success | lost a bin | wall s |\n\
          | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n",

@@ -1,7 +1,7 @@
 //! A labels folder with `failures.json` trains the affordance map down where grasps failed: one
 //! epoch from an RGB network trained on the shipped clutter labels (a fixture: the shipped
-//! `affordance_improved` sees height too), with its own first choices on eight images recorded as failed,
-//! leaves those spots far lower than the same epoch on the same labels without the failures. A
+//! `affordance_improved` sees height too), with its own first choices on eight images recorded as
+//! failed, leaves those spots far lower than the same epoch on the same labels without the failures. A
 //! failure whose image is missing is a clear error naming the file.
 
 use crate::common;
@@ -24,7 +24,7 @@ const SHIPPED: &str = "data/labels_clutter";
 /// has no height images), kept as a fixture.
 const MODEL: &str = "tests/fixtures/affordance_rgb_clutter/best.safetensors";
 
-fn shipped_model() -> Net {
+fn fixture_model() -> Net {
     Net::load(ModelKind::Affordance, Path::new(MODEL), &Device::Cpu)
         .unwrap()
         .0
@@ -48,7 +48,7 @@ fn failure_images() -> Vec<image::RgbImage> {
         .collect()
 }
 
-/// Eight shipped clutter labels and, with `failures`, the shipped model's own first choice on eight
+/// Eight shipped clutter labels and, with `failures`, the fixture model's own first choice on eight
 /// other shipped images, recorded as failed (as `collect --policy` records a failed trial).
 fn folder(failures: bool) -> tempfile::TempDir {
     let dir = common::temp_dir("train-failures");
@@ -69,7 +69,7 @@ fn folder(failures: bool) -> tempfile::TempDir {
     }
     labels.save(dir.path()).unwrap();
     if failures {
-        let net = shipped_model();
+        let net = fixture_model();
         let mut failed = Labels::default();
         for (k, img) in failure_images().iter().enumerate() {
             let choice = predict_affordance(unet(&net), Frame::rgb(img), &[])
@@ -113,14 +113,14 @@ fn train_once(labels: &Path) -> Result<(Vec<TrainEvent>, Net), TrainError> {
     Ok((rx.iter().collect(), net))
 }
 
-/// Mean affordance of `net` at the shipped model's first choices on the failure images (each in the
-/// bin and rotated pixel the shipped model chose).
+/// Mean affordance of `net` at the fixture model's first choices on the failure images (each in the
+/// bin and rotated pixel the fixture model chose).
 fn affordance_at_failures(net: &Net) -> f32 {
-    let shipped = shipped_model();
+    let fixture = fixture_model();
     let images = failure_images();
     let mut sum = 0.0;
     for img in &images {
-        let choice = predict_affordance(unet(&shipped), Frame::rgb(img), &[]).unwrap();
+        let choice = predict_affordance(unet(&fixture), Frame::rgb(img), &[]).unwrap();
         let p = predict_affordance(unet(net), Frame::rgb(img), &[]).unwrap();
         let (x, y) = choice.pixel_in_rotated;
         sum += p.heatmaps[choice.bin][(y * img.width() + x) as usize];
@@ -155,7 +155,7 @@ fn failed_grasps_lower_the_map_where_they_were_tried() {
             failures: 0
         }
     ));
-    let before = affordance_at_failures(&shipped_model());
+    let before = affordance_at_failures(&fixture_model());
     let (a_with, a_without) = (
         affordance_at_failures(&net_with),
         affordance_at_failures(&net_without),
