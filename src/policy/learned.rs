@@ -1,6 +1,7 @@
 //! A trained network as a policy, with the rules a bin picker needs on top of the argmax: failure
-//! suppression over the last attempts, no retry of a failed grasp on an unchanged scene (where
-//! enabled), and passing over picks the arm cannot make.
+//! suppression over the last attempts, no retry of a failed grasp on an unchanged scene and a
+//! discount around every failure of the bin (where enabled), and passing over picks the arm cannot
+//! make.
 
 use std::path::{Path, PathBuf};
 
@@ -19,6 +20,11 @@ pub const MAX_SKIPPED_PICKS: usize = 16;
 /// something the depth image shows are passed over; when all of them are, the picks are taken
 /// again with the reach check alone.
 pub const MAX_BLOCKED_PICKS: usize = 64;
+/// How much of the heat maps' value the failure discount takes away at a failed grasp's pixel, in
+/// every rotation (chosen on the 30 validation bins: 0.5, 0.8 and 0.95 with spreads of 4 to 10 px).
+pub const FAILURE_DISCOUNT: f32 = 0.8;
+/// Spread of the failure discount (px): the homework suppression's.
+pub const FAILURE_DISCOUNT_SIGMA_PX: f64 = crate::learning::model::predict::SUPPRESSION_SIGMA_PX;
 
 /// A network of either kind.
 pub struct LearnedPolicy {
@@ -32,6 +38,9 @@ pub struct LearnedPolicy {
     /// Pass over picks whose descending gripper would land on something the depth image shows
     /// ([`crate::policy::oracle_planner::clear_of_gripper`], depth only).
     check_clearance: bool,
+    /// Scale the heat maps down around every failed attempt of the bin, in every rotation
+    /// ([`FAILURE_DISCOUNT`]), so the objects not yet failed on come first.
+    discount_failures: bool,
     /// Self-supervised collection: grasps drawn from the heat maps instead of their argmax.
     exploration: Option<Exploration>,
     checkpoint: Option<PathBuf>,
@@ -51,6 +60,7 @@ impl LearnedPolicy {
             n_past_actions,
             memory: None,
             check_clearance: false,
+            discount_failures: false,
             exploration: None,
             checkpoint,
         }
@@ -63,12 +73,25 @@ impl LearnedPolicy {
     }
 
     /// The rules a network gets as a bin-picking policy: the homework's `affordance` keeps its plain
-    /// argmax; every other network also gets the failure memory and the clearance check.
+    /// argmax; every other network also gets the failure memory, the failure discount and the
+    /// clearance check.
     pub fn with_bin_picking_rules(self) -> Self {
         match self.name == crate::learning::model::ModelKind::Affordance.name() {
             true => self,
-            false => self.with_failure_memory().with_clearance_check(),
+            false => self
+                .with_failure_memory()
+                .with_failure_discount()
+                .with_clearance_check(),
         }
+    }
+
+    /// Scales the heat maps down around every failed attempt of the bin, in all 8 rotations:
+    /// without it a network that fails on an object it cannot lift (a can wider than the jaw) turns
+    /// to the next rotation or the next pixel of the same object, attempt after attempt. The maps
+    /// stay probabilities, so a failed-on object still comes before the empty floor.
+    pub fn with_failure_discount(mut self) -> Self {
+        self.discount_failures = true;
+        self
     }
 
     /// Passes over picks whose open fingers or palm would come down on something the depth image
@@ -123,6 +146,15 @@ impl Policy for LearnedPolicy {
                     past.extend(memory.suppressed(view.history, view.observation));
                 }
                 let mut maps = predict_affordance(model, frame, &past).map_err(failed)?;
+                if self.discount_failures {
+                    // The maps shown are then the discounted ones.
+                    let failures: Vec<ImageGrasp> = (view.history.iter())
+                        .filter(|r| !r.success)
+                        .map(|r| r.image_grasp)
+                        .collect();
+                    maps.discount_around(&failures, FAILURE_DISCOUNT, FAILURE_DISCOUNT_SIGMA_PX);
+                    maps.pick(&past);
+                }
                 if let Some(exploration) = &mut self.exploration {
                     // The maps shown are then the perturbed ones the draw took its argmax of.
                     exploration.perturb(&mut maps.heatmaps);

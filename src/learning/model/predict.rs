@@ -108,6 +108,22 @@ impl AffordancePrediction {
         prediction
     }
 
+    /// Scales every heat map down around each of `failed` (in every rotation, at its position in
+    /// that rotation's frame): by `1 - fraction * g`, `g` a Gaussian of `sigma_px` with peak 1. The
+    /// maps stay probabilities, so a discounted object still beats the empty floor, and comes after
+    /// the objects not yet failed on. Call [`Self::pick`] afterwards.
+    pub fn discount_around(&mut self, failed: &[ImageGrasp], fraction: f32, sigma_px: f64) {
+        let (w, h) = (self.width, self.height);
+        for g in failed {
+            for (k, map) in self.heatmaps.iter_mut().enumerate() {
+                let centre = rotate_point((g.x, g.y), -bin_angle_deg(k), w, h);
+                for (v, d) in map.iter_mut().zip(gaussian_map(w, h, centre, sigma_px)) {
+                    *v *= 1.0 - fraction * d;
+                }
+            }
+        }
+    }
+
     /// Sets the grasp to the argmax of the heat maps with `suppressed` grasps suppressed (see
     /// [`pick_from_heatmaps`]).
     pub fn pick(&mut self, suppressed: &[ImageGrasp]) {
@@ -309,6 +325,26 @@ mod tests {
             (w, h),
             &[],
         )
+    }
+
+    #[test]
+    fn a_failure_discounts_its_pixel_in_every_rotation() {
+        let mut p = two_peak_prediction();
+        // A failure at the peak's pixel, but at 45 degrees: the homework suppression works in that
+        // rotation's map only, so bin 0's peak still wins.
+        let failed = ImageGrasp::new(20.0, 30.0, 45.0);
+        p.pick(&[failed]);
+        assert_eq!((p.grasp.x, p.grasp.y), (20.0, 30.0));
+        p.discount_around(&[failed], 0.8, 4.0);
+        let at =
+            |p: &AffordancePrediction, x: u32, y: u32| p.heatmaps[0][(y * p.width + x) as usize];
+        // 0.9 * (1 - 0.8) at the failed pixel; the other peak, 100 px away, untouched.
+        assert!((at(&p, 20, 30) - 0.18).abs() < 1e-5, "{}", at(&p, 20, 30));
+        assert_eq!(at(&p, 100, 90), 0.5);
+        p.pick(&[]);
+        assert_eq!((p.grasp.x, p.grasp.y, p.affordance), (100.0, 90.0, 0.5));
+        // A probability stays a probability: the discounted map is nowhere negative.
+        assert!(p.heatmaps.iter().flatten().all(|&v| v >= 0.0));
     }
 
     #[test]
