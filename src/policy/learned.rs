@@ -87,8 +87,9 @@ impl LearnedPolicy {
 
     /// Scales the heat maps down around every failed attempt of the bin, in all 8 rotations:
     /// without it a network that fails on an object it cannot lift (a can wider than the jaw) turns
-    /// to the next rotation or the next pixel of the same object, attempt after attempt. The maps
-    /// stay probabilities, so a failed-on object still comes before the empty floor.
+    /// to the next rotation or the next pixel of the same object, attempt after attempt. The maps are
+    /// scaled, not shifted: after one failure an object still rates above the empty floor; after
+    /// several it can sink to the floor's level, when the picks land anywhere.
     pub fn with_failure_discount(mut self) -> Self {
         self.discount_failures = true;
         self

@@ -110,8 +110,9 @@ impl AffordancePrediction {
 
     /// Scales every heat map down around each of `failed` (in every rotation, at its position in
     /// that rotation's frame): by `1 - fraction * g`, `g` a Gaussian of `sigma_px` with peak 1. The
-    /// maps stay probabilities, so a discounted object still beats the empty floor, and comes after
-    /// the objects not yet failed on. Call [`Self::pick`] afterwards.
+    /// maps stay probabilities (never negative, unlike [`pick_from_heatmaps`]'s subtraction), so a
+    /// discounted object comes after the objects not yet failed on but, until failed on again and
+    /// again, before the empty floor. Call [`Self::pick`] afterwards.
     pub fn discount_around(&mut self, failed: &[ImageGrasp], fraction: f32, sigma_px: f64) {
         let (w, h) = (self.width, self.height);
         for g in failed {
