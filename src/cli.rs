@@ -356,6 +356,10 @@ pub struct MakeObjectsArgs {
     pub count: usize,
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
+    /// Procedural objects too wide for the jaw every way (boxes and cans of 0.088 m and up, as the
+    /// homework's master chef and potted meat cans), written after the `--count` others.
+    #[arg(long, default_value_t = 0)]
+    pub unfit: usize,
     /// Write every object as meshes, as the homework's YCB files are: a visual OBJ with its
     /// colours, a collision OBJ of one convex part per shape, `<robot name="model.urdf">`
     /// (with `--count 0`: the shipped objects as a mesh set).
@@ -500,6 +504,10 @@ pub struct ImproveArgs {
     /// Procedural objects added to every collection bin beside the five training objects.
     #[arg(long, default_value_t = 10)]
     pub extras_per_scene: usize,
+    /// Procedural objects too wide for the jaw every way, beside the 40 that fit, in the set the
+    /// extras are drawn from (so the network sees in training what it cannot lift).
+    #[arg(long, default_value_t = 0)]
+    pub unfit_objects: usize,
     /// Epochs of round 0, from scratch.
     #[arg(long, default_value_t = 16)]
     pub first_epochs: usize,
@@ -542,6 +550,7 @@ impl ImproveArgs {
             bins_per_round: self.bins_per_round,
             attempts_per_bin: self.attempts,
             procedural_objects: 40,
+            unfit_objects: self.unfit_objects,
             extras_per_scene: self.extras_per_scene,
             first_epochs: self.first_epochs,
             round_epochs: self.round_epochs,

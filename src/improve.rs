@@ -61,6 +61,9 @@ pub struct ImproveConfig {
     pub attempts_per_bin: usize,
     /// Procedural objects written into the collection's object set.
     pub procedural_objects: usize,
+    /// Procedural objects too wide for the jaw every way, written after the others.
+    #[serde(default)]
+    pub unfit_objects: usize,
     /// Procedural objects added to each collection bin, beside the five training objects.
     pub extras_per_scene: usize,
     /// Epochs of round 0 (from scratch).
@@ -245,15 +248,19 @@ pub fn run_improve(
     let objects_dir = config.objects_dir();
     if !objects_dir.join(OBJECTS_DONE).exists() {
         say(&format!(
-            "writing {} procedural objects to {}",
-            config.procedural_objects,
+            "writing {} procedural objects ({} too wide for the jaw) to {}",
+            config.procedural_objects + config.unfit_objects,
+            config.unfit_objects,
             objects_dir.display()
         ));
         remove_dir_if_present(&objects_dir)?;
         crate::scene::procedural::write_object_set(
             shipped,
             &objects_dir,
-            config.procedural_objects,
+            crate::scene::procedural::ProceduralCounts {
+                fitting: config.procedural_objects,
+                unfit: config.unfit_objects,
+            },
             OBJECTS_SEED,
             false,
         )?;
@@ -614,8 +621,8 @@ pub fn choose(rounds: &[RoundRecord]) -> usize {
 fn report_markdown(config: &ImproveConfig, rounds: &[RoundRecord], chosen: usize) -> String {
     let mut out = format!(
         "# Self-supervised rounds\n\nTraining seed {}, input {}, {} rounds after the oracle's; \
-         collection bins of the five training objects plus {} procedural objects each, {} attempts \
-         a bin, exploration temperature {}, later rounds' learning rate {}; validation on {} bins \
+         collection bins of the five training objects plus {} procedural objects each (drawn from \
+         {} that fit the jaw and {} too wide for it), {} attempts a bin, exploration temperature {}, later rounds' learning rate {}; validation on {} bins \
          from seed {VALIDATION_FIRST_SEED} (all 15 objects, 25 attempts).\n\n\
          | round | chooser | bins | attempts | labels (new) | failures (new) | epochs | best test loss | \
          validation left ± se | worst | grasp success | lost a bin | wall s |\n\
@@ -624,6 +631,8 @@ fn report_markdown(config: &ImproveConfig, rounds: &[RoundRecord], chosen: usize
         config.input,
         config.rounds,
         config.extras_per_scene,
+        config.procedural_objects,
+        config.unfit_objects,
         config.attempts_per_bin,
         config.temperature,
         config.round_learning_rate,

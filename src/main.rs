@@ -170,7 +170,11 @@ fn run(cli: Cli) -> Result<()> {
         Some(Command::Collect(a)) => collect(a, device()?, &assets)?,
         Some(Command::MakeObjects(a)) => {
             let shipped = open_set(&a.set)?;
-            let names = procedural::write_object_set(&shipped, &a.out, a.count, a.seed, a.meshes)
+            let counts = procedural::ProceduralCounts {
+                fitting: a.count,
+                unfit: a.unfit,
+            };
+            let names = procedural::write_object_set(&shipped, &a.out, counts, a.seed, a.meshes)
                 .with_context(|| format!("writing the object set {}", a.out.display()))?;
             let summary = procedural::summary(&shipped, &names, a.meshes, &a.out);
             println!("{summary}");

@@ -1,6 +1,7 @@
 //! Procedural objects for domain randomisation: seeded boxes, cylinders, spheres and two-part
-//! (T and L) shapes with random sizes and colours, written as homework-layout URDFs, so clutter
-//! labels can come from objects that are neither the training nor the test objects.
+//! (T and L) shapes with random sizes and colours (and, where asked, boxes and cans too wide for
+//! the jaw every way), written as homework-layout URDFs, so clutter labels can come from objects
+//! that are neither the training nor the test objects.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -17,6 +18,9 @@ pub const PROCEDURAL_PREFIX: &str = "Proc";
 pub const DENSITY_KG_M3: f64 = 400.0;
 /// Masses are kept within the shipped objects' range (kg).
 pub const MASS_RANGE_KG: (f64, f64) = (0.03, 0.5);
+/// The narrowest side of an object too wide for the jaw (m): 3 mm over the 2F-85's 0.085 m stroke,
+/// as the potted meat can's 0.088 m (its 0.084 m side is its height).
+pub const UNFIT_MIN_SIDE_M: f64 = 0.088;
 
 /// One primitive part: a box (sides), a cylinder (radius, length along z) or a sphere.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -118,6 +122,30 @@ impl ProceduralObject {
                 ]
             }
         };
+        Self::coloured(name, parts, rng)
+    }
+
+    /// Drawn from `rng`: a box or a can that no side of fits the jaw ([`UNFIT_MIN_SIDE_M`] and
+    /// up, as the homework's master chef and potted meat cans), so that a network trained in bins
+    /// holding them sees what it cannot lift.
+    pub fn random_unfit(name: String, rng: &mut ChaCha8Rng) -> Self {
+        let mut r = |lo: f64, hi: f64| rng.random_range(lo..hi);
+        let side = (UNFIT_MIN_SIDE_M, 0.13);
+        let part = match r(0.0, 2.0) < 1.0 {
+            true => Part::Box {
+                size_m: [r(side.0, side.1), r(side.0, side.1), r(side.0, side.1)],
+            },
+            false => Part::Cylinder {
+                radius_m: r(side.0 / 2.0, side.1 / 2.0),
+                length_m: r(side.0, 0.15),
+            },
+        };
+        Self::coloured(name, vec![(part, [0.0; 3])], rng)
+    }
+
+    /// `parts` with a random colour and the mass of their volume at [`DENSITY_KG_M3`], clamped.
+    fn coloured(name: String, parts: Vec<(Part, [f64; 3])>, rng: &mut ChaCha8Rng) -> Self {
+        let mut r = |lo: f64, hi: f64| rng.random_range(lo..hi);
         let rgba = [r(0.05, 0.95), r(0.05, 0.95), r(0.05, 0.95), 1.0];
         let volume: f64 = parts.iter().map(|(p, _)| p.volume_m3()).sum();
         let mass_kg = (DENSITY_KG_M3 * volume).clamp(MASS_RANGE_KG.0, MASS_RANGE_KG.1);
@@ -212,6 +240,25 @@ pub fn procedural_objects(count: usize, seed: u64) -> Vec<ProceduralObject> {
         .collect()
 }
 
+/// `count` objects too wide for the jaw from `seed` (a stream of their own, so the fitting objects
+/// of the same seed stay as they are), named on from `Proc{first_index:03}`.
+pub fn unfit_objects(count: usize, first_index: usize, seed: u64) -> Vec<ProceduralObject> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(1);
+    (first_index..first_index + count)
+        .map(|i| ProceduralObject::random_unfit(format!("{PROCEDURAL_PREFIX}{i:03}"), &mut rng))
+        .collect()
+}
+
+/// How many procedural objects of each kind a set gets.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ProceduralCounts {
+    /// Objects with a side the jaw closes across.
+    pub fitting: usize,
+    /// Objects too wide for the jaw every way ([`unfit_objects`]), named after the fitting ones.
+    pub unfit: usize,
+}
+
 /// Most procedural objects one set may hold: far more than a bin or a training run uses, and each
 /// object is generated in memory before anything is written.
 pub const MAX_PROCEDURAL_OBJECTS: usize = 10_000;
@@ -230,17 +277,18 @@ pub fn summary(shipped: &super::ObjectSet, names: &[String], meshes: bool, out: 
 }
 
 /// Writes a homework-layout object set at `out`: a copy of every object of `shipped` (and its
-/// `split.csv`), plus `count` procedural objects from `seed`, listed as training objects. With
+/// `split.csv`), plus `counts` procedural objects from `seed`, listed as training objects. With
 /// `meshes`, every object is written as meshes instead (see [`write_model_as_meshes`]), as the
 /// homework's YCB files are. Refuses an `out` that already holds objects, and a `count` above
 /// [`MAX_PROCEDURAL_OBJECTS`], before writing anything. Returns the procedural names.
 pub fn write_object_set(
     shipped: &super::ObjectSet,
     out: &Path,
-    count: usize,
+    counts: ProceduralCounts,
     seed: u64,
     meshes: bool,
 ) -> SceneResult<Vec<String>> {
+    let count = counts.fitting + counts.unfit;
     let io = |path: &Path| {
         let path = path.to_path_buf();
         move |source| SceneError::Io { path, source }
@@ -276,7 +324,8 @@ pub fn write_object_set(
         };
         let _ = writeln!(split, "{name},{kind}");
     }
-    let objects = procedural_objects(count, seed);
+    let mut objects = procedural_objects(counts.fitting, seed);
+    objects.extend(unfit_objects(counts.unfit, counts.fitting, seed));
     for o in &objects {
         let dir: PathBuf = out.join(&o.name);
         std::fs::create_dir_all(&dir).map_err(io(&dir))?;
@@ -325,6 +374,31 @@ mod tests {
         );
     }
 
+    fn fitting(count: usize) -> ProceduralCounts {
+        ProceduralCounts {
+            fitting: count,
+            unfit: 0,
+        }
+    }
+
+    #[test]
+    fn unfit_objects_are_too_wide_for_the_jaw_every_way_and_leave_the_fitting_ones_alone() {
+        let unfit = unfit_objects(30, 40, 7);
+        assert_eq!(unfit, unfit_objects(30, 40, 7), "same seed, same objects");
+        assert_eq!(unfit[0].name, "Proc040");
+        assert_ne!(unfit[0], procedural_objects(41, 7)[40], "a stream of their own");
+        let mut shapes = std::collections::BTreeSet::new();
+        for o in &unfit {
+            let (lo, hi) = o.bounds_m();
+            let narrowest = (0..3).map(|k| hi[k] - lo[k]).fold(f64::INFINITY, f64::min);
+            // The jaw opens 0.085 m: no side of these fits it.
+            assert!(narrowest >= UNFIT_MIN_SIDE_M && narrowest > 0.085, "{}", o.name);
+            assert!((MASS_RANGE_KG.0..=MASS_RANGE_KG.1).contains(&o.mass_kg));
+            shapes.insert(format!("{:?}", std::mem::discriminant(&o.parts[0].0)));
+        }
+        assert_eq!(shapes.len(), 2, "boxes and cans");
+    }
+
     #[test]
     fn too_many_objects_is_an_error_before_anything_is_written() {
         let shipped = crate::scene::ObjectSet::open(&crate::scene::ObjectSet::shipped_dir(
@@ -334,7 +408,8 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let out = dir.path().join("set");
         let err =
-            write_object_set(&shipped, &out, MAX_PROCEDURAL_OBJECTS + 1, 1, false).unwrap_err();
+            write_object_set(&shipped, &out, fitting(MAX_PROCEDURAL_OBJECTS + 1), 1, false)
+                .unwrap_err();
         assert!(
             err.to_string().contains("10001 procedural objects"),
             "{err}"
@@ -350,10 +425,14 @@ mod tests {
         .unwrap();
         let dir = tempfile::tempdir().unwrap();
         let out = dir.path().join("set");
-        let names = write_object_set(&shipped, &out, 3, 1, false).unwrap();
-        assert_eq!(names, ["Proc000", "Proc001", "Proc002"]);
+        let counts = ProceduralCounts {
+            fitting: 3,
+            unfit: 1,
+        };
+        let names = write_object_set(&shipped, &out, counts, 1, false).unwrap();
+        assert_eq!(names, ["Proc000", "Proc001", "Proc002", "Proc003"]);
         let set = crate::scene::ObjectSet::open(&out).unwrap();
-        assert_eq!(set.names.len(), shipped.names.len() + 3);
+        assert_eq!(set.names.len(), shipped.names.len() + 4);
         let train = set
             .names_in(crate::scene::object_set::Split::Train)
             .unwrap();

@@ -22,6 +22,7 @@ fn config(out: &std::path::Path) -> ImproveConfig {
         bins_per_round: 2,
         attempts_per_bin: 4,
         procedural_objects: 12,
+        unfit_objects: 0,
         extras_per_scene: 3,
         first_epochs: 1,
         round_epochs: 1,

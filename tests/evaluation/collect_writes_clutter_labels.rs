@@ -200,7 +200,16 @@ fn procedural_extras_join_every_bin_and_become_labels() {
     use pickmap::scene::procedural::write_object_set;
     let dir = tempfile::tempdir().unwrap();
     let set_dir = dir.path().join("objects");
-    let extras = write_object_set(&common::sim::object_set(), &set_dir, 6, 0, false).unwrap();
+    let extras = write_object_set(
+        &common::sim::object_set(),
+        &set_dir,
+        pickmap::scene::procedural::ProceduralCounts {
+            fitting: 6,
+            unfit: 0,
+        },
+        0,
+        false,
+    ).unwrap();
     let set = pickmap::scene::ObjectSet::open(&set_dir).unwrap();
     let mut models: Vec<_> = OBJECTS.iter().map(|n| set.load(n).unwrap()).collect();
     models.extend(extras.iter().map(|n| set.load(n).unwrap()));
