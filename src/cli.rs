@@ -400,6 +400,10 @@ pub struct TrainArgs {
     /// floor (every label needs its _height.png, which label and collect write).
     #[arg(long, value_enum, default_value_t = ModelInput::Rgb)]
     pub input: ModelInput,
+    /// The affordance network with an extra level (a third pooling), so each pixel sees about 60 px
+    /// around it instead of 27: the whole open jaw and what its fingers come down on.
+    #[arg(long)]
+    pub deep: bool,
 }
 
 impl TrainArgs {
@@ -417,6 +421,7 @@ impl TrainArgs {
             init_checkpoint: self.init.clone(),
             ignore_failures: self.ignore_failures,
             input: self.input,
+            deep: self.deep,
             ..homework
         }
     }
@@ -489,6 +494,10 @@ pub struct ImproveArgs {
     /// What the network sees (RGB plus the height above the tote floor, or RGB only).
     #[arg(long, value_enum, default_value_t = ModelInput::RgbHeight)]
     pub input: ModelInput,
+    /// The affordance network with an extra level (a third pooling), so each pixel sees about 60 px
+    /// around it instead of 27: the whole open jaw and what its fingers come down on.
+    #[arg(long)]
+    pub deep: bool,
     /// Self-supervised rounds after the oracle's round 0.
     #[arg(long, default_value_t = 2)]
     pub rounds: usize,
@@ -545,6 +554,7 @@ impl ImproveArgs {
             out_dir: self.out.clone(),
             seed: self.seed,
             input: self.input,
+            deep: self.deep,
             rounds: self.rounds,
             oracle_bins: self.oracle_bins,
             bins_per_round: self.bins_per_round,

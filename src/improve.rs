@@ -51,6 +51,9 @@ pub struct ImproveConfig {
     /// Training seed; it also shifts the collection bins, so each seed sees its own data.
     pub seed: u64,
     pub input: ModelInput,
+    /// The affordance network with its extra level ([`crate::learning::model::mini_unet::MiniUNet::is_deep`]).
+    #[serde(default)]
+    pub deep: bool,
     /// Self-supervised rounds after the oracle's round 0.
     pub rounds: usize,
     /// Bins the oracle empties for round 0.
@@ -493,6 +496,7 @@ fn train_round(
         init_checkpoint: (round > 0).then(|| round_checkpoint(&config.out_dir, round - 1)),
         learning_rate: first_or_later(round, homework.learning_rate, config.round_learning_rate),
         input: config.input,
+        deep: config.deep,
         // A round of a few epochs keeps its best epoch, not only epoch 0.
         checkpoint_every: 1,
         ..homework
@@ -620,7 +624,7 @@ pub fn choose(rounds: &[RoundRecord]) -> usize {
 
 fn report_markdown(config: &ImproveConfig, rounds: &[RoundRecord], chosen: usize) -> String {
     let mut out = format!(
-        "# Self-supervised rounds\n\nTraining seed {}, input {}, {} rounds after the oracle's; \
+        "# Self-supervised rounds\n\nTraining seed {}, input {}{}, {} rounds after the oracle's; \
          collection bins of the five training objects plus {} procedural objects each (drawn from \
          {} that fit the jaw and {} too wide for it), {} attempts a bin, exploration temperature {}, later rounds' learning rate {}; validation on {} bins \
          from seed {VALIDATION_FIRST_SEED} (all 15 objects, 25 attempts).\n\n\
@@ -629,6 +633,11 @@ fn report_markdown(config: &ImproveConfig, rounds: &[RoundRecord], chosen: usize
          | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n",
         config.seed,
         config.input,
+        if config.deep {
+            ", the deep network"
+        } else {
+            ""
+        },
         config.rounds,
         config.extras_per_scene,
         config.procedural_objects,

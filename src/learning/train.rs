@@ -60,6 +60,10 @@ pub struct TrainConfig {
     /// A checkpoint is saved at epochs that are multiples of this, when the test loss improved
     /// (the homework: 5; 1 saves whenever it improves).
     pub checkpoint_every: usize,
+    /// The affordance network with an extra level, for a wider view ([`MiniUNet::is_deep`]); the
+    /// homework's network without.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub deep: bool,
 }
 
 impl TrainConfig {
@@ -78,6 +82,7 @@ impl TrainConfig {
             ignore_failures: false,
             input: ModelInput::Rgb,
             checkpoint_every: HOMEWORK_CHECKPOINT_EVERY,
+            deep: false,
         }
     }
 }
@@ -145,6 +150,12 @@ pub enum TrainError {
     TooFew(usize),
     #[error("{} sees RGB only; input '{input}' is for the affordance network", model.name())]
     InputNotTaken { model: ModelKind, input: ModelInput },
+    #[error(
+        "{path} holds the {} affordance network; training asked for the other one (set --deep to \
+         match it)",
+        if *deep { "deep" } else { "homework's" }
+    )]
+    OtherNetwork { path: PathBuf, deep: bool },
 }
 
 /// The `best.json` sidecar of a checkpoint.
@@ -330,8 +341,14 @@ pub fn train_with_preview(
     }
     let (net, varmap) = match &config.init_checkpoint {
         Some(path) => Net::load_expecting(kind, input, path, &device)?,
-        None => Net::new_seeded_for(kind, input, config.seed, &device)?,
+        None => Net::new_seeded_of(kind, input, config.deep, config.seed, &device)?,
     };
+    if net.is_deep() != config.deep {
+        return Err(TrainError::OtherNetwork {
+            path: config.init_checkpoint.clone().unwrap_or_default(),
+            deep: net.is_deep(),
+        });
+    }
     let mut opt = crate::learning::model::adam(varmap.all_vars(), config.learning_rate)?;
     let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
     let test_batch = batch(kind, input, &test_set, None, &device)?;

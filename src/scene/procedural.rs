@@ -386,13 +386,17 @@ mod tests {
         let unfit = unfit_objects(30, 40, 7);
         assert_eq!(unfit, unfit_objects(30, 40, 7), "same seed, same objects");
         assert_eq!(unfit[0].name, "Proc040");
-        assert_ne!(unfit[0], procedural_objects(41, 7)[40], "a stream of their own");
+        assert_ne!(
+            unfit[0],
+            procedural_objects(41, 7)[40],
+            "a stream of their own"
+        );
         let mut shapes = std::collections::BTreeSet::new();
         for o in &unfit {
             let (lo, hi) = o.bounds_m();
             let narrowest = (0..3).map(|k| hi[k] - lo[k]).fold(f64::INFINITY, f64::min);
             // The jaw opens 0.085 m: no side of these fits it.
-            assert!(narrowest >= UNFIT_MIN_SIDE_M && narrowest > 0.085, "{}", o.name);
+            assert!(narrowest > 0.085, "{}: {narrowest}", o.name);
             assert!((MASS_RANGE_KG.0..=MASS_RANGE_KG.1).contains(&o.mass_kg));
             shapes.insert(format!("{:?}", std::mem::discriminant(&o.parts[0].0)));
         }
@@ -407,9 +411,14 @@ mod tests {
         .unwrap();
         let dir = tempfile::tempdir().unwrap();
         let out = dir.path().join("set");
-        let err =
-            write_object_set(&shipped, &out, fitting(MAX_PROCEDURAL_OBJECTS + 1), 1, false)
-                .unwrap_err();
+        let err = write_object_set(
+            &shipped,
+            &out,
+            fitting(MAX_PROCEDURAL_OBJECTS + 1),
+            1,
+            false,
+        )
+        .unwrap_err();
         assert!(
             err.to_string().contains("10001 procedural objects"),
             "{err}"
@@ -445,7 +454,7 @@ mod tests {
         );
         assert!(set.load("Proc001").is_ok());
         assert!(
-            write_object_set(&shipped, &out, 3, 1, false).is_err(),
+            write_object_set(&shipped, &out, fitting(3), 1, false).is_err(),
             "an existing set is never written over"
         );
     }

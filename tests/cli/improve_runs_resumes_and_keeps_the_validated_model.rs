@@ -23,6 +23,7 @@ fn config(out: &std::path::Path) -> ImproveConfig {
         attempts_per_bin: 4,
         procedural_objects: 12,
         unfit_objects: 0,
+        deep: false,
         extras_per_scene: 3,
         first_epochs: 1,
         round_epochs: 1,

@@ -209,7 +209,8 @@ fn procedural_extras_join_every_bin_and_become_labels() {
         },
         0,
         false,
-    ).unwrap();
+    )
+    .unwrap();
     let set = pickmap::scene::ObjectSet::open(&set_dir).unwrap();
     let mut models: Vec<_> = OBJECTS.iter().map(|n| set.load(n).unwrap()).collect();
     models.extend(extras.iter().map(|n| set.load(n).unwrap()));

@@ -44,6 +44,33 @@ pub fn recorded_input(path: &Path) -> Result<ModelInput, ModelError> {
         })
 }
 
+/// Whether the safetensors file at `path` holds a tensor called `name` (read from its header
+/// alone: a little-endian u64 length, then a JSON object keyed by tensor name).
+pub fn holds_tensor(path: &Path, name: &str) -> Result<bool, ModelError> {
+    use std::io::Read;
+    let fail = |message: String| ModelError::Checkpoint {
+        path: path.to_path_buf(),
+        message,
+    };
+    let mut file = std::fs::File::open(path).map_err(|e| fail(e.to_string()))?;
+    let mut len = [0u8; 8];
+    file.read_exact(&mut len)
+        .map_err(|e| fail(format!("not a safetensors file: no header length ({e})")))?;
+    let len = u64::from_le_bytes(len);
+    // A header is a few kilobytes; a huge length means the file is something else.
+    if len > 100_000_000 {
+        return Err(fail(format!(
+            "not a safetensors file: header length {len} bytes"
+        )));
+    }
+    let mut header = vec![0u8; len as usize];
+    file.read_exact(&mut header)
+        .map_err(|e| fail(format!("not a safetensors file: truncated header ({e})")))?;
+    let header: serde_json::Map<String, serde_json::Value> = serde_json::from_slice(&header)
+        .map_err(|e| fail(format!("not a safetensors file: header is not JSON ({e})")))?;
+    Ok(header.contains_key(name))
+}
+
 /// Writes every variable of `varmap` to `path` (safetensors), atomically.
 pub fn save(varmap: &VarMap, path: &Path) -> Result<(), ModelError> {
     let tensors: HashMap<String, Tensor> = {

@@ -3,6 +3,7 @@
 //! upconv1 ConvT(256->128, k2, s2); cat down1; conv1 Conv(256->128)+ReLU; upconv2 ConvT(128->64, k2, s2);
 //! cat inc; conv2 Conv(128->64)+ReLU; outc Conv(64->1, 1x1). Input N x 3 x H x W in [0, 1] (N x 4 with the
 //! height channel, [`ModelInput::RgbHeight`]: only `inc.0.weight` widens); output logits N x 1 x H x W.
+//! The deep variant adds a level (down3, upconv0; see [`DEEP_LAYERS`]) for a wider view.
 
 use std::collections::BTreeMap;
 
@@ -27,6 +28,18 @@ const LAYERS: [(&str, [usize; 4], bool); 8] = [
     ("outc", [1, 64, 1, 1], false),
 ];
 
+/// The extra level of the deep network: a third pooling and convolution at an eighth of the image,
+/// up-convolved and added to the quarter-resolution features, so each output pixel sees 46 px
+/// across instead of the homework network's 22 (the open jaw and its fingers span about 40 px at
+/// the tote floor; the 0.1 m potted meat can 27 px).
+const DEEP_LAYERS: [(&str, [usize; 4], bool); 2] = [
+    ("down3.1", [256, 256, 3, 3], false),
+    ("upconv0", [256, 256, 2, 2], true),
+];
+
+/// A parameter that only the deep network has (how a checkpoint says which network it is).
+pub const DEEP_LAYER: &str = "down3.1";
+
 /// Every parameter name and shape (the PyTorch state_dict keys) of the homework's RGB network.
 pub fn param_specs() -> BTreeMap<String, ParamSpec> {
     param_specs_for(ModelInput::Rgb)
@@ -34,8 +47,14 @@ pub fn param_specs() -> BTreeMap<String, ParamSpec> {
 
 /// Every parameter name and shape of the network that sees `input`.
 pub fn param_specs_for(input: ModelInput) -> BTreeMap<String, ParamSpec> {
+    param_specs_of(input, false)
+}
+
+/// Every parameter name and shape of the network that sees `input`, with the extra level if `deep`.
+pub fn param_specs_of(input: ModelInput, deep: bool) -> BTreeMap<String, ParamSpec> {
     let mut specs = BTreeMap::new();
-    for (name, mut shape, transposed) in LAYERS {
+    let extra = if deep { &DEEP_LAYERS[..] } else { &[] };
+    for &(name, mut shape, transposed) in LAYERS.iter().chain(extra) {
         if name == FIRST_LAYER {
             shape[1] = input.channels();
         }
@@ -69,6 +88,8 @@ pub struct MiniUNet {
     upconv2: ConvTranspose2d,
     conv2: Conv2d,
     outc: Conv2d,
+    /// The deep network's extra level (down3, upconv0); None in the homework's.
+    deep: Option<(Conv2d, ConvTranspose2d)>,
 }
 
 impl MiniUNet {
@@ -80,15 +101,26 @@ impl MiniUNet {
 
     /// [`MiniUNet::new_seeded`] for a network that sees `input`.
     pub fn new_seeded_for(input: ModelInput, seed: u64, device: &Device) -> Result<(Self, VarMap)> {
+        Self::new_seeded_of(input, false, seed, device)
+    }
+
+    /// [`MiniUNet::new_seeded_for`], with the extra level if `deep`.
+    pub fn new_seeded_of(
+        input: ModelInput,
+        deep: bool,
+        seed: u64,
+        device: &Device,
+    ) -> Result<(Self, VarMap)> {
         let varmap = VarMap::new();
         {
             let mut data = varmap.data().lock().expect("fresh var map");
-            for (name, tensor) in init_params(&param_specs_for(input), seed, device)? {
+            for (name, tensor) in init_params(&param_specs_of(input, deep), seed, device)? {
                 data.insert(name, candle_core::Var::from_tensor(&tensor)?);
             }
         }
-        let model = Self::from_varbuilder_for(
+        let model = Self::from_varbuilder_of(
             input,
+            deep,
             VarBuilder::from_varmap(&varmap, candle_core::DType::F32, device),
         )?;
         Ok((model, varmap))
@@ -104,8 +136,18 @@ impl MiniUNet {
         self.input
     }
 
+    /// Whether this is the deep network (an extra level, a wider view).
+    pub fn is_deep(&self) -> bool {
+        self.deep.is_some()
+    }
+
     /// Builds the layers of the network that sees `input` from existing parameters.
     pub fn from_varbuilder_for(input: ModelInput, vb: VarBuilder) -> Result<Self> {
+        Self::from_varbuilder_of(input, false, vb)
+    }
+
+    /// [`MiniUNet::from_varbuilder_for`], with the extra level if `deep`.
+    pub fn from_varbuilder_of(input: ModelInput, deep: bool, vb: VarBuilder) -> Result<Self> {
         let same = Conv2dConfig {
             padding: 1,
             ..Default::default()
@@ -124,6 +166,13 @@ impl MiniUNet {
             upconv2: candle_nn::conv_transpose2d(128, 64, 2, up, vb.pp("upconv2"))?,
             conv2: candle_nn::conv2d(128, 64, 3, same, vb.pp("conv2.0"))?,
             outc: candle_nn::conv2d(64, 1, 1, Default::default(), vb.pp("outc"))?,
+            deep: match deep {
+                true => Some((
+                    candle_nn::conv2d(256, 256, 3, same, vb.pp(DEEP_LAYER))?,
+                    candle_nn::conv_transpose2d(256, 256, 2, up, vb.pp("upconv0"))?,
+                )),
+                false => None,
+            },
         })
     }
 
@@ -133,7 +182,11 @@ impl MiniUNet {
         use super::fast_pool::max_pool2x2_stock_ops as pool;
         let x_inc = self.inc.forward(x)?.relu()?;
         let x_down1 = self.down1.forward(&pool(&x_inc)?)?.relu()?;
-        let x_down2 = self.down2.forward(&pool(&x_down1)?)?.relu()?;
+        let mut x_down2 = self.down2.forward(&pool(&x_down1)?)?.relu()?;
+        if let Some((down3, upconv0)) = &self.deep {
+            let x_down3 = down3.forward(&pool(&x_down2)?)?.relu()?;
+            x_down2 = (x_down2 + upconv0.forward(&x_down3)?)?;
+        }
         let x_up1 = self.upconv1.forward(&x_down2)?;
         let x_conv1 = self
             .conv1
@@ -186,7 +239,11 @@ impl MiniUNet {
         };
         let x_inc = conv(first, &self.inc, x)?;
         let x_down1 = conv(wide, &self.down1, &max_pool2x2(&x_inc)?)?;
-        let x_down2 = conv(wide, &self.down2, &max_pool2x2(&x_down1)?)?;
+        let mut x_down2 = conv(wide, &self.down2, &max_pool2x2(&x_down1)?)?;
+        if let Some((down3, upconv0)) = &self.deep {
+            let x_down3 = conv(wide, down3, &max_pool2x2(&x_down2)?)?;
+            x_down2 = (x_down2 + up(upconv0, &x_down3)?)?;
+        }
         let x_up1 = up(&self.upconv1, &x_down2)?;
         let x_conv1 = conv(
             wide,
@@ -252,6 +309,72 @@ mod tests {
             .sum();
         // 1792 + 73856 + 295168 + 131200 + 295040 + 32832 + 73792 + 65 parameters.
         assert_eq!(params, 903_745);
+    }
+
+    /// The output at `(32, 32)` of a 64 x 64 input, and the same with one pixel of row 32 raised.
+    fn centre_with_and_without(model: &MiniUNet, raised_x: usize) -> (f32, f32) {
+        let dev = Device::Cpu;
+        let zeros = Tensor::zeros((1, 3, 64, 64), candle_core::DType::F32, &dev).unwrap();
+        let mut pixels = vec![0f32; 3 * 64 * 64];
+        for c in 0..3 {
+            pixels[c * 64 * 64 + 32 * 64 + raised_x] = 1.0;
+        }
+        let raised = Tensor::from_vec(pixels, (1, 3, 64, 64), &dev).unwrap();
+        let at = |x: &Tensor| {
+            let out = model.forward(x).unwrap();
+            out.get(0)
+                .unwrap()
+                .get(0)
+                .unwrap()
+                .get(32)
+                .unwrap()
+                .get(32)
+                .unwrap()
+                .to_scalar::<f32>()
+                .unwrap()
+        };
+        (at(&zeros), at(&raised))
+    }
+
+    #[test]
+    fn the_deep_network_sees_twice_as_far() {
+        // By hand, for output pixel 32 (layer by layer, each 3x3 one pixel of its resolution to
+        // either side, each pooling and up-convolution rounding down): the homework network sees
+        // input pixels 21..=42, the deep one 9..=54.
+        let (homework, _) = MiniUNet::new_seeded(0, &Device::Cpu).unwrap();
+        let (deep, _) = MiniUNet::new_seeded_of(ModelInput::Rgb, true, 0, &Device::Cpu).unwrap();
+        assert!(!homework.is_deep() && deep.is_deep());
+        for x in [20, 43] {
+            let (a, b) = centre_with_and_without(&homework, x);
+            assert_eq!(a, b, "the homework network does not see pixel {x}");
+        }
+        for x in [21, 42] {
+            let (a, b) = centre_with_and_without(&homework, x);
+            assert_ne!(a, b, "the homework network sees pixel {x}");
+        }
+        for x in [12, 52] {
+            let (a, b) = centre_with_and_without(&deep, x);
+            assert_ne!(a, b, "the deep network sees pixel {x}");
+        }
+        for x in [8, 55] {
+            let (a, b) = centre_with_and_without(&deep, x);
+            assert_eq!(a, b, "the deep network does not see pixel {x}");
+        }
+        let specs = param_specs_of(ModelInput::RgbHeight, true);
+        assert_eq!(specs.len(), 20);
+        assert_eq!(specs["upconv0.weight"].shape, vec![256, 256, 2, 2]);
+        assert_eq!(specs["inc.0.weight"].shape, vec![64, 4, 3, 3]);
+        // The fast path computes the same function with the extra level.
+        let x = Tensor::rand(0f32, 1f32, (2, 3, 32, 32), &Device::Cpu).unwrap();
+        let diff = (deep.forward(&x).unwrap() - deep.forward_fast(&x).unwrap())
+            .unwrap()
+            .abs()
+            .unwrap()
+            .max_all()
+            .unwrap()
+            .to_scalar::<f32>()
+            .unwrap();
+        assert!(diff < 1e-3, "fast and stock differ by {diff}");
     }
 
     #[test]

@@ -135,12 +135,27 @@ impl Net {
         seed: u64,
         device: &Device,
     ) -> candle_core::Result<(Self, VarMap)> {
+        Self::new_seeded_of(kind, input, false, seed, device)
+    }
+
+    /// [`Net::new_seeded_for`], the affordance network with its extra level if `deep`
+    /// ([`MiniUNet::is_deep`]; the action-regression network has no deep variant).
+    pub fn new_seeded_of(
+        kind: ModelKind,
+        input: ModelInput,
+        deep: bool,
+        seed: u64,
+        device: &Device,
+    ) -> candle_core::Result<(Self, VarMap)> {
         if !kind.takes(input) {
             candle_core::bail!("{} sees RGB only, not {input}", kind.name());
         }
+        if deep && kind != ModelKind::Affordance {
+            candle_core::bail!("{} has no deep variant", kind.name());
+        }
         Ok(match kind {
             ModelKind::Affordance => {
-                let (m, v) = MiniUNet::new_seeded_for(input, seed, device)?;
+                let (m, v) = MiniUNet::new_seeded_of(input, deep, seed, device)?;
                 (Self::Affordance(m), v)
             }
             ModelKind::ActionRegression => {
@@ -158,7 +173,12 @@ impl Net {
         device: &Device,
     ) -> Result<(Self, VarMap), ModelError> {
         let input = checkpoint::recorded_input(path)?;
-        let specs = kind.param_specs_for(input);
+        let deep =
+            kind == ModelKind::Affordance && checkpoint::holds_tensor(path, mini_unet::DEEP_LAYER)?;
+        let specs = match kind {
+            ModelKind::Affordance => mini_unet::param_specs_of(input, deep),
+            _ => kind.param_specs_for(input),
+        };
         let tensors = checkpoint::load(path, &specs, device).map_err(|e| match e {
             // The first layer's width is the input's channel count: say so, not just "wrong shape".
             ModelError::WrongShape {
@@ -172,7 +192,7 @@ impl Net {
             }
             other => other,
         })?;
-        let (net, varmap) = Self::new_seeded_for(kind, input, 0, device)?;
+        let (net, varmap) = Self::new_seeded_of(kind, input, deep, 0, device)?;
         checkpoint::assign(&varmap, &tensors)?;
         Ok((net, varmap))
     }
@@ -209,6 +229,11 @@ impl Net {
             Self::Affordance(m) => m.input(),
             Self::ActionRegression(_) => ModelInput::Rgb,
         }
+    }
+
+    /// Whether this is the deep affordance network ([`MiniUNet::is_deep`]).
+    pub fn is_deep(&self) -> bool {
+        matches!(self, Self::Affordance(m) if m.is_deep())
     }
 }
 
