@@ -498,6 +498,10 @@ pub struct ImproveArgs {
     /// around it instead of 27: the whole open jaw and what its fingers come down on.
     #[arg(long)]
     pub deep: bool,
+    /// Loss weight of the pixels on other objects than the grasped one in a label's example (1: the
+    /// homework's, every other object taught as not graspable).
+    #[arg(long, default_value_t = 1.0)]
+    pub other_objects_weight: f32,
     /// Self-supervised rounds after the oracle's round 0.
     #[arg(long, default_value_t = 2)]
     pub rounds: usize,
@@ -555,6 +559,7 @@ impl ImproveArgs {
             seed: self.seed,
             input: self.input,
             deep: self.deep,
+            other_objects_weight: self.other_objects_weight,
             rounds: self.rounds,
             oracle_bins: self.oracle_bins,
             bins_per_round: self.bins_per_round,

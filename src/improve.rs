@@ -38,6 +38,10 @@ pub const MAX_BINS_PER_ROUND: usize = ROUND_STRIDE as usize;
 
 /// The procedural objects' seed (the same set for every training seed).
 const OBJECTS_SEED: u64 = 0;
+fn full_weight() -> f32 {
+    1.0
+}
+
 /// The record of a round, in its folder.
 pub const ROUND_FILE: &str = "round.json";
 /// The report, in the output folder.
@@ -54,6 +58,10 @@ pub struct ImproveConfig {
     /// The affordance network with its extra level ([`crate::learning::model::mini_unet::MiniUNet::is_deep`]).
     #[serde(default)]
     pub deep: bool,
+    /// Loss weight of the other objects' pixels in a label's example
+    /// ([`crate::learning::train::TrainConfig::other_objects_weight`]; 1: the homework's).
+    #[serde(default = "full_weight")]
+    pub other_objects_weight: f32,
     /// Self-supervised rounds after the oracle's round 0.
     pub rounds: usize,
     /// Bins the oracle empties for round 0.
@@ -250,10 +258,13 @@ pub fn run_improve(
     check_same_run(config)?;
     let objects_dir = config.objects_dir();
     if !objects_dir.join(OBJECTS_DONE).exists() {
+        let unfit = match config.unfit_objects {
+            0 => String::new(),
+            n => format!(" ({n} too wide for the jaw)"),
+        };
         say(&format!(
-            "writing {} procedural objects ({} too wide for the jaw) to {}",
+            "writing {} procedural objects{unfit} to {}",
             config.procedural_objects + config.unfit_objects,
-            config.unfit_objects,
             objects_dir.display()
         ));
         remove_dir_if_present(&objects_dir)?;
@@ -497,6 +508,7 @@ fn train_round(
         learning_rate: first_or_later(round, homework.learning_rate, config.round_learning_rate),
         input: config.input,
         deep: config.deep,
+        other_objects_weight: config.other_objects_weight,
         // A round of a few epochs keeps its best epoch, not only epoch 0.
         checkpoint_every: 1,
         ..homework

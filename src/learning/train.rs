@@ -64,6 +64,22 @@ pub struct TrainConfig {
     /// homework's network without.
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub deep: bool,
+    /// Loss weight, in a label's example, of the pixels on other objects (the height channel
+    /// between [`OBJECT_LEVELS`]) farther than [`LABEL_RADIUS_PX`] from the label: 1 (the
+    /// homework) teaches that every object but the one grasped is not graspable, which a cluttered
+    /// bin's label does not say. Needs the height channel.
+    #[serde(skip_serializing_if = "is_one")]
+    pub other_objects_weight: f32,
+}
+
+/// Height levels (mm above the tote floor) that count as an object for
+/// [`TrainConfig::other_objects_weight`]: above the floor's noise, below the tote walls' 188 mm.
+pub const OBJECT_LEVELS: std::ops::Range<u8> = 8..180;
+/// Pixels this close to a label (px, in its rotated frame) keep their full weight.
+pub const LABEL_RADIUS_PX: f64 = 4.0;
+
+fn is_one(w: &f32) -> bool {
+    *w == 1.0
 }
 
 impl TrainConfig {
@@ -83,6 +99,7 @@ impl TrainConfig {
             input: ModelInput::Rgb,
             checkpoint_every: HOMEWORK_CHECKPOINT_EVERY,
             deep: false,
+            other_objects_weight: 1.0,
         }
     }
 }
@@ -156,6 +173,11 @@ pub enum TrainError {
         if *deep { "deep" } else { "homework's" }
     )]
     OtherNetwork { path: PathBuf, deep: bool },
+    #[error(
+        "the other objects' weight {weight} must lie in [0, 1] and needs the height channel \
+         (--input rgb_height) to find the objects; the input is {input}"
+    )]
+    OtherObjectsWeight { weight: f32, input: ModelInput },
 }
 
 /// The `best.json` sidecar of a checkpoint.
@@ -183,12 +205,13 @@ fn batch(
     kind: ModelKind,
     input: ModelInput,
     samples: &[&Sample],
-    rng: Option<&mut ChaCha8Rng>,
+    (rng, other_objects_weight): (Option<&mut ChaCha8Rng>, f32),
     device: &Device,
 ) -> Result<Batch, TrainError> {
+    let w = other_objects_weight;
     match input {
-        ModelInput::Rgb => batch_of(kind, samples, |s| Ok(s.image.clone()), rng, device),
-        ModelInput::RgbHeight => batch_of(kind, samples, |s| Ok(s.rgb_height()?), rng, device),
+        ModelInput::Rgb => batch_of(kind, samples, |s| Ok(s.image.clone()), (rng, w), device),
+        ModelInput::RgbHeight => batch_of(kind, samples, |s| Ok(s.rgb_height()?), (rng, w), device),
     }
 }
 
@@ -197,12 +220,14 @@ fn batch_of<P: WarpPixel>(
     kind: ModelKind,
     samples: &[&Sample],
     image_of: impl Fn(&Sample) -> Result<Image8<P>, TrainError>,
-    mut rng: Option<&mut ChaCha8Rng>,
+    (mut rng, other_objects_weight): (Option<&mut ChaCha8Rng>, f32),
     device: &Device,
 ) -> Result<Batch, TrainError> {
     let mut inputs = Vec::with_capacity(samples.len());
     let mut targets = Vec::new();
-    let any_failed = samples.iter().any(|s| s.failed);
+    // Only an image with a height channel says where the other objects are.
+    let reweight = other_objects_weight != 1.0 && P::CHANNEL_COUNT == 4;
+    let any_failed = samples.iter().any(|s| s.failed) || reweight;
     let mut weights = Vec::new();
     for s in samples {
         let original = image_of(s)?;
@@ -212,11 +237,27 @@ fn batch_of<P: WarpPixel>(
         };
         match kind {
             ModelKind::Affordance => {
-                let ex = if s.failed {
+                let mut ex = if s.failed {
                     failed_affordance_example(&image, &grasp)
                 } else {
                     affordance_example(&image, &grasp)
                 };
+                if reweight && !s.failed {
+                    let (cx, cy) = ex.rotated_centre;
+                    let r2 = LABEL_RADIUS_PX * LABEL_RADIUS_PX;
+                    let weight = (ex.input.enumerate_pixels())
+                        .map(|(x, y, p)| {
+                            let on_object = OBJECT_LEVELS.contains(&p.channels()[3]);
+                            let near = (x as f64 - cx).powi(2) + (y as f64 - cy).powi(2) <= r2;
+                            if on_object && !near {
+                                other_objects_weight
+                            } else {
+                                1.0
+                            }
+                        })
+                        .collect();
+                    ex.weight = Some(weight);
+                }
                 if any_failed {
                     match &ex.weight {
                         Some(w) => weights.extend_from_slice(w),
@@ -339,6 +380,10 @@ pub fn train_with_preview(
     if !kind.takes(input) {
         return Err(TrainError::InputNotTaken { model: kind, input });
     }
+    let weight = config.other_objects_weight;
+    if weight != 1.0 && !((0.0..=1.0).contains(&weight) && input == ModelInput::RgbHeight) {
+        return Err(TrainError::OtherObjectsWeight { weight, input });
+    }
     let (net, varmap) = match &config.init_checkpoint {
         Some(path) => Net::load_expecting(kind, input, path, &device)?,
         None => Net::new_seeded_of(kind, input, config.deep, config.seed, &device)?,
@@ -351,7 +396,13 @@ pub fn train_with_preview(
     }
     let mut opt = crate::learning::model::adam(varmap.all_vars(), config.learning_rate)?;
     let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
-    let test_batch = batch(kind, input, &test_set, None, &device)?;
+    let test_batch = batch(
+        kind,
+        input,
+        &test_set,
+        (None, config.other_objects_weight),
+        &device,
+    )?;
     let vis_dir = config.out_dir.join("training_vis");
     crate::util::fs::create_dir_all(&vis_dir)?;
     let history_path = config.out_dir.join("history.csv");
@@ -381,7 +432,10 @@ pub fn train_with_preview(
                         kind,
                         input,
                         &batch_samples,
-                        augmentation.then_some(&mut *rng),
+                        (
+                            augmentation.then_some(&mut *rng),
+                            config.other_objects_weight,
+                        ),
                         device,
                     );
                     // A closed channel: the step loop stopped on an error.
@@ -756,4 +810,66 @@ fn example_tensor<P: WarpPixel>(
         images_to_tensor(&[&ex.input], &Device::Cpu)?,
         ex.rotated_centre,
     ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A label at (40, 64), angle 0, on a 30 mm object; a second 30 mm object at (90, 64).
+    fn two_objects() -> Sample {
+        let height = image::GrayImage::from_fn(128, 128, |x, y| {
+            let on = |cx: u32| x.abs_diff(cx) <= 6 && y.abs_diff(64) <= 6;
+            image::Luma([if on(40) || on(90) { 30 } else { 0 }])
+        });
+        Sample {
+            object: "Box".into(),
+            index: 0,
+            image: image::RgbImage::new(128, 128),
+            height_mm: Some(height),
+            height_path: PathBuf::from("0_height.png"),
+            grasp: crate::geometry::grasp::ImageGrasp::new(40.0, 64.0, 0.0),
+            failed: false,
+        }
+    }
+
+    #[test]
+    fn other_objects_weigh_less_only_away_from_the_label_and_only_with_height() {
+        let s = two_objects();
+        let at = |w: &[f32], x: usize, y: usize| w[y * 128 + x];
+        let b = batch(
+            ModelKind::Affordance,
+            ModelInput::RgbHeight,
+            &[&s],
+            (None, 0.25),
+            &Device::Cpu,
+        )
+        .unwrap();
+        let w = b
+            .weights
+            .unwrap()
+            .flatten_all()
+            .unwrap()
+            .to_vec1::<f32>()
+            .unwrap();
+        assert_eq!(at(&w, 90, 64), 0.25, "the other object");
+        assert_eq!(
+            at(&w, 45, 64),
+            0.25,
+            "the labelled object, 5 px from the label"
+        );
+        assert_eq!(at(&w, 42, 64), 1.0, "beside the label");
+        assert_eq!(at(&w, 10, 10), 1.0, "the floor");
+        // The homework's weight, or no height channel: no weights at all.
+        for (input, weight) in [(ModelInput::RgbHeight, 1.0), (ModelInput::Rgb, 0.25)] {
+            let b = batch(
+                ModelKind::Affordance,
+                input,
+                &[&s],
+                (None, weight),
+                &Device::Cpu,
+            );
+            assert!(b.unwrap().weights.is_none(), "{input} {weight}");
+        }
+    }
 }

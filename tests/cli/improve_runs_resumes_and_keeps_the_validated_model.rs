@@ -24,6 +24,7 @@ fn config(out: &std::path::Path) -> ImproveConfig {
         procedural_objects: 12,
         unfit_objects: 0,
         deep: false,
+        other_objects_weight: 1.0,
         extras_per_scene: 3,
         first_epochs: 1,
         round_epochs: 1,
