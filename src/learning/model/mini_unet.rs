@@ -337,44 +337,38 @@ mod tests {
     }
 
     #[test]
-    fn the_deep_network_sees_twice_as_far() {
+    fn the_deep_network_sees_twice_as_far() -> Result<()> {
         // By hand, for output pixel 32 (layer by layer, each 3x3 one pixel of its resolution to
         // either side, each pooling and up-convolution rounding down): the homework network sees
         // input pixels 21..=42, the deep one 9..=54.
-        let (homework, _) = MiniUNet::new_seeded(0, &Device::Cpu).unwrap();
-        let (deep, _) = MiniUNet::new_seeded_of(ModelInput::Rgb, true, 0, &Device::Cpu).unwrap();
+        let (homework, _) = MiniUNet::new_seeded(0, &Device::Cpu)?;
+        let (deep, _) = MiniUNet::new_seeded_of(ModelInput::Rgb, true, 0, &Device::Cpu)?;
         assert!(!homework.is_deep() && deep.is_deep());
-        for x in [20, 43] {
-            let (a, b) = centre_with_and_without(&homework, x);
-            assert_eq!(a, b, "the homework network does not see pixel {x}");
-        }
-        for x in [21, 42] {
-            let (a, b) = centre_with_and_without(&homework, x);
-            assert_ne!(a, b, "the homework network sees pixel {x}");
-        }
-        for x in [12, 52] {
-            let (a, b) = centre_with_and_without(&deep, x);
-            assert_ne!(a, b, "the deep network sees pixel {x}");
-        }
-        for x in [8, 55] {
-            let (a, b) = centre_with_and_without(&deep, x);
-            assert_eq!(a, b, "the deep network does not see pixel {x}");
+        let cases = [(&homework, [21, 42], [20, 43]), (&deep, [12, 52], [8, 55])];
+        for (model, seen, unseen) in cases {
+            for (x, sees) in seen
+                .map(|x| (x, true))
+                .into_iter()
+                .chain(unseen.map(|x| (x, false)))
+            {
+                let (a, b) = centre_with_and_without(model, x);
+                assert_eq!(a != b, sees, "deep {}: pixel {x}", model.is_deep());
+            }
         }
         let specs = param_specs_of(ModelInput::RgbHeight, true);
         assert_eq!(specs.len(), 20);
         assert_eq!(specs["upconv0.weight"].shape, vec![256, 256, 2, 2]);
         assert_eq!(specs["inc.0.weight"].shape, vec![64, 4, 3, 3]);
         // The fast path computes the same function with the extra level.
-        let x = Tensor::rand(0f32, 1f32, (2, 3, 32, 32), &Device::Cpu).unwrap();
-        let diff = (deep.forward(&x).unwrap() - deep.forward_fast(&x).unwrap())
-            .unwrap()
-            .abs()
-            .unwrap()
-            .max_all()
-            .unwrap()
-            .to_scalar::<f32>()
-            .unwrap();
-        assert!(diff < 1e-3, "fast and stock differ by {diff}");
+        let x = Tensor::rand(0f32, 1f32, (2, 3, 32, 32), &Device::Cpu)?;
+        let diff = (deep.forward(&x)? - deep.forward_fast(&x)?)?
+            .abs()?
+            .max_all()?;
+        assert!(
+            diff.to_scalar::<f32>()? < 1e-3,
+            "fast and stock differ by {diff}"
+        );
+        Ok(())
     }
 
     #[test]
