@@ -404,6 +404,10 @@ pub struct TrainArgs {
     /// around it instead of 27: the whole open jaw and what its fingers come down on.
     #[arg(long)]
     pub deep: bool,
+    /// Loss weight of the pixels on other objects than the grasped one in a label's example (1: the
+    /// homework's; needs `--input rgb_height` to find the objects).
+    #[arg(long, default_value_t = 1.0)]
+    pub other_objects_weight: f32,
 }
 
 impl TrainArgs {
@@ -422,6 +426,7 @@ impl TrainArgs {
             ignore_failures: self.ignore_failures,
             input: self.input,
             deep: self.deep,
+            other_objects_weight: self.other_objects_weight,
             ..homework
         }
     }
