@@ -38,6 +38,8 @@ pub const MAX_BINS_PER_ROUND: usize = ROUND_STRIDE as usize;
 
 /// The procedural objects' seed (the same set for every training seed).
 const OBJECTS_SEED: u64 = 0;
+
+/// The homework's loss weight, for runs recorded before [`ImproveConfig::other_objects_weight`].
 fn full_weight() -> f32 {
     1.0
 }
@@ -638,7 +640,8 @@ fn report_markdown(config: &ImproveConfig, rounds: &[RoundRecord], chosen: usize
     let mut out = format!(
         "# Self-supervised rounds\n\nTraining seed {}, input {}{}, {} rounds after the oracle's; \
          collection bins of the five training objects plus {} procedural objects each (drawn from \
-         {} that fit the jaw and {} too wide for it), {} attempts a bin, exploration temperature {}, later rounds' learning rate {}; validation on {} bins \
+         {} that fit the jaw and {} too wide for it), {} attempts a bin, exploration temperature \
+         {}, later rounds' learning rate {}; validation on {} bins \
          from seed {VALIDATION_FIRST_SEED} (all 15 objects, 25 attempts).\n\n\
          | round | chooser | bins | attempts | labels (new) | failures (new) | epochs | best test loss | \
          validation left ± se | worst | grasp success | lost a bin | wall s |\n\

@@ -227,7 +227,7 @@ fn batch_of<P: WarpPixel>(
     let mut targets = Vec::new();
     // Only an image with a height channel says where the other objects are.
     let reweight = other_objects_weight != 1.0 && P::CHANNEL_COUNT == 4;
-    let any_failed = samples.iter().any(|s| s.failed) || reweight;
+    let weighted = samples.iter().any(|s| s.failed) || reweight;
     let mut weights = Vec::new();
     for s in samples {
         let original = image_of(s)?;
@@ -258,7 +258,7 @@ fn batch_of<P: WarpPixel>(
                         .collect();
                     ex.weight = Some(weight);
                 }
-                if any_failed {
+                if weighted {
                     match &ex.weight {
                         Some(w) => weights.extend_from_slice(w),
                         None => weights.extend(std::iter::repeat_n(1.0f32, ex.target.len())),
@@ -281,7 +281,7 @@ fn batch_of<P: WarpPixel>(
         ModelKind::Affordance => Tensor::from_vec(targets, map_shape, device)?,
         ModelKind::ActionRegression => Tensor::from_vec(targets, (samples.len(), 3), device)?,
     };
-    let weights = match any_failed {
+    let weights = match weighted {
         true => Some(Tensor::from_vec(weights, map_shape, device)?),
         false => None,
     };

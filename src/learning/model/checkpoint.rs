@@ -44,33 +44,6 @@ pub fn recorded_input(path: &Path) -> Result<ModelInput, ModelError> {
         })
 }
 
-/// Whether the safetensors file at `path` holds a tensor called `name` (read from its header
-/// alone: a little-endian u64 length, then a JSON object keyed by tensor name).
-pub fn holds_tensor(path: &Path, name: &str) -> Result<bool, ModelError> {
-    use std::io::Read;
-    let fail = |message: String| ModelError::Checkpoint {
-        path: path.to_path_buf(),
-        message,
-    };
-    let mut file = std::fs::File::open(path).map_err(|e| fail(e.to_string()))?;
-    let mut len = [0u8; 8];
-    file.read_exact(&mut len)
-        .map_err(|e| fail(format!("not a safetensors file: no header length ({e})")))?;
-    let len = u64::from_le_bytes(len);
-    // A header is a few kilobytes; a huge length means the file is something else.
-    if len > 100_000_000 {
-        return Err(fail(format!(
-            "not a safetensors file: header length {len} bytes"
-        )));
-    }
-    let mut header = vec![0u8; len as usize];
-    file.read_exact(&mut header)
-        .map_err(|e| fail(format!("not a safetensors file: truncated header ({e})")))?;
-    let header: serde_json::Map<String, serde_json::Value> = serde_json::from_slice(&header)
-        .map_err(|e| fail(format!("not a safetensors file: header is not JSON ({e})")))?;
-    Ok(header.contains_key(name))
-}
-
 /// Writes every variable of `varmap` to `path` (safetensors), atomically.
 pub fn save(varmap: &VarMap, path: &Path) -> Result<(), ModelError> {
     let tensors: HashMap<String, Tensor> = {
@@ -111,17 +84,19 @@ pub fn load(
     specs: &BTreeMap<String, ParamSpec>,
     device: &Device,
 ) -> Result<BTreeMap<String, Tensor>, ModelError> {
+    check_tensors(path, &read(path, device)?, specs)
+}
+
+/// Every tensor of the safetensors file at `path`, unchecked (see [`check_tensors`]).
+pub fn read(path: &Path, device: &Device) -> Result<HashMap<String, Tensor>, ModelError> {
     let bytes = std::fs::read(path).map_err(|e| ModelError::Checkpoint {
         path: path.to_path_buf(),
         message: e.to_string(),
     })?;
-    let tensors = candle_core::safetensors::load_buffer(&bytes, device).map_err(|e| {
-        ModelError::Checkpoint {
-            path: path.to_path_buf(),
-            message: format!("not a readable safetensors file ({e})"),
-        }
-    })?;
-    check_tensors(path, &tensors, specs)
+    candle_core::safetensors::load_buffer(&bytes, device).map_err(|e| ModelError::Checkpoint {
+        path: path.to_path_buf(),
+        message: format!("not a readable safetensors file ({e})"),
+    })
 }
 
 /// Turns the homework PyTorch checkpoint `file` into an affordance checkpoint in `out_dir`
@@ -197,7 +172,7 @@ pub fn import_torch(
 }
 
 /// Every tensor of `specs` present in `tensors` with its shape and finite values, converted to f32.
-fn check_tensors(
+pub fn check_tensors(
     path: &Path,
     tensors: &HashMap<String, Tensor>,
     specs: &BTreeMap<String, ParamSpec>,

@@ -173,13 +173,15 @@ impl Net {
         device: &Device,
     ) -> Result<(Self, VarMap), ModelError> {
         let input = checkpoint::recorded_input(path)?;
-        let deep =
-            kind == ModelKind::Affordance && checkpoint::holds_tensor(path, mini_unet::DEEP_LAYER)?;
+        let all = checkpoint::read(path, device)?;
+        // Only the deep network has the extra level's tensors.
+        let deep = kind == ModelKind::Affordance
+            && all.contains_key(&format!("{}.weight", mini_unet::DEEP_LAYER));
         let specs = match kind {
             ModelKind::Affordance => mini_unet::param_specs_of(input, deep),
             _ => kind.param_specs_for(input),
         };
-        let tensors = checkpoint::load(path, &specs, device).map_err(|e| match e {
+        let tensors = checkpoint::check_tensors(path, &all, &specs).map_err(|e| match e {
             // The first layer's width is the input's channel count: say so, not just "wrong shape".
             ModelError::WrongShape {
                 path, name, found, ..
