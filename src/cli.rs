@@ -400,8 +400,8 @@ pub struct TrainArgs {
     /// floor (every label needs its _height.png, which label and collect write).
     #[arg(long, value_enum, default_value_t = ModelInput::Rgb)]
     pub input: ModelInput,
-    /// The affordance network with an extra level (a third pooling), so each pixel sees about 60 px
-    /// around it instead of 27: the whole open jaw and what its fingers come down on.
+    /// The affordance network with an extra level (a third pooling), so each pixel sees 46 px across
+    /// instead of 22: the whole open jaw and what its fingers come down on.
     #[arg(long)]
     pub deep: bool,
     /// Loss weight of the pixels on other objects than the grasped one in a label's example (1: the
@@ -499,8 +499,8 @@ pub struct ImproveArgs {
     /// What the network sees (RGB plus the height above the tote floor, or RGB only).
     #[arg(long, value_enum, default_value_t = ModelInput::RgbHeight)]
     pub input: ModelInput,
-    /// The affordance network with an extra level (a third pooling), so each pixel sees about 60 px
-    /// around it instead of 27: the whole open jaw and what its fingers come down on.
+    /// The affordance network with an extra level (a third pooling), so each pixel sees 46 px across
+    /// instead of 22: the whole open jaw and what its fingers come down on.
     #[arg(long)]
     pub deep: bool,
     /// Loss weight of the pixels on other objects than the grasped one in a label's example (1: the
