@@ -177,6 +177,10 @@ impl Policy for LearnedPolicy {
                 }
                 if planned.is_none() {
                     if self.check_clearance {
+                        tracing::debug!(
+                            blocked = rejected.len(),
+                            "no pick clears the depth image: taking the best the arm can make"
+                        );
                         maps.pick(&past); // back to the argmax the blocked picks were passed over from
                     }
                     rejected = maps.pick_executable(&past, MAX_SKIPPED_PICKS, |g| {

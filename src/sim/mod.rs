@@ -28,6 +28,10 @@ use crate::scene::snapshot::BACKGROUND_MASK_ID;
 use crate::scene::workcell::{TOTE_FLOOR_TOP_M, Tote};
 use crate::scene::{Model, SceneSnapshot, Workcell};
 
+/// Two shapes at most this far apart touch (m): a real contact, not one of the solver's
+/// speculative contacts that reach out to its prediction distance.
+pub const TOUCH_DISTANCE_M: f64 = 0.001;
+
 /// Where objects are.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
 pub struct ObjectCounts {
@@ -580,19 +584,22 @@ impl Sim {
         impulse_z / self.physics.dt_s
     }
 
-    /// Whether the palm or an arm link touches an object (a collision during a move).
+    /// Whether the palm or an arm link touches an object (a collision during a move): a contact
+    /// point at most [`TOUCH_DISTANCE_M`] apart. The solver's own "active" contacts include
+    /// speculative ones up to its prediction distance (2 cm), which would call near misses touches.
     pub fn arm_touches_object(&self) -> bool {
-        // Arm and palm colliders only interact with objects (see `groups`), so any active contact of
+        // Arm and palm colliders only interact with objects (see `groups`), so any contact of
         // theirs is with an object.
         self.arm
             .colliders
             .iter()
             .chain(&self.gripper.palm_colliders)
             .any(|&c| {
-                self.world
-                    .narrow_phase
-                    .contact_pairs_with(c)
-                    .any(|p| p.has_any_active_contact())
+                self.world.narrow_phase.contact_pairs_with(c).any(|p| {
+                    (p.manifolds().iter())
+                        .flat_map(|m| m.points.iter())
+                        .any(|point| (point.dist as f64) <= TOUCH_DISTANCE_M)
+                })
             })
     }
 
@@ -640,7 +647,8 @@ impl Sim {
     }
 
     /// Which arm or palm collider touches which object, with the collider's height: for debugging
-    /// descents that end in a collision.
+    /// descents that end in a collision. It lists the solver's speculative contacts too, with how
+    /// far apart each point is: only those within [`TOUCH_DISTANCE_M`] are touches.
     pub fn arm_contact_report(&self) -> String {
         let mut out = String::new();
         let parts = (self.arm.colliders.iter().map(|c| ("arm", c)))
@@ -660,12 +668,33 @@ impl Sim {
                     .iter()
                     .find(|o| o.colliders.contains(&other))
                     .map_or("?", |o| o.name.as_str());
-                let z = self
-                    .world
-                    .colliders
-                    .get(c)
-                    .map(|col| col.position().translation.z);
-                out += &format!("{what} collider {c:?} (z {z:?}) touches {name}\n");
+                let Some(col) = self.world.colliders.get(c) else {
+                    continue;
+                };
+                let world_from_collider = convert::to_isometry(col.position());
+                let z = world_from_collider.translation.z;
+                out += &format!("{what} collider {c:?} (z {z:.4}) near {name}");
+                // Where, in the world and in the touching collider's own frame: which side met it.
+                let world_from_c1 = (self.world.colliders.get(pair.collider1))
+                    .map(|c1| convert::to_isometry(c1.position()));
+                for m in pair.manifolds() {
+                    for p in &m.points {
+                        let Some(w1) = world_from_c1 else { continue };
+                        let world = w1 * convert::to_point3(p.local_p1);
+                        let local = world_from_collider.inverse() * world;
+                        out += &format!(
+                            "\n  at world ({:.3}, {:.3}, {:.3}), collider frame ({:.3}, {:.3}, {:.3}), {:.1} mm apart",
+                            world.x,
+                            world.y,
+                            world.z,
+                            local.x,
+                            local.y,
+                            local.z,
+                            1e3 * p.dist
+                        );
+                    }
+                }
+                out += "\n";
             }
         }
         out

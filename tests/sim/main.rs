@@ -8,6 +8,7 @@ mod common;
 mod bad_scene_input_errors;
 mod object_assets_match_design;
 mod object_set_refuses_folders_and_splits_that_do_not_match;
+mod sim_collision_needs_a_touch;
 mod sim_determinism;
 mod sim_grasp_bad_input;
 mod sim_grip_fails_where_friction_cannot_hold;
