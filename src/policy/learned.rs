@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 
 use super::exploration::Exploration;
 use super::failure_memory::FailureMemory;
+use super::surface_centring::centred_on_surface;
 use super::{Choice, Explanation, Policy, PolicyError, PolicyView};
 use crate::geometry::grasp::ImageGrasp;
 use crate::learning::model::Net;
@@ -41,6 +42,8 @@ pub struct LearnedPolicy {
     /// Scale the heat maps down around every failed attempt of the bin, in every rotation
     /// ([`FAILURE_DISCOUNT`]), so the objects not yet failed on come first.
     discount_failures: bool,
+    /// Move each pick onto the middle of the surface it lands on ([`centred_on_surface`], depth only).
+    centre_on_surface: bool,
     /// Self-supervised collection: grasps drawn from the heat maps instead of their argmax.
     exploration: Option<Exploration>,
     checkpoint: Option<PathBuf>,
@@ -61,6 +64,7 @@ impl LearnedPolicy {
             memory: None,
             check_clearance: false,
             discount_failures: false,
+            centre_on_surface: false,
             exploration: None,
             checkpoint,
         }
@@ -81,8 +85,18 @@ impl LearnedPolicy {
             false => self
                 .with_failure_memory()
                 .with_failure_discount()
-                .with_clearance_check(),
+                .with_clearance_check()
+                .with_surface_centring(),
         }
+    }
+
+    /// Moves each pick onto the middle of the surface under it before the clearance check, as a bin
+    /// picker refines a grasp on its point cloud: a heat map's peak on a box's edge has the pads
+    /// pinch a corner, which slips in the lift ([`centred_on_surface`], depth only).
+    pub fn with_surface_centring(mut self) -> Self {
+        // Temporary switch for paired benchmarks.
+        self.centre_on_surface = std::env::var_os("PICKMAP_NO_CENTRING").is_none();
+        self
     }
 
     /// Scales the heat maps down around every failed attempt of the bin, in all 8 rotations:
@@ -167,11 +181,26 @@ impl Policy for LearnedPolicy {
                     (view.observation.world_grasp(view.camera, g).ok())
                         .and_then(|w| Task::grasp(view.sim, &w).ok())
                 };
+                // The pick moved onto the middle of its surface, unless that is a grasp already
+                // tried (then the heat map's own pick, which the suppression has passed over).
+                let centre_on_surface = self.centre_on_surface;
+                let executed = |g: &ImageGrasp| {
+                    let gripper = &view.sim.workcell().gripper_geometry;
+                    (centre_on_surface)
+                        .then(|| centred_on_surface(view.observation, view.camera, g, gripper))
+                        .flatten()
+                        .filter(|c| !past.iter().any(|p| same_grasp(p, c)))
+                        .unwrap_or(*g)
+                };
                 let mut planned = None;
+                let mut chosen = maps.grasp;
                 let mut rejected = Vec::new();
                 if self.check_clearance {
                     rejected = maps.pick_executable(&past, MAX_BLOCKED_PICKS, |g| {
-                        planned = clear_in_depth(view, g).then(|| plan(g)).flatten();
+                        chosen = executed(g);
+                        planned = clear_in_depth(view, &chosen)
+                            .then(|| plan(&chosen))
+                            .flatten();
                         planned.is_some()
                     });
                 }
@@ -184,7 +213,8 @@ impl Policy for LearnedPolicy {
                         maps.pick(&past); // back to the argmax the blocked picks were passed over from
                     }
                     rejected = maps.pick_executable(&past, MAX_SKIPPED_PICKS, |g| {
-                        planned = plan(g);
+                        chosen = executed(g);
+                        planned = plan(&chosen);
                         planned.is_some()
                     });
                 }
@@ -192,10 +222,10 @@ impl Policy for LearnedPolicy {
                     tracing::debug!(?rejected, "passed over picks the arm cannot make");
                 }
                 if let Some(memory) = &mut self.memory {
-                    memory.chose(maps.grasp, view.history, view.observation);
+                    memory.chose(chosen, view.history, view.observation);
                 }
                 Choice {
-                    grasp: maps.grasp,
+                    grasp: chosen,
                     score: Some(maps.affordance),
                     target_mask: None,
                     skipped_picks: rejected.len(),
@@ -214,6 +244,11 @@ impl Policy for LearnedPolicy {
         };
         Ok(Some(choice))
     }
+}
+
+/// Whether two grasps are the same pick: the same pixel (within half a pixel) and rotation.
+fn same_grasp(a: &ImageGrasp, b: &ImageGrasp) -> bool {
+    (a.x - b.x).hypot(a.y - b.y) <= 0.5 && a.nearest_bin() == b.nearest_bin()
 }
 
 /// Whether the gripper coming down on `grasp` clears what the depth image shows.

@@ -8,6 +8,7 @@ mod oracle;
 pub mod oracle_planner;
 mod random;
 mod spec;
+mod surface_centring;
 
 use image::RgbImage;
 
