@@ -94,8 +94,7 @@ impl LearnedPolicy {
     /// picker refines a grasp on its point cloud: a heat map's peak on a box's edge has the pads
     /// pinch a corner, which slips in the lift ([`centred_on_surface`], depth only).
     pub fn with_surface_centring(mut self) -> Self {
-        // Temporary switch for paired benchmarks.
-        self.centre_on_surface = std::env::var_os("PICKMAP_NO_CENTRING").is_none();
+        self.centre_on_surface = true;
         self
     }
 
