@@ -1,7 +1,7 @@
 //! A trained network as a policy, with the rules a bin picker needs on top of the argmax: failure
 //! suppression over the last attempts, no retry of a failed grasp on an unchanged scene and a
-//! discount around every failure of the bin (where enabled), and passing over picks the arm cannot
-//! make.
+//! discount around every failure of the bin (where enabled), each pick moved onto the middle of its
+//! surface, and passing over picks the arm cannot make or whose gripper would land on something.
 
 use std::path::{Path, PathBuf};
 

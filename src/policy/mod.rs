@@ -13,7 +13,7 @@ mod surface_centring;
 use image::RgbImage;
 
 pub use exploration::Exploration;
-pub use failure_memory::FailureMemory;
+pub use failure_memory::{FailureMemory, PATCH_RADIUS_PX, UNCHANGED_DEPTH_M};
 pub use learned::{LearnedPolicy, MAX_SKIPPED_PICKS};
 pub use oracle::OraclePolicy;
 pub use random::RandomPolicy;
