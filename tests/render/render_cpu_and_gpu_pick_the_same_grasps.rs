@@ -1,6 +1,6 @@
 //! The shipped improved model, fed observations from the CPU rasteriser and from the wgpu renderer,
-//! picks the same grasps in the 15 pick_training attempts (the homework's scenes, `eval` from the
-//! command line); at most one may differ. Skipped, with a notice, where there is no GPU adapter.
+//! picks the same grasps (angle, and pixel within half a pixel) in the 15 pick_training attempts
+//! (the homework's scenes, `eval` from the command line); at most one may differ. Skipped, with a notice, where there is no GPU adapter.
 
 use crate::common;
 
@@ -43,8 +43,16 @@ fn both_renderers_lead_to_the_same_grasps() {
     );
     assert_eq!(a.len(), 15);
     assert_eq!(b.len(), 15);
+    // The same grasp: the same angle and a pixel within half a pixel (a pick moved onto the middle
+    // of its surface is a centroid of world points, which depth a few 1e-7 m apart moves in its
+    // last digits).
+    let same = |g: &serde_json::Value, h: &serde_json::Value| {
+        let f = |v: &serde_json::Value, k: &str| v[k].as_f64().unwrap();
+        f(g, "angle_deg") == f(h, "angle_deg")
+            && (f(g, "x") - f(h, "x")).hypot(f(g, "y") - f(h, "y")) <= 0.5
+    };
     let differ: Vec<usize> = (0..15)
-        .filter(|&i| a[i]["image_grasp"] != b[i]["image_grasp"])
+        .filter(|&i| !same(&a[i]["image_grasp"], &b[i]["image_grasp"]))
         .collect();
     eprintln!(
         "{} of 15 grasps differ {differ:?}; successes gpu {} cpu {}",
