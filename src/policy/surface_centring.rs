@@ -8,6 +8,7 @@ use nalgebra::{Point3, Vector2};
 use crate::geometry::camera::Camera;
 use crate::geometry::grasp::ImageGrasp;
 use crate::geometry::observation::Observation;
+use crate::policy::oracle_planner::TOP_CENTROID_BAND_M;
 use crate::scene::GripperGeometry;
 use crate::scene::workcell::TOTE_FLOOR_TOP_M;
 
@@ -24,7 +25,7 @@ pub const MAX_SHIFT_M: f64 = 0.04;
 
 /// `grasp` moved onto the middle of the surface under it, with the same angle: across the closing
 /// line to the centroid of the surface between the open pads, then along it to the centroid of the
-/// surface in the pads' strip. The surface is the pixels connected to the pick's pixel in small
+/// surface's highest points in the pads' strip (within [`TOP_CENTROID_BAND_M`]). The surface is the pixels connected to the pick's pixel in small
 /// height steps ([`SURFACE_STEP_M`]) within the open fingers' reach plus the largest move. `None` when the pick has no
 /// depth or no surface to centre on (the floor); the same grasp when the move would be larger than
 /// [`MAX_SHIFT_M`] or would land off the surface.
@@ -58,10 +59,17 @@ pub fn centred_on_surface(
             .map(|&(_, across)| across)
             .collect(),
     )?;
+    // Along the closing line, the middle of the highest points in the pads' strip: a lying can's
+    // side facing away from the camera is hidden, so all of its visible points lie off its middle.
+    let strip: Vec<(f64, f64)> = (points.iter().zip(&offsets))
+        .filter(|(_, (_, across))| (across - across_m).abs() <= gripper.pad_width_m / 2.0)
+        .map(|(p, &(along, _))| (p.z, along))
+        .collect();
+    let top_z = strip.iter().map(|s| s.0).fold(f64::NEG_INFINITY, f64::max);
     let along_m = mean(
-        (offsets.iter())
-            .filter(|(_, across)| (across - across_m).abs() <= gripper.pad_width_m / 2.0)
-            .map(|&(along, _)| along)
+        (strip.iter())
+            .filter(|s| s.0 >= top_z - TOP_CENTROID_BAND_M)
+            .map(|s| s.1)
             .collect(),
     )
     .unwrap_or(0.0);
@@ -177,6 +185,31 @@ mod tests {
             );
             assert_eq!(moved.angle_deg, angle_deg);
         }
+    }
+
+    #[test]
+    fn a_lying_can_is_centred_on_its_crown_not_on_its_visible_side() {
+        let camera = Camera::homework_top_down();
+        // A can lying along image y (rows 44 to 84), its crown on column 64; the camera sees its
+        // flank down to column 61 on one side and only to column 66 on the other (heights in m).
+        let profile = [
+            (61, 0.072),
+            (62, 0.078),
+            (63, 0.0815),
+            (64, 0.082),
+            (65, 0.0815),
+            (66, 0.078),
+        ];
+        let boxes: Vec<ImageBox> = (profile.iter())
+            .map(|&(x, h)| ((x, x, 44, 84), h))
+            .collect();
+        let obs = scene(&camera, &boxes);
+        // Closing across the can (image x), picked a pixel off its crown.
+        let moved =
+            centred_on_surface(&obs, &camera, &ImageGrasp::new(63.0, 64.0, 0.0), &gripper())
+                .unwrap();
+        assert!((moved.x - 64.0).abs() <= 0.3, "{moved:?}");
+        assert!((moved.y - 64.0).abs() <= 0.6, "{moved:?}");
     }
 
     #[test]
