@@ -779,9 +779,7 @@ mod tests {
 
     /// The shipped gripper's dimensions, read from its URDF.
     fn gripper() -> GripperGeometry {
-        crate::scene::Workcell::load(&crate::scene::object_set::built_in_assets_dir())
-            .unwrap()
-            .gripper_geometry
+        GripperGeometry::shipped()
     }
 
     fn no_clearance() -> Search {

@@ -141,10 +141,9 @@ fn connected_surface(
 mod tests {
     use super::*;
 
+    /// The shipped gripper's dimensions, read from its URDF.
     fn gripper() -> GripperGeometry {
-        crate::scene::Workcell::load(&crate::scene::object_set::built_in_assets_dir())
-            .unwrap()
-            .gripper_geometry
+        GripperGeometry::shipped()
     }
 
     /// A box's pixels `(x0, x1, y0, y1)` (inclusive) and its height above the tote floor (m).

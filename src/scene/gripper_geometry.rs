@@ -115,6 +115,16 @@ impl GripperGeometry {
     }
 }
 
+#[cfg(test)]
+impl GripperGeometry {
+    /// The shipped gripper's dimensions, read from its URDF (for the planners' tests).
+    pub(crate) fn shipped() -> Self {
+        crate::scene::Workcell::load(&crate::scene::object_set::built_in_assets_dir())
+            .unwrap()
+            .gripper_geometry
+    }
+}
+
 /// Half the extent of `c`'s shape along `direction` (a unit vector of the link frame), from the
 /// shape's own bounds: exact for shapes whose axes lie along the link's.
 fn half_extent(c: &Collision, direction: &Vector3<f64>) -> f64 {

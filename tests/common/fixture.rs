@@ -1,5 +1,5 @@
-//! A tiny object set in the homework layout, written by the tests: a textured OBJ visual and a
-//! two-part convex-decomposition collision OBJ behind a `model.urdf`.
+//! Object sets written by the tests: a tiny one in the homework layout (a textured OBJ visual and a
+//! two-part convex-decomposition collision OBJ behind a `model.urdf`), and single primitive boxes.
 #![allow(dead_code)]
 
 use std::path::Path;
@@ -121,4 +121,28 @@ pub fn write_flat_labels_at(dir: &Path, n: u32, angle_deg: f64) {
 /// [`write_flat_labels_at`] with horizontal grasps.
 pub fn write_flat_labels(dir: &Path, n: u32) {
     write_flat_labels_at(dir, n, 0.0);
+}
+
+/// Writes `<dir>/<name>/model.urdf`: one box of `size_m` and `mass_kg` with friction `friction`.
+pub fn write_box_object(dir: &Path, name: &str, size_m: [f64; 3], mass_kg: f64, friction: f64) {
+    let [x, y, z] = size_m;
+    let i = |a: f64, b: f64| mass_kg * (a * a + b * b) / 12.0;
+    let urdf = format!(
+        r#"<?xml version="1.0"?>
+<robot name="model.urdf">
+  <link name="base_link">
+    <contact><lateral_friction value="{friction}"/><restitution value="0"/></contact>
+    <inertial><origin xyz="0 0 0"/><mass value="{mass_kg}"/>
+      <inertia ixx="{}" ixy="0" ixz="0" iyy="{}" iyz="0" izz="{}"/></inertial>
+    <visual><geometry><box size="{x} {y} {z}"/></geometry></visual>
+    <collision><geometry><box size="{x} {y} {z}"/></geometry></collision>
+  </link>
+</robot>
+"#,
+        i(y, z),
+        i(x, z),
+        i(x, y)
+    );
+    std::fs::create_dir_all(dir.join(name)).unwrap();
+    std::fs::write(dir.join(name).join("model.urdf"), urdf).unwrap();
 }

@@ -13,26 +13,6 @@ use pickmap::sim::task::FailureReason;
 /// Edge of the cube (m): wider than the 0.085 m jaw, so no grasp near it can lift it.
 const CUBE_M: f64 = 0.1;
 
-fn write_cube(dir: &std::path::Path) {
-    let (s, m) = (CUBE_M, 0.3);
-    let i = m * (2.0 * s * s) / 12.0;
-    let urdf = format!(
-        r#"<?xml version="1.0"?>
-<robot name="model.urdf">
-  <link name="base_link">
-    <contact><lateral_friction value="0.8"/><restitution value="0"/></contact>
-    <inertial><origin xyz="0 0 0"/><mass value="{m}"/>
-      <inertia ixx="{i}" ixy="0" ixz="0" iyy="{i}" iyz="0" izz="{i}"/></inertial>
-    <visual><geometry><box size="{s} {s} {s}"/></geometry></visual>
-    <collision><geometry><box size="{s} {s} {s}"/></geometry></collision>
-  </link>
-</robot>
-"#
-    );
-    std::fs::create_dir_all(dir.join("Cube")).unwrap();
-    std::fs::write(dir.join("Cube").join("model.urdf"), urdf).unwrap();
-}
-
 /// A grasp whose pads come down just beside the cube (2 mm clear of its side, along one of its
 /// horizontal edges) with the tool tip at `tip_z_m`; the palm's rail, 4 mm wider than the pads on
 /// each side, then overlaps the cube's top by 2 mm.
@@ -56,7 +36,7 @@ fn grasp_beside(sim: &Sim, gripper_pad_width_m: f64, tip_z_m: f64) -> WorldGrasp
 #[test]
 fn the_rail_passing_above_a_box_is_a_miss_and_landing_on_it_a_collision() {
     let dir = common::temp_dir("collision-touch");
-    write_cube(dir.path());
+    common::fixture::write_box_object(dir.path(), "Cube", [CUBE_M; 3], 0.3, 0.8);
     let workcell = Workcell::load(&common::assets()).unwrap();
     let g = workcell.gripper_geometry;
     assert!(

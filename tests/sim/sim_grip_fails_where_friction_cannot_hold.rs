@@ -13,30 +13,6 @@ use pickmap::scene::{ObjectSet, Workcell};
 use pickmap::sim::task::FailureReason;
 use pickmap::sim::{PhysicsParams, Sim};
 
-/// Writes `<dir>/<name>/model.urdf`: one box of `size_m` and `mass_kg` with friction `friction`.
-fn write_box(dir: &Path, name: &str, size_m: [f64; 3], mass_kg: f64, friction: f64) {
-    let [x, y, z] = size_m;
-    let i = |a: f64, b: f64| mass_kg * (a * a + b * b) / 12.0;
-    let urdf = format!(
-        r#"<?xml version="1.0"?>
-<robot name="model.urdf">
-  <link name="base_link">
-    <contact><lateral_friction value="{friction}"/><restitution value="0"/></contact>
-    <inertial><origin xyz="0 0 0"/><mass value="{mass_kg}"/>
-      <inertia ixx="{}" ixy="0" ixz="0" iyy="{}" iyz="0" izz="{}"/></inertial>
-    <visual><geometry><box size="{x} {y} {z}"/></geometry></visual>
-    <collision><geometry><box size="{x} {y} {z}"/></geometry></collision>
-  </link>
-</robot>
-"#,
-        i(y, z),
-        i(x, z),
-        i(x, y)
-    );
-    std::fs::create_dir_all(dir.join(name)).unwrap();
-    std::fs::write(dir.join(name).join("model.urdf"), urdf).unwrap();
-}
-
 /// A simulator whose pads have friction `pad_friction`, able to spawn `name` from `dir`.
 fn sim_for(dir: &Path, name: &str, pad_friction: f64) -> Sim {
     sim_with_physics(dir, name, pad_friction, PhysicsParams::default())
@@ -79,7 +55,7 @@ fn a_heavy_box_slips_out_of_slippery_pads_and_not_out_of_rubber_ones() {
     let dir = common::temp_dir("heavy-box");
     // 4 kg (39 N) between two pads squeezing with 100 N each: friction 0.1 carries about 20 N,
     // friction 1.0 about 200 N.
-    write_box(dir.path(), "HeavyBox", [0.05, 0.05, 0.05], 4.0, 0.1);
+    common::fixture::write_box_object(dir.path(), "HeavyBox", [0.05, 0.05, 0.05], 4.0, 0.1);
     let names = vec!["HeavyBox".to_string()];
 
     let mut rubber = sim_for(dir.path(), "HeavyBox", 1.0);
@@ -109,7 +85,7 @@ fn a_grip_force_set_at_run_time_decides_whether_a_heavy_box_is_carried() {
     let dir = common::temp_dir("weak-grip");
     // 2 kg (19.6 N) between rubber pads (friction 1.0 against the box's 0.8, combined with Max):
     // the shipped 100 N a pad carries about 200 N; 5 N a pad carries about 10 N, half the weight.
-    write_box(dir.path(), "HeavyBox", [0.05, 0.05, 0.05], 2.0, 0.8);
+    common::fixture::write_box_object(dir.path(), "HeavyBox", [0.05, 0.05, 0.05], 2.0, 0.8);
     let names = vec!["HeavyBox".to_string()];
     let weak = PhysicsParams::default()
         .with_overrides(&["grip_force_n=5"])
@@ -132,7 +108,7 @@ fn a_long_heavy_bar_turns_in_the_jaw_when_grasped_at_its_end() {
     let dir = common::temp_dir("heavy-bar");
     // 3 kg, 0.4 m long: held 0.16 m from its middle it pulls with about 4.7 N m about the closing
     // axis, more than the pads' torsional friction (about 1 x 200 N x 1 cm); held at the middle, none.
-    write_box(dir.path(), "HeavyBar", [0.4, 0.03, 0.03], 3.0, 0.8);
+    common::fixture::write_box_object(dir.path(), "HeavyBar", [0.4, 0.03, 0.03], 3.0, 0.8);
     let names = vec!["HeavyBar".to_string()];
     let mut sim = sim_for(dir.path(), "HeavyBar", 1.0);
 
@@ -158,7 +134,7 @@ fn a_long_heavy_bar_turns_in_the_jaw_when_grasped_at_its_end() {
 #[test]
 fn fingers_closing_on_nothing_hold_nothing() {
     let dir = common::temp_dir("nothing");
-    write_box(dir.path(), "SmallBox", [0.04, 0.04, 0.04], 0.1, 0.8);
+    common::fixture::write_box_object(dir.path(), "SmallBox", [0.04, 0.04, 0.04], 0.1, 0.8);
     let mut sim = sim_for(dir.path(), "SmallBox", 1.0);
     sim.reset(7, &["SmallBox".to_string()]).unwrap();
     let pose = sim.object_pose(&sim.objects()[0]);
