@@ -562,18 +562,18 @@ fn pad_contact_height_m(
 }
 
 /// Where the grasp sequence puts the tool tip for a grasp, in the world.
-struct GraspFrame {
+pub(crate) struct GraspFrame {
     /// The surface point under the grasp pixel.
-    surface: nalgebra::Point3<f64>,
+    pub(crate) surface: nalgebra::Point3<f64>,
     /// The closing direction and its normal, in the floor plane.
-    closing: nalgebra::Vector2<f64>,
-    normal: nalgebra::Vector2<f64>,
+    pub(crate) closing: nalgebra::Vector2<f64>,
+    pub(crate) normal: nalgebra::Vector2<f64>,
     /// The tool tip's height (the homework height rule, then the floor guard).
     tip_z_m: f64,
 }
 
 impl GraspFrame {
-    fn new(
+    pub(crate) fn new(
         camera: &Camera,
         pixel: (f64, f64),
         angle_deg: f64,
@@ -682,7 +682,7 @@ pub fn centred_in_world(
 }
 
 /// Of `(height, value)` pairs, the values of those within [`TOP_CENTROID_BAND_M`] of the highest.
-fn crown(points: impl Iterator<Item = (f64, f64)> + Clone) -> Vec<f64> {
+pub(crate) fn crown(points: impl Iterator<Item = (f64, f64)> + Clone) -> Vec<f64> {
     let top_z = points
         .clone()
         .map(|p| p.0)

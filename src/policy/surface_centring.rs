@@ -5,10 +5,11 @@ use std::collections::VecDeque;
 
 use nalgebra::{Point3, Vector2};
 
+use super::oracle_planner::{GraspFrame, crown};
+
 use crate::geometry::camera::Camera;
 use crate::geometry::grasp::ImageGrasp;
 use crate::geometry::observation::Observation;
-use crate::policy::oracle_planner::TOP_CENTROID_BAND_M;
 use crate::scene::GripperGeometry;
 use crate::scene::workcell::TOTE_FLOOR_TOP_M;
 
@@ -25,10 +26,11 @@ pub const MAX_SHIFT_M: f64 = 0.04;
 
 /// `grasp` moved onto the middle of the surface under it, with the same angle: across the closing
 /// line to the centroid of the surface between the open pads, then along it to the centroid of the
-/// surface's highest points in the pads' strip (within [`TOP_CENTROID_BAND_M`]). The surface is the pixels connected to the pick's pixel in small
-/// height steps ([`SURFACE_STEP_M`]) within the open fingers' reach plus the largest move. `None` when the pick has no
-/// depth or no surface to centre on (the floor); the same grasp when the move would be larger than
-/// [`MAX_SHIFT_M`] or would land off the surface.
+/// surface's highest points in the pads' strip (the oracle's crown, within
+/// [`super::oracle_planner::TOP_CENTROID_BAND_M`]). The surface is the pixels connected to the
+/// pick's pixel in small height steps ([`SURFACE_STEP_M`]) within the open fingers' reach plus the
+/// largest move. `None` when the pick has no depth or no surface to centre on (the floor); the same
+/// grasp when the move would be larger than [`MAX_SHIFT_M`] or would land off the surface.
 pub fn centred_on_surface(
     obs: &Observation,
     camera: &Camera,
@@ -37,13 +39,21 @@ pub fn centred_on_surface(
 ) -> Option<ImageGrasp> {
     let (x0, y0) = (grasp.x.round() as i64, grasp.y.round() as i64);
     let depth_m = obs.depth_at(x0, y0).ok()? as f64;
-    let surface = camera.pixel_to_world(grasp.x, grasp.y, depth_m).ok()?;
+    let GraspFrame {
+        surface,
+        closing,
+        normal,
+        ..
+    } = GraspFrame::new(
+        camera,
+        (grasp.x, grasp.y),
+        grasp.angle_deg,
+        depth_m,
+        gripper,
+    )?;
     if surface.z < TOTE_FLOOR_TOP_M + FLOOR_BAND_M {
         return None;
     }
-    let yaw_rad = (camera.image_grasp_to_world(grasp, depth_m).ok()?).yaw_rad;
-    let closing = Vector2::new(yaw_rad.cos(), yaw_rad.sin());
-    let normal = Vector2::new(-closing.y, closing.x);
     // Far enough to see the far side of a top the move may centre on.
     let reach_m = gripper.finger_outer_m + MAX_SHIFT_M;
     let points = connected_surface(obs, camera, (x0, y0), &surface, reach_m);
@@ -61,18 +71,10 @@ pub fn centred_on_surface(
     )?;
     // Along the closing line, the middle of the highest points in the pads' strip: a lying can's
     // side facing away from the camera is hidden, so all of its visible points lie off its middle.
-    let strip: Vec<(f64, f64)> = (points.iter().zip(&offsets))
+    let strip = (points.iter().zip(&offsets))
         .filter(|(_, (_, across))| (across - across_m).abs() <= gripper.pad_width_m / 2.0)
-        .map(|(p, &(along, _))| (p.z, along))
-        .collect();
-    let top_z = strip.iter().map(|s| s.0).fold(f64::NEG_INFINITY, f64::max);
-    let along_m = mean(
-        (strip.iter())
-            .filter(|s| s.0 >= top_z - TOP_CENTROID_BAND_M)
-            .map(|s| s.1)
-            .collect(),
-    )
-    .unwrap_or(0.0);
+        .map(|(p, &(along, _))| (p.z, along));
+    let along_m = mean(crown(strip)).unwrap_or(0.0);
     let unchanged = Some(*grasp);
     if across_m.abs() > MAX_SHIFT_M || along_m.abs() > MAX_SHIFT_M {
         return unchanged;
