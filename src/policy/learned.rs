@@ -1,13 +1,14 @@
 //! A trained network as a policy, with the rules a bin picker needs on top of the argmax: failure
 //! suppression over the last attempts, no retry of a failed grasp on an unchanged scene and a
-//! discount around every failure of the bin (where enabled), each pick moved onto the middle of its
-//! surface, and passing over picks the arm cannot make or whose gripper would land on something.
+//! discount around every failure of the bin and over its surface (where enabled), each pick moved
+//! onto the middle of its surface, and passing over picks on nothing, picks the arm cannot make and
+//! picks whose gripper would land on something.
 
 use std::path::{Path, PathBuf};
 
 use super::exploration::Exploration;
 use super::failure_memory::FailureMemory;
-use super::surface_centring::centred_on_surface;
+use super::surface_centring::{centred_on_surface, lands_on_an_object, surface_under};
 use super::{Choice, Explanation, Policy, PolicyError, PolicyView};
 use crate::geometry::grasp::ImageGrasp;
 use crate::learning::model::Net;
@@ -27,6 +28,12 @@ pub const FAILURE_DISCOUNT: f32 = 0.8;
 /// Spread of the failure discount (px): the homework suppression's.
 pub const FAILURE_DISCOUNT_SIGMA_PX: f64 = crate::learning::model::predict::SUPPRESSION_SIGMA_PX;
 
+/// What the heat maps keep over the surface under a failed grasp of the bin, per failure (one value
+/// tried on the 30 validation bins: all four training seeds left fewer, by 0.07 to 0.63).
+pub const FAILED_SURFACE_FACTOR: f32 = 0.3;
+/// How far from a failed grasp its surface is discounted (m): an object's top, not a pile's.
+pub const FAILED_SURFACE_REACH_M: f64 = 0.08;
+
 /// A network of either kind.
 pub struct LearnedPolicy {
     net: Net,
@@ -39,11 +46,15 @@ pub struct LearnedPolicy {
     /// Pass over picks whose descending gripper would land on something the depth image shows
     /// ([`crate::policy::oracle_planner::clear_of_gripper`], depth only).
     check_clearance: bool,
-    /// Scale the heat maps down around every failed attempt of the bin, in every rotation
-    /// ([`FAILURE_DISCOUNT`]), so the objects not yet failed on come first.
+    /// Scale the heat maps down around every failed attempt of the bin and over the surface under
+    /// it, in every rotation ([`FAILURE_DISCOUNT`], [`FAILED_SURFACE_FACTOR`]), so the objects not
+    /// yet failed on come first.
     discount_failures: bool,
     /// Move each pick onto the middle of the surface it lands on ([`centred_on_surface`], depth only).
     centre_on_surface: bool,
+    /// Pass over picks whose pixel shows nothing to hold: the bare tote floor, or anything outside
+    /// tote 1's walls ([`lands_on_an_object`], depth only).
+    require_object: bool,
     /// Self-supervised collection: grasps drawn from the heat maps instead of their argmax.
     exploration: Option<Exploration>,
     checkpoint: Option<PathBuf>,
@@ -65,6 +76,7 @@ impl LearnedPolicy {
             check_clearance: false,
             discount_failures: false,
             centre_on_surface: false,
+            require_object: false,
             exploration: None,
             checkpoint,
         }
@@ -86,8 +98,18 @@ impl LearnedPolicy {
                 .with_failure_memory()
                 .with_failure_discount()
                 .with_clearance_check()
-                .with_surface_centring(),
+                .with_surface_centring()
+                .with_object_required(),
         }
+    }
+
+    /// Passes over picks whose pixel shows nothing to hold ([`lands_on_an_object`]): once a
+    /// network rates the objects left below its background (after failures on them, or on a pile
+    /// it never saw), its argmax lands on the bare floor or the image's corners outside the tote,
+    /// and the jaw closes on nothing, attempt after attempt, while objects remain.
+    pub fn with_object_required(mut self) -> Self {
+        self.require_object = true;
+        self
     }
 
     /// Moves each pick onto the middle of the surface under it before the clearance check, as a bin
@@ -98,11 +120,12 @@ impl LearnedPolicy {
         self
     }
 
-    /// Scales the heat maps down around every failed attempt of the bin, in all 8 rotations:
-    /// without it a network that fails on an object it cannot lift (a can wider than the jaw) turns
-    /// to the next rotation or the next pixel of the same object, attempt after attempt. The maps are
-    /// scaled, not shifted: after one failure an object still rates above the empty floor; after
-    /// several it can sink to the floor's level, when the picks land anywhere.
+    /// Scales the heat maps down around every failed attempt of the bin, in all 8 rotations, and over
+    /// the whole surface under it in the current depth image ([`FAILED_SURFACE_FACTOR`]): without it
+    /// a network that fails on an object it cannot lift (a can wider than the jaw) turns to the next
+    /// rotation or the next pixel of the same object, attempt after attempt. The maps are scaled, not
+    /// shifted, so a failed object still comes before nothing; with [`Self::with_object_required`]
+    /// the picks never sink to the bare floor.
     pub fn with_failure_discount(mut self) -> Self {
         self.discount_failures = true;
         self
@@ -167,6 +190,7 @@ impl Policy for LearnedPolicy {
                         .map(|r| r.image_grasp)
                         .collect();
                     maps.discount_around(&failures, FAILURE_DISCOUNT, FAILURE_DISCOUNT_SIGMA_PX);
+                    maps.scale_by_image(&failed_surfaces_factor(view, &failures));
                     maps.pick(&past);
                 }
                 if let Some(exploration) = &mut self.exploration {
@@ -183,6 +207,10 @@ impl Policy for LearnedPolicy {
                 // The pick moved onto the middle of its surface, unless that is a grasp already
                 // tried (then the heat map's own pick, which the suppression has passed over).
                 let centre_on_surface = self.centre_on_surface;
+                let require_object = self.require_object;
+                let on_object = |g: &ImageGrasp| {
+                    !require_object || lands_on_an_object(view.observation, view.camera, g)
+                };
                 let executed = |g: &ImageGrasp| {
                     let gripper = &view.sim.workcell().gripper_geometry;
                     (centre_on_surface)
@@ -197,7 +225,7 @@ impl Policy for LearnedPolicy {
                 if self.check_clearance {
                     rejected = maps.pick_executable(&past, MAX_BLOCKED_PICKS, |g| {
                         chosen = executed(g);
-                        planned = clear_in_depth(view, &chosen)
+                        planned = (on_object(&chosen) && clear_in_depth(view, &chosen))
                             .then(|| plan(&chosen))
                             .flatten();
                         planned.is_some()
@@ -213,7 +241,7 @@ impl Policy for LearnedPolicy {
                     }
                     rejected = maps.pick_executable(&past, MAX_SKIPPED_PICKS, |g| {
                         chosen = executed(g);
-                        planned = plan(&chosen);
+                        planned = on_object(&chosen).then(|| plan(&chosen)).flatten();
                         planned.is_some()
                     });
                 }
@@ -243,6 +271,20 @@ impl Policy for LearnedPolicy {
         };
         Ok(Some(choice))
     }
+}
+
+/// An image-frame factor map: [`FAILED_SURFACE_FACTOR`] over the surface under each failed grasp
+/// in the current depth image, compounding where failures share a surface.
+fn failed_surfaces_factor(view: &PolicyView, failures: &[ImageGrasp]) -> Vec<f32> {
+    let obs = view.observation;
+    let mut factor = vec![1.0f32; (obs.width * obs.height) as usize];
+    for g in failures {
+        let pixel = (g.x.round() as i64, g.y.round() as i64);
+        for (x, y) in surface_under(obs, view.camera, pixel, FAILED_SURFACE_REACH_M) {
+            factor[(y * obs.width as i64 + x) as usize] *= FAILED_SURFACE_FACTOR;
+        }
+    }
+    factor
 }
 
 /// Whether two grasps are the same pick: the same pixel (within half a pixel) and rotation.

@@ -11,7 +11,7 @@ use crate::geometry::camera::Camera;
 use crate::geometry::grasp::ImageGrasp;
 use crate::geometry::observation::Observation;
 use crate::scene::GripperGeometry;
-use crate::scene::workcell::TOTE_FLOOR_TOP_M;
+use crate::scene::workcell::{TOTE_FLOOR_TOP_M, TOTE_OUTER_SIZE_M, TOTE_WALL_M, Tote};
 
 /// Neighbouring pixels lie on one surface when their heights differ by at most this (m): a box's
 /// top or a can's crown is continuous, the drop to a neighbour or the floor is not.
@@ -20,6 +20,9 @@ pub const SURFACE_STEP_M: f64 = 0.006;
 pub const FLOOR_BAND_M: f64 = 0.004;
 /// The surface the pads close round: at most this far below the pick's own surface (m).
 pub const SURFACE_DEPTH_M: f64 = 0.02;
+/// Points this close to tote 1's inner walls (m) are the walls' faces as the camera sees them near
+/// the rim, not an object.
+pub const WALL_BAND_M: f64 = 0.01;
 /// Largest move across the closing line and along it (m): off a box's edge onto its middle, too
 /// little to walk onto another object.
 pub const MAX_SHIFT_M: f64 = 0.04;
@@ -97,6 +100,43 @@ pub fn centred_on_surface(
     if on_surface { Some(moved) } else { unchanged }
 }
 
+/// Whether `grasp`'s pixel shows something to hold: a point at least [`FLOOR_BAND_M`] above tote 1's
+/// floor and at least [`WALL_BAND_M`] inside its walls, not the bare floor, a wall or what lies
+/// outside the tote (depth only; the tote's place is a fact of the workcell, like the camera's).
+pub fn lands_on_an_object(obs: &Observation, camera: &Camera, grasp: &ImageGrasp) -> bool {
+    let (x, y) = (grasp.x.round() as i64, grasp.y.round() as i64);
+    let centre = Tote::One.centre();
+    let inside =
+        |offset_m: f64, outer_m: f64| offset_m.abs() <= outer_m / 2.0 - TOTE_WALL_M - WALL_BAND_M;
+    (obs.depth_at(x, y).ok())
+        .and_then(|d| camera.pixel_to_world(grasp.x, grasp.y, d as f64).ok())
+        .is_some_and(|p| {
+            inside(p.x - centre.x, TOTE_OUTER_SIZE_M[0])
+                && inside(p.y - centre.y, TOTE_OUTER_SIZE_M[1])
+                && p.z >= TOTE_FLOOR_TOP_M + FLOOR_BAND_M
+        })
+}
+
+/// The pixels (`(x, y)`) of the surface under `pixel` in `obs`: connected to it in small height
+/// steps ([`SURFACE_STEP_M`]), above the floor band, at most [`SURFACE_DEPTH_M`] below its point and
+/// within `reach_m` of it. Empty when the pixel has no depth or shows the floor.
+pub fn surface_under(
+    obs: &Observation,
+    camera: &Camera,
+    pixel: (i64, i64),
+    reach_m: f64,
+) -> Vec<(i64, i64)> {
+    let Some(surface) = (obs.depth_at(pixel.0, pixel.1).ok())
+        .and_then(|d| (camera.pixel_to_world(pixel.0 as f64, pixel.1 as f64, d as f64)).ok())
+    else {
+        return Vec::new();
+    };
+    connected(obs, camera, pixel, &surface, reach_m)
+        .into_iter()
+        .map(|(px, _)| px)
+        .collect()
+}
+
 /// World points of the pixels connected to `start` (4-neighbours) in height steps of at most
 /// [`SURFACE_STEP_M`], above the floor band, at most [`SURFACE_DEPTH_M`] below `surface` and within
 /// `reach_m` of it in the floor plane.
@@ -107,6 +147,19 @@ fn connected_surface(
     surface: &Point3<f64>,
     reach_m: f64,
 ) -> Vec<Point3<f64>> {
+    (connected(obs, camera, start, surface, reach_m).into_iter())
+        .map(|(_, p)| p)
+        .collect()
+}
+
+/// [`connected_surface`]'s pixels with their world points.
+fn connected(
+    obs: &Observation,
+    camera: &Camera,
+    start: (i64, i64),
+    surface: &Point3<f64>,
+    reach_m: f64,
+) -> Vec<((i64, i64), Point3<f64>)> {
     let (w, h) = (obs.width as i64, obs.height as i64);
     let point_at = |x: i64, y: i64| {
         let d = obs.depth_at(x, y).ok()? as f64;
@@ -123,7 +176,7 @@ fn connected_surface(
     seen[(start.1 * w + start.0) as usize] = true;
     let mut queue = VecDeque::from([(start, first)]);
     while let Some(((x, y), p)) = queue.pop_front() {
-        out.push(p);
+        out.push(((x, y), p));
         for (nx, ny) in [(x + 1, y), (x - 1, y), (x, y + 1), (x, y - 1)] {
             if nx < 0 || ny < 0 || nx >= w || ny >= h || seen[(ny * w + nx) as usize] {
                 continue;
@@ -170,6 +223,26 @@ mod tests {
             depth_m,
             mask: vec![0; 128 * 128],
         }
+    }
+
+    #[test]
+    fn only_a_pixel_on_an_object_inside_the_walls_lands_on_an_object() {
+        let camera = Camera::homework_top_down();
+        // A box 3 cm tall in the middle, and at pixel (0, 64) a point 0.19 m above the floor: at
+        // depth 0.505 m it lies 0.424 m to the side (world -y), on the inner face of the wall just
+        // under the rim (the walls stand 0.425 m from the tote's middle).
+        let mut obs = scene(&camera, &[((60, 68, 60, 68), 0.03)]);
+        let eye_z = camera.world_from_camera.translation.z;
+        obs.depth_m[64 * 128] = (eye_z - TOTE_FLOOR_TOP_M - 0.19) as f32;
+        let wall = camera
+            .pixel_to_world(0.0, 64.0, obs.depth_m[64 * 128] as f64)
+            .unwrap();
+        assert!(wall.y < -0.42 && wall.y > -0.425, "{wall}");
+        let lands = |x, y| lands_on_an_object(&obs, &camera, &ImageGrasp::new(x, y, 0.0));
+        assert!(lands(64.0, 64.0));
+        assert!(!lands(30.0, 64.0), "the bare floor");
+        assert!(!lands(0.0, 64.0), "the wall's face");
+        assert!(!lands(0.0, 0.0), "outside the tote");
     }
 
     #[test]

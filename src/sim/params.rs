@@ -74,6 +74,13 @@ pub struct PhysicsParams {
     pub linear_speed_m_s: f64,
     /// Acceleration of the straight tool moves (m/s^2).
     pub linear_acceleration_m_s2: f64,
+    /// The lift moves the hand this far (m, at most) toward the middle of tote 1 in the floor plane,
+    /// after its first [`Self::lift_straight_m`] straight up, so an object that slips or swings out
+    /// of the jaw above the rim falls back into the tote instead of over its wall (0: straight up;
+    /// 0.1 halved the oracle's lost objects over 210 bins and left as many in tote 1).
+    pub lift_inward_m: f64,
+    /// How far the lift rises straight up before it moves inward (m): clear of the neighbours.
+    pub lift_straight_m: f64,
     /// The descent stops where the hand presses objects down harder than this (N), as the UR5's
     /// force limit stops the arm: a kinematic arm would otherwise drive an object into the floor.
     pub descent_force_limit_n: f64,
@@ -118,6 +125,8 @@ impl Default for PhysicsParams {
             carry_acceleration_rad_s2: 1.5,
             linear_speed_m_s: 1.0,
             linear_acceleration_m_s2: 4.0,
+            lift_inward_m: 0.1,
+            lift_straight_m: 0.1,
             descent_force_limit_n: 150.0,
             object_angular_damping_per_s: 2.0,
             rest_linear_m_s: 0.01,
@@ -308,7 +317,7 @@ mod tests {
 
     #[test]
     fn every_field_has_a_key_and_defaults_override_nothing() {
-        assert_eq!(PhysicsParams::keys().len(), 31);
+        assert_eq!(PhysicsParams::keys().len(), 33);
         assert!(PhysicsParams::default().overrides().is_empty());
     }
 }

@@ -114,6 +114,22 @@ pub fn flange_for_tool_tip(
     )
 }
 
+/// The lift's move toward the middle of tote 1 from above `tip` (world, floor plane): at most
+/// `max_m`, never past the middle; none for a grasp outside tote 1.
+fn inward_shift(tip: &nalgebra::Point3<f64>, max_m: f64) -> Vector3<f64> {
+    if max_m <= 0.0 || !Tote::One.is_over(tip) {
+        return Vector3::zeros();
+    }
+    let c = Tote::One.centre();
+    let to_middle = Vector3::new(c.x - tip.x, c.y - tip.y, 0.0);
+    let d = to_middle.norm();
+    if d < 1e-9 {
+        Vector3::zeros()
+    } else {
+        to_middle * (max_m.min(d) / d)
+    }
+}
+
 fn solve(world_from_flange: &Isometry3<f64>, seed: &[f64; 6]) -> Result<[f64; 6], Unreachable> {
     ur5::inverse_kinematics(
         &(ur5::world_from_base().inverse() * world_from_flange),
@@ -193,7 +209,22 @@ impl Task {
                 max_s: 1.2,
             },
         ));
-        segments.push_back((Phase::Lift, Segment::line(at_grasp, above, physics)));
+        let inward = inward_shift(&tip, physics.lift_inward_m);
+        let straight_m = physics.lift_straight_m.clamp(0.0, APPROACH_HEIGHT_M);
+        if inward.norm() > 0.0 && straight_m < APPROACH_HEIGHT_M {
+            let lift_top = Isometry3::from_parts(
+                Translation3::from(above.translation.vector + inward),
+                above.rotation,
+            );
+            let risen = Isometry3::from_parts(
+                Translation3::from(at_grasp.translation.vector + Vector3::z() * straight_m),
+                at_grasp.rotation,
+            );
+            segments.push_back((Phase::Lift, Segment::line(at_grasp, risen, physics)));
+            segments.push_back((Phase::Lift, Segment::line(risen, lift_top, physics)));
+        } else {
+            segments.push_back((Phase::Lift, Segment::line(at_grasp, above, physics)));
+        }
         // The return home is planned when the lift ends (its start is wherever the arm is then).
         Ok(Self::new(Kind::Grasp, segments, sim))
     }
@@ -339,7 +370,7 @@ impl Task {
             match phase {
                 Phase::Open => self.held_after_open = sim.object_between_pads(),
                 Phase::Close => self.held_after_close = sim.object_between_pads(),
-                Phase::Lift => {
+                Phase::Lift if !matches!(self.segments.front(), Some((Phase::Lift, _))) => {
                     // Something between the pads goes home at the carry's speed: the empty
                     // swing's 3 rad/s shook loose and threw objects the lift had held.
                     let physics = sim.physics();
@@ -382,6 +413,7 @@ impl Task {
                 && let Segment::Line { to, .. } = segment
             {
                 *segment = Segment::line(here, *to, sim.physics());
+                break; // a lift in two parts: only the first starts here
             }
         }
     }
@@ -525,5 +557,33 @@ impl Sim {
             TaskResult::Place(p) => p,
             TaskResult::Grasp(_) => unreachable!("a place task ends with a place outcome"),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Point3;
+
+    #[test]
+    fn the_lift_moves_toward_the_middle_of_tote_1_and_never_past_it() {
+        // Tote 1's middle is (0.5, 0): from (0.5, 0.3) the move is 0.1 m toward -y.
+        let s = inward_shift(&Point3::new(0.5, 0.3, 0.05), 0.1);
+        assert!((s - Vector3::new(0.0, -0.1, 0.0)).norm() < 1e-12, "{s}");
+        // From (0.3, -0.15), 0.25 m off the middle along (0.8, 0.6): 0.1 m along it.
+        let s = inward_shift(&Point3::new(0.3, -0.15, 0.05), 0.1);
+        assert!((s - Vector3::new(0.08, 0.06, 0.0)).norm() < 1e-12, "{s}");
+        // 3 cm from the middle: only the 3 cm, not past it.
+        let s = inward_shift(&Point3::new(0.53, 0.0, 0.05), 0.1);
+        assert!((s - Vector3::new(-0.03, 0.0, 0.0)).norm() < 1e-12, "{s}");
+        // Over tote 2, or turned off: straight up.
+        assert_eq!(
+            inward_shift(&Point3::new(-0.5, 0.3, 0.05), 0.1),
+            Vector3::zeros()
+        );
+        assert_eq!(
+            inward_shift(&Point3::new(0.5, 0.3, 0.05), 0.0),
+            Vector3::zeros()
+        );
     }
 }

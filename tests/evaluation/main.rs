@@ -13,3 +13,4 @@ mod eval_seeds_summarises_bins;
 mod homework_layout_object_set;
 mod label_resume_checks_images_and_cleans_temporaries;
 mod learned_policy_never_repeats_a_failure;
+mod learned_policy_picks_on_objects;

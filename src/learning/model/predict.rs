@@ -125,6 +125,23 @@ impl AffordancePrediction {
         }
     }
 
+    /// Scales every heat map by `factor`, an image-frame map (row-major, the input's size): each
+    /// rotation's pixel takes the factor of the image pixel it came from. Call [`Self::pick`]
+    /// afterwards.
+    pub fn scale_by_image(&mut self, factor: &[f32]) {
+        let (w, h) = (self.width, self.height);
+        for (k, map) in self.heatmaps.iter_mut().enumerate() {
+            for (i, v) in map.iter_mut().enumerate() {
+                let q = ((i as u32 % w) as f64, (i as u32 / w) as f64);
+                let (x, y) = rotate_point(q, bin_angle_deg(k), w, h);
+                let (x, y) = (x.round(), y.round());
+                if x >= 0.0 && y >= 0.0 && x < w as f64 && y < h as f64 {
+                    *v *= factor[y as usize * w as usize + x as usize];
+                }
+            }
+        }
+    }
+
     /// Sets the grasp to the argmax of the heat maps with `suppressed` grasps suppressed (see
     /// [`pick_from_heatmaps`]).
     pub fn pick(&mut self, suppressed: &[ImageGrasp]) {
@@ -346,6 +363,32 @@ mod tests {
         assert_eq!((p.grasp.x, p.grasp.y, p.affordance), (100.0, 90.0, 0.5));
         // A probability stays a probability: the discounted map is nowhere negative.
         assert!(p.heatmaps.iter().flatten().all(|&v| v >= 0.0));
+    }
+
+    #[test]
+    fn an_image_factor_scales_each_rotation_where_its_pixel_came_from() {
+        let mut p = two_peak_prediction();
+        // Rotation 2 (45 degrees) rates image pixel (96, 64) highest, at its place in that frame.
+        let (w, h) = (p.width, p.height);
+        let r = rotate_point((96.0, 64.0), -45.0, w, h);
+        p.heatmaps[2][(r.1.round() as u32 * w + r.0.round() as u32) as usize] = 0.95;
+        p.pick(&[]);
+        assert_eq!(p.bin, 2);
+        assert!((p.grasp.x - 96.0).abs() < 1.0 && (p.grasp.y - 64.0).abs() < 1.0);
+        // An image-frame factor of 0.1 over a 5 x 5 block around (96, 64): rotation 2's peak sinks
+        // to 0.095, so bin 0's (20, 30) wins again; 1 elsewhere leaves every other value alone.
+        let mut factor = vec![1.0f32; (w * h) as usize];
+        for y in 62..=66 {
+            for x in 94..=98 {
+                factor[(y * w + x) as usize] = 0.1;
+            }
+        }
+        p.scale_by_image(&factor);
+        p.pick(&[]);
+        assert_eq!((p.bin, p.grasp.x, p.grasp.y), (0, 20.0, 30.0));
+        let top2 = p.heatmaps[2].iter().cloned().fold(0.0f32, f32::max);
+        assert!((top2 - 0.095).abs() < 1e-6, "{top2}");
+        assert_eq!(p.heatmaps[0][(90 * w + 100) as usize], 0.5);
     }
 
     #[test]
