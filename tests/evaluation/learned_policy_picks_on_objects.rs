@@ -30,8 +30,8 @@ fn every_pick_is_aimed_at_an_object() {
     let mut renderer = common::renderer();
     let spec = PolicySpec::parse("affordance_improved", std::path::Path::new("data")).unwrap();
     let mut policy = spec.build(0, 0).unwrap();
-    // Without the rule, 13 of this bin's 25 attempts went to the bare floor and the image's corners
-    // while five objects were left (the two cans among them stay to the end).
+    // Without the rule, 6 of this bin's 25 attempts go to the bare floor and the image's corners
+    // while objects are left (the two cans among them stay to the end).
     let bin = BinSpec {
         seed: 50_000_001,
         objects: &names,
