@@ -1,5 +1,5 @@
 //! A confirmed grasp in the label panel plays at 1x in real time: at 60 frames a second it takes as
-//! many frames as the grasp's simulated seconds, under the 4 s a grasp may take, and the next scene is in place
+//! many frames as the grasp's simulated seconds, under the 4.5 s a grasp may take, and the next scene is in place
 //! on the frame the grasp ends. Prints the measured times.
 
 use crate::common;
@@ -84,9 +84,10 @@ fn an_oracle_grasp_plays_in_real_time_and_the_next_scene_follows() {
         "played {played_s} s, simulated {} s",
         outcome.sim_time_s
     );
+    // 4 s until the lift paused 0.1 m up to move toward tote 1's middle (+0.24 s; this grasp 4.07 s).
     assert!(
-        played_s <= 4.0,
-        "a grasp may take at most 4 s: {played_s} s"
+        played_s <= 4.5,
+        "a grasp may take at most 4.5 s: {played_s} s"
     );
     assert!(
         slowest_frame_s < 1.0,
