@@ -41,3 +41,38 @@ pub fn oracle_world_grasp(
     .copied()?;
     Some((obs.world_grasp(&camera, &c.grasp).unwrap(), obs))
 }
+
+/// Runs the shipped `affordance_improved`, with its bin-picking rules, on a whole cluttered bin of
+/// all 15 shipped objects (25 attempts) from `seed`, reporting every attempt to `observer`.
+pub fn run_shipped_learned_bin(
+    seed: u64,
+    observer: &mut impl pickmap::evaluation::attempt::BinObserver<
+        pickmap::evaluation::attempt::AttemptError,
+    >,
+) {
+    use pickmap::evaluation::attempt::{BinSpec, run_bin};
+    let set = object_set();
+    let names = set.names.clone();
+    let refs: Vec<&str> = names.iter().map(String::as_str).collect();
+    let mut sim = sim_with(&refs);
+    let mut renderer = super::renderer();
+    let spec =
+        pickmap::policy::PolicySpec::parse("affordance_improved", std::path::Path::new("data"))
+            .unwrap();
+    let mut policy = spec.build(0, 0).unwrap();
+    let bin = BinSpec {
+        seed,
+        objects: &names,
+        attempts: 25,
+        visualisation_dir: None,
+    };
+    run_bin(
+        &mut sim,
+        &mut renderer,
+        &Camera::homework_top_down(),
+        policy.as_mut(),
+        &bin,
+        observer,
+    )
+    .unwrap();
+}

@@ -5,11 +5,10 @@
 
 use crate::common;
 
-use pickmap::evaluation::attempt::{Attempt, AttemptError, BinObserver, BinSpec, run_bin};
-use pickmap::geometry::camera::Camera;
+use pickmap::evaluation::attempt::{Attempt, AttemptError, BinObserver};
 use pickmap::geometry::grasp::ImageGrasp;
 use pickmap::geometry::observation::Observation;
-use pickmap::policy::{PATCH_RADIUS_PX, PolicySpec, UNCHANGED_DEPTH_M};
+use pickmap::policy::{PATCH_RADIUS_PX, UNCHANGED_DEPTH_M};
 use pickmap::sim::Sim;
 
 /// Keeps every attempt's grasp, outcome and the depth it was chosen on.
@@ -41,29 +40,8 @@ fn patch_moved(before: &Observation, after: &Observation, g: &ImageGrasp) -> boo
 
 #[test]
 fn no_failed_grasp_is_tried_again_on_an_unchanged_scene() {
-    let set = common::sim::object_set();
-    let names = set.names.clone();
-    let refs: Vec<&str> = names.iter().map(String::as_str).collect();
-    let mut sim = common::sim::sim_with(&refs);
-    let mut renderer = common::renderer();
-    let spec = PolicySpec::parse("affordance_improved", std::path::Path::new("data")).unwrap();
-    let mut policy = spec.build(0, 0).unwrap();
-    let bin = BinSpec {
-        seed: 40_000_002,
-        objects: &names,
-        attempts: 25,
-        visualisation_dir: None,
-    };
     let mut keep = Keep::default();
-    run_bin(
-        &mut sim,
-        &mut renderer,
-        &Camera::homework_top_down(),
-        policy.as_mut(),
-        &bin,
-        &mut keep,
-    )
-    .unwrap();
+    common::sim::run_shipped_learned_bin(40_000_002, &mut keep);
     let attempts = keep.0;
     let failures = attempts.iter().filter(|a| !a.1).count();
     assert!(
