@@ -138,7 +138,8 @@ fn solve(world_from_flange: &Isometry3<f64>, seed: &[f64; 6]) -> Result<[f64; 6]
 }
 
 impl Task {
-    /// Plans the homework grasp: open, above (+0.3 m), descend, close, lift (+0.3 m), home. Errors when
+    /// Plans the homework grasp: open, above (+0.3 m), descend, close, lift (+0.3 m; after its first
+    /// [`PhysicsParams::lift_straight_m`] also toward tote 1's middle), home. Errors when
     /// the approach or grasp pose has no joint solution.
     pub fn grasp(sim: &Sim, grasp: &WorldGrasp) -> Result<Self, Unreachable> {
         let physics = sim.physics();
