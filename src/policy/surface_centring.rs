@@ -11,7 +11,7 @@ use crate::geometry::camera::Camera;
 use crate::geometry::grasp::ImageGrasp;
 use crate::geometry::observation::Observation;
 use crate::scene::GripperGeometry;
-use crate::scene::workcell::{TOTE_FLOOR_TOP_M, TOTE_OUTER_SIZE_M, TOTE_WALL_M, Tote};
+use crate::scene::workcell::{TOTE_FLOOR_TOP_M, Tote};
 
 /// Neighbouring pixels lie on one surface when their heights differ by at most this (m): a box's
 /// top or a can's crown is continuous, the drop to a neighbour or the floor is not.
@@ -59,7 +59,10 @@ pub fn centred_on_surface(
     }
     // Far enough to see the far side of a top the move may centre on.
     let reach_m = gripper.finger_outer_m + MAX_SHIFT_M;
-    let points = connected_surface(obs, camera, (x0, y0), &surface, reach_m);
+    let points: Vec<Point3<f64>> = (connected_surface(obs, camera, (x0, y0), &surface, reach_m))
+        .into_iter()
+        .map(|(_, p)| p)
+        .collect();
     let offset = |p: &Point3<f64>| {
         let d = Vector2::new(p.x - surface.x, p.y - surface.y);
         (d.dot(&closing), d.dot(&normal))
@@ -105,15 +108,10 @@ pub fn centred_on_surface(
 /// outside the tote (depth only; the tote's place is a fact of the workcell, like the camera's).
 pub fn lands_on_an_object(obs: &Observation, camera: &Camera, grasp: &ImageGrasp) -> bool {
     let (x, y) = (grasp.x.round() as i64, grasp.y.round() as i64);
-    let centre = Tote::One.centre();
-    let inside =
-        |offset_m: f64, outer_m: f64| offset_m.abs() <= outer_m / 2.0 - TOTE_WALL_M - WALL_BAND_M;
     (obs.depth_at(x, y).ok())
         .and_then(|d| camera.pixel_to_world(grasp.x, grasp.y, d as f64).ok())
         .is_some_and(|p| {
-            inside(p.x - centre.x, TOTE_OUTER_SIZE_M[0])
-                && inside(p.y - centre.y, TOTE_OUTER_SIZE_M[1])
-                && p.z >= TOTE_FLOOR_TOP_M + FLOOR_BAND_M
+            Tote::One.is_over_inset(&p, WALL_BAND_M) && p.z >= TOTE_FLOOR_TOP_M + FLOOR_BAND_M
         })
 }
 
@@ -131,29 +129,15 @@ pub fn surface_under(
     else {
         return Vec::new();
     };
-    connected(obs, camera, pixel, &surface, reach_m)
-        .into_iter()
+    (connected_surface(obs, camera, pixel, &surface, reach_m).into_iter())
         .map(|(px, _)| px)
         .collect()
 }
 
-/// World points of the pixels connected to `start` (4-neighbours) in height steps of at most
-/// [`SURFACE_STEP_M`], above the floor band, at most [`SURFACE_DEPTH_M`] below `surface` and within
-/// `reach_m` of it in the floor plane.
+/// The pixels connected to `start` (4-neighbours) in height steps of at most [`SURFACE_STEP_M`],
+/// above the floor band, at most [`SURFACE_DEPTH_M`] below `surface` and within `reach_m` of it in
+/// the floor plane, each with its world point.
 fn connected_surface(
-    obs: &Observation,
-    camera: &Camera,
-    start: (i64, i64),
-    surface: &Point3<f64>,
-    reach_m: f64,
-) -> Vec<Point3<f64>> {
-    (connected(obs, camera, start, surface, reach_m).into_iter())
-        .map(|(_, p)| p)
-        .collect()
-}
-
-/// [`connected_surface`]'s pixels with their world points.
-fn connected(
     obs: &Observation,
     camera: &Camera,
     start: (i64, i64),

@@ -44,9 +44,14 @@ impl Tote {
 
     /// Whether `p` lies over the tote's inner footprint, at any height.
     pub fn is_over(self, p: &Point3<f64>) -> bool {
+        self.is_over_inset(p, 0.0)
+    }
+
+    /// Whether `p` lies over the tote's inner footprint shrunk by `inset_m` on every side.
+    pub fn is_over_inset(self, p: &Point3<f64>, inset_m: f64) -> bool {
         let c = self.centre();
-        (p.x - c.x).abs() <= TOTE_OUTER_SIZE_M[0] / 2.0 - TOTE_WALL_M
-            && (p.y - c.y).abs() <= TOTE_OUTER_SIZE_M[1] / 2.0 - TOTE_WALL_M
+        (p.x - c.x).abs() <= TOTE_OUTER_SIZE_M[0] / 2.0 - TOTE_WALL_M - inset_m
+            && (p.y - c.y).abs() <= TOTE_OUTER_SIZE_M[1] / 2.0 - TOTE_WALL_M - inset_m
     }
 
     /// Whether `p` lies inside the tote's inner volume (between the walls, above the floor, below the rim).
