@@ -409,13 +409,21 @@ impl Task {
         self.touched_on_descent |= sim.arm_touches_object();
         self.segments.pop_front();
         self.elapsed_s = 0.0;
-        for (phase, segment) in self.segments.iter_mut() {
-            if *phase == Phase::Lift
-                && let Segment::Line { to, .. } = segment
-            {
-                *segment = Segment::line(here, *to, sim.physics());
-                break; // a lift in two parts: only the first starts here
-            }
+        // The lift starts here. One in two parts whose straight part ends below here (the hand
+        // stopped higher up than that) starts with its second part: it never goes down again.
+        let Some(first) = self.segments.iter().position(|(p, _)| *p == Phase::Lift) else {
+            return;
+        };
+        let ends_below = |segment: &Segment| match segment {
+            Segment::Line { to, .. } => to.translation.z <= here.translation.z,
+            _ => false,
+        };
+        let second_part = matches!(self.segments.get(first + 1), Some((Phase::Lift, _)));
+        if second_part && ends_below(&self.segments[first].1) {
+            self.segments.remove(first);
+        }
+        if let Segment::Line { to, .. } = self.segments[first].1 {
+            self.segments[first].1 = Segment::line(here, to, sim.physics());
         }
     }
 
