@@ -23,6 +23,34 @@ pub struct Tally {
     pub successes: usize,
 }
 
+/// One attempt of a bin, briefly: what a stopping rule tuned after the run, or a look at one bin,
+/// needs.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AttemptBrief {
+    /// The object the attempt counts for ([`AttemptRecord::counted_object`]).
+    pub object: Option<String>,
+    pub success: bool,
+    /// Why it failed (failures only).
+    pub reason: Option<String>,
+    /// The policy's own score of the grasp (the learned policies' affordance, after their
+    /// discounts).
+    pub score: Option<f32>,
+    /// A success whose object landed in tote 2.
+    pub arrived: bool,
+}
+
+impl AttemptBrief {
+    fn of(a: &AttemptRecord) -> Self {
+        Self {
+            object: a.counted_object().map(str::to_string),
+            success: a.success,
+            reason: (a.failure_reason.filter(|_| !a.success)).map(|r| r.name().to_string()),
+            score: a.affordance,
+            arrived: a.arrived_in_tote_2(),
+        }
+    }
+}
+
 /// One bin emptied by one policy.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct BinRecord {
@@ -49,6 +77,8 @@ pub struct BinRecord {
     /// The policy passed over its first choice because the arm could not make it, in this many
     /// attempts.
     pub attempts_with_skipped_picks: usize,
+    /// Every attempt, in order.
+    pub attempt_log: Vec<AttemptBrief>,
     pub wall_s: f64,
 }
 
@@ -89,6 +119,7 @@ impl BinRecord {
             left_objects,
             lost_objects,
             attempts_with_skipped_picks: attempts.iter().filter(|a| a.skipped_picks > 0).count(),
+            attempt_log: attempts.iter().map(AttemptBrief::of).collect(),
             wall_s,
         }
     }
@@ -241,6 +272,8 @@ pub struct ClutterReport {
     pub seeds: Vec<u64>,
     pub attempts: usize,
     pub n_past_actions: usize,
+    /// The learned policies' stop threshold when the command line set one.
+    pub stop_below: Option<f32>,
     pub object_set: String,
     pub objects: Vec<String>,
     pub command_line: String,
@@ -271,6 +304,7 @@ impl ClutterReport {
             seeds: config.seeds.clone(),
             attempts: config.attempts,
             n_past_actions: config.n_past_actions,
+            stop_below: config.stop_below,
             object_set: config.object_set.display().to_string(),
             objects: config.objects.clone(),
             command_line: config.command_line.clone(),
