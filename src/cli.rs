@@ -332,6 +332,16 @@ pub struct CollectArgs {
     pub extras_per_scene: usize,
 }
 
+impl ClutterArgs {
+    /// The bins' seeds: `--seeds`, else `--bins` from `--first-seed`.
+    pub fn seed_list(&self) -> Result<Vec<u64>, crate::bench::clutter::ClutterError> {
+        match &self.seeds {
+            Some(SeedList(seeds)) => Ok(seeds.clone()),
+            None => crate::bench::clutter::consecutive_seeds(self.first_seed, self.bins),
+        }
+    }
+}
+
 impl CollectArgs {
     /// The collection these options describe, over `objects` and the procedural `extra_objects`.
     pub fn config(

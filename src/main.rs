@@ -9,7 +9,7 @@ use std::time::Instant;
 use anyhow::{Context, Result, bail};
 use clap::Parser;
 
-use pickmap::bench::clutter::{ClutterConfig, consecutive_seeds, report, run_clutter_on_set};
+use pickmap::bench::clutter::{ClutterConfig, report, run_clutter_on_set};
 use pickmap::cli::*;
 use pickmap::evaluation::seeds::{self, SeedList};
 use pickmap::evaluation::tasks::{EvalConfig, run_eval};
@@ -246,14 +246,10 @@ fn bench_clutter(
     let policies = (a.policies.iter())
         .map(|p| PolicySpec::parse(p, &a.data))
         .collect::<Result<Vec<_>, _>>()?;
-    let seeds = match a.seeds {
-        Some(SeedList(seeds)) => seeds,
-        None => consecutive_seeds(a.first_seed, a.bins)?,
-    };
     let jobs = jobs_or_cores(a.jobs);
     let config = ClutterConfig {
         policies,
-        seeds,
+        seeds: a.seed_list()?,
         attempts: a.attempts,
         n_past_actions: a.n_past_actions,
         stop_below: a.stop_below,
