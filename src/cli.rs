@@ -15,9 +15,7 @@ use crate::learning::train::SplitPart;
 use crate::render::RendererChoice;
 use crate::scene::ObjectSet;
 use crate::sim::params::{ParamsError, PhysicsParams};
-use crate::util::parse::{
-    at_least_one, non_negative_f32, pixel_size, positive_rate, unit_interval, window_size,
-};
+use crate::util::parse::{at_least_one, non_negative_f32, pixel_size, positive_rate, window_size};
 
 #[derive(Parser)]
 #[command(
@@ -224,10 +222,6 @@ pub struct ClutterArgs {
     /// Failure suppression of the learned policies: the last K attempts of the bin (0: off).
     #[arg(long = "n-past-actions", alias = "n_past_actions", default_value_t = 0)]
     pub n_past_actions: usize,
-    /// The learned bin pickers end a bin when their best pick's affordance (after the failure
-    /// discounts) is below this (0: never; default: the shipped rules' threshold).
-    #[arg(long, value_name = "AFFORDANCE", value_parser = unit_interval)]
-    pub stop_below: Option<f32>,
     /// Worker threads, each with its own simulator and renderer (default: the number of cores).
     #[arg(long)]
     pub jobs: Option<usize>,
@@ -468,10 +462,6 @@ pub struct EvalArgs {
     /// Failure suppression: suppress the last K attempts in the affordance maps (0: off).
     #[arg(long = "n-past-actions", alias = "n_past_actions", default_value_t = 0)]
     pub n_past_actions: usize,
-    /// The learned bin pickers end a bin (or give up a pick) when their best pick's affordance
-    /// (after the failure discounts) is below this (0: never; default: the shipped rules').
-    #[arg(long, value_name = "AFFORDANCE", value_parser = unit_interval)]
-    pub stop_below: Option<f32>,
     /// Checkpoint (default: data/<model>/best.safetensors).
     #[arg(long)]
     pub checkpoint: Option<PathBuf>,

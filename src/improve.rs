@@ -573,7 +573,6 @@ fn validate_round(
         seeds,
         attempts: crate::evaluation::protocol::EMPTY_BIN_ATTEMPTS,
         n_past_actions: 0,
-        stop_below: None,
         jobs: config.jobs.max(1),
         objects: shipped.names.clone(),
         object_set: shipped.dir.clone(),

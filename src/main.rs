@@ -252,7 +252,6 @@ fn bench_clutter(
         seeds: a.seed_list()?,
         attempts: a.attempts,
         n_past_actions: a.n_past_actions,
-        stop_below: a.stop_below,
         jobs,
         objects,
         object_set: set.dir.clone(),
@@ -358,7 +357,7 @@ fn eval(a: EvalArgs, device: RenderDevice, assets: &Path) -> Result<()> {
     if let Some(path) = &a.checkpoint {
         spec = spec.with_checkpoint(path.clone())?;
     }
-    let build = |seed: u64| spec.build_stopping(a.n_past_actions, seed, a.stop_below);
+    let build = |seed: u64| spec.build(a.n_past_actions, seed);
     // Fails here, before the simulator and the GPU start, on a missing or bad checkpoint.
     let mut policy = build(a.seed)?;
     let objects = a.task.objects(&set)?;

@@ -34,10 +34,6 @@ pub const FAILED_SURFACE_FACTOR: f32 = 0.3;
 /// How far from a failed grasp its surface is discounted (m): an object's top, not a pile's.
 pub const FAILED_SURFACE_REACH_M: f64 = 0.08;
 
-/// Below this affordance (after the discounts) a bin-picking network's best pick ends the bin
-/// ([`LearnedPolicy::with_stop_below`]).
-pub const STOP_BELOW_AFFORDANCE: f32 = 0.0;
-
 /// A network of either kind.
 pub struct LearnedPolicy {
     net: Net,
@@ -61,9 +57,6 @@ pub struct LearnedPolicy {
     require_object: bool,
     /// Self-supervised collection: grasps drawn from the heat maps instead of their argmax.
     exploration: Option<Exploration>,
-    /// Stop the bin (choose nothing) once the best pick's affordance, after the discounts, is below
-    /// this: what is left is what the network and the bin's failures say it cannot lift.
-    stop_below: Option<f32>,
     checkpoint: Option<PathBuf>,
 }
 
@@ -85,7 +78,6 @@ impl LearnedPolicy {
             centre_on_surface: false,
             require_object: false,
             exploration: None,
-            stop_below: None,
             checkpoint,
         }
     }
@@ -107,8 +99,7 @@ impl LearnedPolicy {
                 .with_failure_discount()
                 .with_clearance_check()
                 .with_surface_centring()
-                .with_object_required()
-                .with_stop_below(STOP_BELOW_AFFORDANCE),
+                .with_object_required(),
         }
     }
 
@@ -152,14 +143,6 @@ impl LearnedPolicy {
     /// stream restarted from every bin's seed.
     pub fn with_exploration(mut self, temperature: f32) -> Self {
         self.exploration = (temperature > 0.0).then(|| Exploration::new(temperature, 0));
-        self
-    }
-
-    /// Chooses nothing (the bin ends) when the best pick it would make scores below `threshold`
-    /// after the discounts, as VGN and GIGA end a round when no grasp clears their quality threshold;
-    /// 0 or less: never stops. Exploration never stops.
-    pub fn with_stop_below(mut self, threshold: f32) -> Self {
-        self.stop_below = (threshold > 0.0).then_some(threshold);
         self
     }
 
@@ -264,16 +247,6 @@ impl Policy for LearnedPolicy {
                 }
                 if !rejected.is_empty() {
                     tracing::debug!(?rejected, "passed over picks the arm cannot make");
-                }
-                if let Some(threshold) = self.stop_below.filter(|_| self.exploration.is_none())
-                    && maps.affordance < threshold
-                {
-                    tracing::debug!(
-                        affordance = maps.affordance,
-                        threshold,
-                        "the best pick scores below the stop threshold: nothing to pick"
-                    );
-                    return Ok(None);
                 }
                 if let Some(memory) = &mut self.memory {
                     memory.chose(chosen, view.history, view.observation);

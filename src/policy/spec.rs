@@ -146,17 +146,6 @@ impl PolicySpec {
         n_past_actions: usize,
         seed: u64,
     ) -> Result<Box<dyn Policy>, PolicySpecError> {
-        self.build_stopping(n_past_actions, seed, None)
-    }
-
-    /// [`Self::build`] with the learned policies' stop threshold ([`LearnedPolicy::with_stop_below`])
-    /// set to `stop_below` (None: the rules' own, 0: never stop).
-    pub fn build_stopping(
-        &self,
-        n_past_actions: usize,
-        seed: u64,
-        stop_below: Option<f32>,
-    ) -> Result<Box<dyn Policy>, PolicySpecError> {
         Ok(match self {
             Self::Oracle => Box::new(OraclePolicy::bin_picker()),
             Self::Random => Box::new(RandomPolicy::new(seed)),
@@ -174,17 +163,15 @@ impl PolicySpec {
                             source: Box::new(source),
                         }
                     })?;
-                let policy = LearnedPolicy::new(
-                    net,
-                    label.clone(),
-                    n_past_actions,
-                    Some(checkpoint.clone()),
+                Box::new(
+                    LearnedPolicy::new(
+                        net,
+                        label.clone(),
+                        n_past_actions,
+                        Some(checkpoint.clone()),
+                    )
+                    .with_bin_picking_rules(),
                 )
-                .with_bin_picking_rules();
-                Box::new(match stop_below {
-                    Some(threshold) => policy.with_stop_below(threshold),
-                    None => policy,
-                })
             }
         })
     }

@@ -28,15 +28,6 @@ pub fn non_negative_f32(s: &str) -> Result<f32, String> {
     }
 }
 
-/// A probability from 0 to 1.
-pub fn unit_interval(s: &str) -> Result<f32, String> {
-    match s.trim().parse::<f32>() {
-        Ok(v) if (0.0..=1.0).contains(&v) => Ok(v),
-        Ok(v) => Err(format!("must be from 0 to 1, not {v}")),
-        Err(_) => Err(format!("'{s}' is not a number")),
-    }
-}
-
 /// An image size in pixels, `WxH`.
 pub fn pixel_size(s: &str) -> Result<(u32, u32), String> {
     let (w, h) = s
@@ -78,8 +69,6 @@ mod tests {
         assert!(positive_rate("0").is_err() && positive_rate("NaN").is_err());
         assert_eq!(non_negative_f32("0"), Ok(0.0));
         assert!(non_negative_f32("-0.1").is_err() && non_negative_f32("inf").is_err());
-        assert_eq!(unit_interval("0.25"), Ok(0.25));
-        assert!(unit_interval("1.5").is_err() && unit_interval("NaN").is_err());
         assert_eq!(pixel_size("640x480"), Ok((640, 480)));
         assert!(pixel_size("640").is_err());
         assert_eq!(window_size("1920X1080"), Ok([1920.0, 1080.0]));

@@ -23,7 +23,6 @@ fn run(jobs: usize, out: &std::path::Path) -> ClutterReport {
         seeds: vec![50_000_000, 50_000_001],
         attempts: 4,
         n_past_actions: 0,
-        stop_below: None,
         jobs,
         objects,
         object_set: set.dir.clone(),

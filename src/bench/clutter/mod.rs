@@ -38,8 +38,6 @@ pub struct ClutterConfig {
     pub attempts: usize,
     /// Failure suppression of the learned policies (the last K attempts of the bin).
     pub n_past_actions: usize,
-    /// The learned policies' stop threshold (None: their rules' own; 0: never stop).
-    pub stop_below: Option<f32>,
     /// Worker threads.
     pub jobs: usize,
     /// Every bin drops all of these.
@@ -137,7 +135,7 @@ impl ClutterConfig {
             });
         }
         for p in &self.policies {
-            p.build_stopping(self.n_past_actions, 0, self.stop_below).map_err(Box::new)?;
+            p.build(self.n_past_actions, 0).map_err(Box::new)?;
         }
         Ok(())
     }
@@ -242,7 +240,7 @@ pub fn run_clutter(
         let mut sim = make_sim()?;
         let mut renderer = Renderer::new(device.clone());
         let mut policies = (config.policies.iter())
-            .map(|p| p.build_stopping(config.n_past_actions, 0, config.stop_below))
+            .map(|p| p.build(config.n_past_actions, 0))
             .collect::<Result<Vec<_>, _>>()
             .map_err(Box::new)?;
         let camera = Camera::homework_top_down();

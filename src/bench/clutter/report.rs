@@ -272,8 +272,6 @@ pub struct ClutterReport {
     pub seeds: Vec<u64>,
     pub attempts: usize,
     pub n_past_actions: usize,
-    /// The learned policies' stop threshold when the command line set one.
-    pub stop_below: Option<f32>,
     pub object_set: String,
     pub objects: Vec<String>,
     pub command_line: String,
@@ -304,7 +302,6 @@ impl ClutterReport {
             seeds: config.seeds.clone(),
             attempts: config.attempts,
             n_past_actions: config.n_past_actions,
-            stop_below: config.stop_below,
             object_set: config.object_set.display().to_string(),
             objects: config.objects.clone(),
             command_line: config.command_line.clone(),

@@ -1,0 +1,55 @@
+#!/usr/bin/env python3
+"""What a stopping rule would have made of a finished `pickmap bench clutter` run.
+
+A rule that ends a bin early changes nothing before the attempt it stops at (the runs are
+deterministic), so cutting each bin's attempt log there gives the stopped run exactly: the objects
+the later attempts moved stay in tote 1 (objects lost after the cut are still counted lost, the
+one approximation). Usage: scripts/stop_rules.py clutter.json
+"""
+import json
+import sys
+
+
+def stopped(per_bin, rule):
+    """Objects left, grasp success and attempts per bin with `rule` ending each bin."""
+    left = attempts = successes = 0
+    for b in per_bin:
+        log = b["attempt_log"]
+        cut, failures, in_a_row = len(log), {}, 0
+        for i, a in enumerate(log):
+            if rule(a, failures, in_a_row):
+                cut = i
+                break
+            if a["success"]:
+                in_a_row = 0
+            else:
+                in_a_row += 1
+                failures[a["object"]] = failures.get(a["object"], 0) + 1
+        left += b["left"] + sum(a["arrived"] for a in log[cut:])
+        attempts += cut
+        successes += sum(a["success"] for a in log[:cut])
+    n = max(len(per_bin), 1)
+    return left / n, 100 * successes / max(attempts, 1), attempts / n
+
+
+def main():
+    report = json.load(open(sys.argv[1]))
+    rules = [("never", lambda a, f, c: False)]
+    rules += [
+        (f"score below {t}", lambda a, f, c, t=t: a["score"] is not None and a["score"] < t)
+        for t in (0.02, 0.05, 0.1)
+    ]
+    rules += [(f"{k} failures in a row", lambda a, f, c, k=k: c >= k) for k in (2, 3, 4, 5)]
+    rules += [
+        (f"aimed at an object failed {m} times (ground truth)", lambda a, f, c, m=m: f.get(a["object"], 0) >= m)
+        for m in (1, 2, 3, 4)
+    ]
+    for policy in report["policies"]:
+        print(f"{policy['policy']}:")
+        for name, rule in rules:
+            left, gsr, attempts = stopped(policy["per_bin"], rule)
+            print(f"  {name:<48} left {left:5.2f}  gsr {gsr:5.1f} %  attempts {attempts:4.1f}")
+
+
+if __name__ == "__main__":
+    main()
