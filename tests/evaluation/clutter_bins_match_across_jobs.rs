@@ -59,6 +59,17 @@ fn bins_are_paired_and_independent_of_the_worker_count() {
             assert!(b.attempts <= 4 && b.successes <= b.attempts && b.arrived <= b.successes);
             let failed: usize = b.failures.values().sum();
             assert_eq!(failed, b.attempts - b.successes, "{b:?}");
+            // The attempt log says the same, attempt by attempt.
+            let log = &b.attempt_log;
+            assert_eq!(log.len(), b.attempts);
+            assert_eq!(log.iter().filter(|a| a.success).count(), b.successes);
+            assert_eq!(log.iter().filter(|a| a.arrived).count(), b.arrived);
+            assert!(
+                log.iter().all(|a| a.success != a.reason.is_some()),
+                "{log:?}"
+            );
+            let scored = p.policy == "affordance_improved";
+            assert!(log.iter().all(|a| a.score.is_some() == scored), "{log:?}");
         }
         assert_eq!(p.per_bin.len(), 2);
         let left: Vec<usize> = p.per_bin.iter().map(|b| b.left).collect();
