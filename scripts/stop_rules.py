@@ -44,11 +44,19 @@ def main():
         (f"aimed at an object failed {m} times (ground truth)", lambda a, f, c, m=m: f.get(a["object"], 0) >= m)
         for m in (1, 2, 3, 4)
     ]
+    # The learned policies' clearance check: a pick that clears nothing the depth image shows.
+    rules += [
+        ("the best pick clears nothing", lambda a, f, c: a.get("cleared_depth") is False),
+        (
+            "the best pick clears nothing, after 2 failures in a row",
+            lambda a, f, c: a.get("cleared_depth") is False and c >= 2,
+        ),
+    ]
     for policy in report["policies"]:
         print(f"{policy['policy']}:")
         for name, rule in rules:
             left, gsr, attempts = stopped(policy["per_bin"], rule)
-            print(f"  {name:<48} left {left:5.2f}  gsr {gsr:5.1f} %  attempts {attempts:4.1f}")
+            print(f"  {name:<56} left {left:5.2f}  gsr {gsr:5.1f} %  attempts {attempts:4.1f}")
 
 
 if __name__ == "__main__":

@@ -40,6 +40,8 @@ pub struct AttemptRecord {
     pub placed_in_tote_2: Option<bool>,
     /// Better-scored picks the policy passed over first because the arm could not make them.
     pub skipped_picks: usize,
+    /// Whether the pick cleared what the depth image shows (None: the policy does not check).
+    pub cleared_depth: Option<bool>,
     /// The visualisation's file name (empty when none was written).
     pub visualisation: String,
     pub timings: AttemptTimings,
@@ -182,6 +184,7 @@ pub fn run_attempt(
         failure_reason: None,
         placed_in_tote_2: None,
         skipped_picks: choice.skipped_picks,
+        cleared_depth: choice.cleared_depth,
         visualisation,
         timings: AttemptTimings {
             predict_s,

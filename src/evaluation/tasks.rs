@@ -293,6 +293,7 @@ fn no_pick_record(spec: &AttemptSpec) -> AttemptRecord {
         failure_reason: Some(crate::sim::outcome::FailureReason::NoPick),
         placed_in_tote_2: None,
         skipped_picks: 0,
+        cleared_depth: None,
         visualisation: String::new(),
         timings: AttemptTimings::default(),
     }

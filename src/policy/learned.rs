@@ -231,6 +231,7 @@ impl Policy for LearnedPolicy {
                         planned.is_some()
                     });
                 }
+                let cleared_depth = self.check_clearance.then_some(planned.is_some());
                 if planned.is_none() {
                     if self.check_clearance {
                         tracing::debug!(
@@ -256,6 +257,7 @@ impl Policy for LearnedPolicy {
                     score: Some(maps.affordance),
                     target_mask: None,
                     skipped_picks: rejected.len(),
+                    cleared_depth,
                     explanation: Explanation::Heatmaps(Box::new(maps)),
                     planned,
                 }
@@ -265,6 +267,7 @@ impl Policy for LearnedPolicy {
                 score: None,
                 target_mask: None,
                 skipped_picks: 0,
+                cleared_depth: None,
                 explanation: Explanation::Grasp,
                 planned: None,
             },

@@ -70,6 +70,8 @@ pub struct Choice {
     pub target_mask: Option<u32>,
     /// Better-scored picks passed over first because the arm could not make them.
     pub skipped_picks: usize,
+    /// Whether the pick clears what the depth image shows (None: the policy does not check).
+    pub cleared_depth: Option<bool>,
     pub explanation: Explanation,
     /// The grasp sequence, when the policy already planned it on the sim as it stands (to check the
     /// arm can make it); the attempt runs it instead of planning again.

@@ -102,6 +102,7 @@ impl Policy for OraclePolicy {
             false => candidate.grasp,
         };
         Ok(Some(Choice {
+            cleared_depth: None,
             grasp,
             score: None,
             target_mask: Some(pick.mask_id),

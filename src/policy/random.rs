@@ -43,6 +43,7 @@ impl Policy for RandomPolicy {
         let y = self.rng.random_range(28..=100) as f64;
         let angle = bin_angle_deg(self.rng.random_range(0..ROTATION_BINS));
         Ok(Some(Choice {
+            cleared_depth: None,
             grasp: ImageGrasp::new(x, y, angle),
             score: None,
             target_mask: None,

@@ -37,6 +37,8 @@ pub struct AttemptBrief {
     pub score: Option<f32>,
     /// A success whose object landed in tote 2.
     pub arrived: bool,
+    /// Whether the pick cleared what the depth image shows (None: the policy does not check).
+    pub cleared_depth: Option<bool>,
 }
 
 impl AttemptBrief {
@@ -47,6 +49,7 @@ impl AttemptBrief {
             reason: (a.failure_reason.filter(|_| !a.success)).map(|r| r.name().to_string()),
             score: a.affordance,
             arrived: a.arrived_in_tote_2(),
+            cleared_depth: a.cleared_depth,
         }
     }
 }
