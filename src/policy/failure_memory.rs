@@ -128,6 +128,7 @@ mod tests {
             failure_reason: None,
             placed_in_tote_2: None,
             skipped_picks: 0,
+            cleared_depth: None,
             visualisation: String::new(),
             timings: Default::default(),
         }
