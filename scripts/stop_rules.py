@@ -2,9 +2,10 @@
 """What a stopping rule would have made of a finished `pickmap bench clutter` run.
 
 A rule that ends a bin early changes nothing before the attempt it stops at (the runs are
-deterministic), so cutting each bin's attempt log there gives the stopped run exactly: the objects
-the later attempts moved stay in tote 1 (objects lost after the cut are still counted lost, the
-one approximation). Usage: scripts/stop_rules.py clutter.json
+deterministic), so cutting each bin's attempt log there gives the stopped run: the objects the
+later attempts moved stay in tote 1. Two approximations: objects lost after the cut still count as
+lost, and an object carried into tote 2 along with the one held is not given back (a bin's `moved`
+can exceed its `arrived`). Usage: scripts/stop_rules.py clutter.json
 """
 import json
 import sys
@@ -24,7 +25,8 @@ def stopped(per_bin, rule):
                 in_a_row = 0
             else:
                 in_a_row += 1
-                failures[a["object"]] = failures.get(a["object"], 0) + 1
+                if a["object"] is not None:
+                    failures[a["object"]] = failures.get(a["object"], 0) + 1
         left += b["left"] + sum(a["arrived"] for a in log[cut:])
         attempts += cut
         successes += sum(a["success"] for a in log[:cut])
@@ -41,14 +43,18 @@ def main():
     ]
     rules += [(f"{k} failures in a row", lambda a, f, c, k=k: c >= k) for k in (2, 3, 4, 5)]
     rules += [
-        (f"aimed at an object failed {m} times (ground truth)", lambda a, f, c, m=m: f.get(a["object"], 0) >= m)
+        (
+            f"aimed at an object failed on {m} time(s) before (ground truth)",
+            lambda a, f, c, m=m: a["object"] is not None and f.get(a["object"], 0) >= m,
+        )
         for m in (1, 2, 3, 4)
     ]
-    # The learned policies' clearance check: a pick that clears nothing the depth image shows.
+    # The learned policies' clearance check: none of the best picks clears the depth image (the
+    # pick was then taken with the reach check alone).
     rules += [
-        ("the best pick clears nothing", lambda a, f, c: a.get("cleared_depth") is False),
+        ("no pick among the best clears the depth image", lambda a, f, c: a.get("cleared_depth") is False),
         (
-            "the best pick clears nothing, after 2 failures in a row",
+            "the same, after 2 failures in a row",
             lambda a, f, c: a.get("cleared_depth") is False and c >= 2,
         ),
     ]
@@ -56,7 +62,7 @@ def main():
         print(f"{policy['policy']}:")
         for name, rule in rules:
             left, gsr, attempts = stopped(policy["per_bin"], rule)
-            print(f"  {name:<56} left {left:5.2f}  gsr {gsr:5.1f} %  attempts {attempts:4.1f}")
+            print(f"  {name:<62} left {left:5.2f}  gsr {gsr:5.1f} %  attempts {attempts:4.1f}")
 
 
 if __name__ == "__main__":
