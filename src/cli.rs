@@ -240,6 +240,16 @@ pub struct ClutterArgs {
     pub out: PathBuf,
 }
 
+impl ClutterArgs {
+    /// The bins' seeds: `--seeds`, else `--bins` from `--first-seed`.
+    pub fn seed_list(&self) -> Result<Vec<u64>, crate::bench::clutter::ClutterError> {
+        match &self.seeds {
+            Some(SeedList(seeds)) => Ok(seeds.clone()),
+            None => crate::bench::clutter::consecutive_seeds(self.first_seed, self.bins),
+        }
+    }
+}
+
 #[derive(Args)]
 pub struct GraspArgs {
     /// Scene seed (objects are dropped into tote 1 as the homework does).
@@ -324,16 +334,6 @@ pub struct CollectArgs {
     /// `make-objects`) to every bin, drawn with the bin's seed.
     #[arg(long, default_value_t = 0)]
     pub extras_per_scene: usize,
-}
-
-impl ClutterArgs {
-    /// The bins' seeds: `--seeds`, else `--bins` from `--first-seed`.
-    pub fn seed_list(&self) -> Result<Vec<u64>, crate::bench::clutter::ClutterError> {
-        match &self.seeds {
-            Some(SeedList(seeds)) => Ok(seeds.clone()),
-            None => crate::bench::clutter::consecutive_seeds(self.first_seed, self.bins),
-        }
-    }
 }
 
 impl CollectArgs {

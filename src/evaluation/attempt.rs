@@ -40,7 +40,7 @@ pub struct AttemptRecord {
     pub placed_in_tote_2: Option<bool>,
     /// Better-scored picks the policy passed over first because the arm could not make them.
     pub skipped_picks: usize,
-    /// Whether the pick cleared what the depth image shows (None: the policy does not check).
+    /// The learned policies' clearance check ([`crate::policy::Choice::cleared_depth`]).
     pub cleared_depth: Option<bool>,
     /// The visualisation's file name (empty when none was written).
     pub visualisation: String,

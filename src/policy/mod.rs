@@ -70,7 +70,9 @@ pub struct Choice {
     pub target_mask: Option<u32>,
     /// Better-scored picks passed over first because the arm could not make them.
     pub skipped_picks: usize,
-    /// Whether the pick clears what the depth image shows (None: the policy does not check).
+    /// The learned policies' clearance check: `Some(true)` when the pick is on an object, clears
+    /// what the depth image shows and the arm can make it; `Some(false)` when none of the best
+    /// picks did and it was taken with the reach check alone; `None` when the policy does not check.
     pub cleared_depth: Option<bool>,
     pub explanation: Explanation,
     /// The grasp sequence, when the policy already planned it on the sim as it stands (to check the

@@ -102,11 +102,11 @@ impl Policy for OraclePolicy {
             false => candidate.grasp,
         };
         Ok(Some(Choice {
-            cleared_depth: None,
             grasp,
             score: None,
             target_mask: Some(pick.mask_id),
             skipped_picks: 0,
+            cleared_depth: None,
             planned: None,
             explanation: Explanation::Candidates {
                 taken: pick.taken,

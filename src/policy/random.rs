@@ -43,11 +43,11 @@ impl Policy for RandomPolicy {
         let y = self.rng.random_range(28..=100) as f64;
         let angle = bin_angle_deg(self.rng.random_range(0..ROTATION_BINS));
         Ok(Some(Choice {
-            cleared_depth: None,
             grasp: ImageGrasp::new(x, y, angle),
             score: None,
             target_mask: None,
             skipped_picks: 0,
+            cleared_depth: None,
             planned: None,
             explanation: Explanation::Grasp,
         }))

@@ -70,6 +70,10 @@ fn bins_are_paired_and_independent_of_the_worker_count() {
             );
             let scored = p.policy == "affordance_improved";
             assert!(log.iter().all(|a| a.score.is_some() == scored), "{log:?}");
+            assert!(
+                log.iter().all(|a| a.cleared_depth.is_some() == scored),
+                "{log:?}"
+            );
         }
         assert_eq!(p.per_bin.len(), 2);
         let left: Vec<usize> = p.per_bin.iter().map(|b| b.left).collect();

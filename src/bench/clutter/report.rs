@@ -37,7 +37,7 @@ pub struct AttemptBrief {
     pub score: Option<f32>,
     /// A success whose object landed in tote 2.
     pub arrived: bool,
-    /// Whether the pick cleared what the depth image shows (None: the policy does not check).
+    /// The learned policies' clearance check ([`crate::policy::Choice::cleared_depth`]).
     pub cleared_depth: Option<bool>,
 }
 
