@@ -152,6 +152,30 @@ pub struct RenderArgs {
     pub view: Option<(u32, u32)>,
 }
 
+#[derive(Args)]
+pub struct CompareArgs {
+    /// The run to compare against: a clutter.json, or the folder that holds one.
+    pub a: PathBuf,
+    /// The run compared with it.
+    pub b: PathBuf,
+    /// The policy to read from both (needed when a run holds several).
+    #[arg(long)]
+    pub policy: Option<String>,
+    /// The policy to read from B, if it differs from --policy.
+    #[arg(long)]
+    pub policy_b: Option<String>,
+}
+
+impl CompareArgs {
+    /// The comparison as markdown.
+    pub fn run(&self) -> Result<String, crate::bench::compare::CompareError> {
+        use crate::bench::compare::{Run, compare};
+        let a = Run::load(&self.a, self.policy.as_deref())?;
+        let b = Run::load(&self.b, self.policy_b.as_deref().or(self.policy.as_deref()))?;
+        Ok(compare(&a, &b)?.markdown())
+    }
+}
+
 #[derive(Subcommand)]
 pub enum BenchCommand {
     /// Clutter benchmark: every policy empties the same seeded bins (all objects, place on
@@ -159,6 +183,10 @@ pub enum BenchCommand {
     /// success, declutter rate, lost, transport, and paired differences, in DIR/clutter.md and
     /// DIR/clutter.json.
     Clutter(ClutterArgs),
+    /// Two finished clutter runs compared over the bins (seeds) both ran, e.g. one recipe against
+    /// another: objects left paired bin by bin, objects lost with exact 95 % intervals and a test
+    /// of equal rates, grasp success, transport (markdown on stdout).
+    Compare(CompareArgs),
     /// Median time of a batch-8 MiniUNet training step (forward, BCE, backward, Adam) and of an
     /// 8-rotation inference batch at 128 x 128, with the fast CPU ops (and candle's stock ops with --stock).
     Train {

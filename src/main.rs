@@ -136,6 +136,7 @@ fn run(cli: Cli) -> Result<()> {
             println!("{}", pickmap::bench::train::time_training(&config)?);
         }
         Some(Command::Bench(BenchCommand::Clutter(a))) => bench_clutter(a, &device, &assets)?,
+        Some(Command::Bench(BenchCommand::Compare(c))) => println!("{}", c.run()?),
         Some(Command::Info(set)) => {
             println!("assets: {}", assets.display());
             println!("{}", open_set(&set)?.describe()?);

@@ -1,6 +1,8 @@
-//! Benchmarks: the clutter benchmark and the timings of rendering, physics and training.
+//! Benchmarks: the clutter benchmark (and two of its runs compared) and the timings of rendering,
+//! physics and training.
 
 pub mod clutter;
+pub mod compare;
 pub mod render;
 pub mod sim;
 pub mod torch_twin;

@@ -1,5 +1,6 @@
 //! Small-sample statistics for reports: mean, standard error, Student-t 95 % intervals (also of
-//! paired differences) and Wilson 95 % intervals of success rates.
+//! paired differences), Wilson 95 % intervals of success rates, and exact intervals and tests for
+//! counts of rare events (objects lost).
 
 use serde::Serialize;
 
@@ -135,6 +136,59 @@ pub fn wilson_interval(successes: usize, trials: usize) -> Interval {
     }
 }
 
+/// P(X <= k) for X Poisson with mean `lambda` (summed in logs, so large means do not underflow).
+pub fn poisson_cdf(k: usize, lambda: f64) -> f64 {
+    if lambda <= 0.0 {
+        return 1.0;
+    }
+    let (mut log_term, mut sum) = (-lambda, 0.0);
+    for i in 0..=k {
+        if i > 0 {
+            log_term += lambda.ln() - (i as f64).ln();
+        }
+        sum += log_term.exp();
+    }
+    sum.min(1.0)
+}
+
+/// The exact (Garwood) 95 % interval of a Poisson mean from one observed `count`: the means under
+/// which a count at least this large, or at most this large, has probability 2.5 %.
+pub fn poisson_interval(count: usize) -> Interval {
+    // Both bounds solve a monotone equation in the mean: bisection to well under 1e-9.
+    let solve = |f: &dyn Fn(f64) -> bool| {
+        let (mut lo, mut hi) = (0.0f64, 50.0 + 10.0 * count as f64);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if f(mid) { hi = mid } else { lo = mid }
+        }
+        0.5 * (lo + hi)
+    };
+    let lo = match count {
+        0 => 0.0,
+        k => solve(&|m| 1.0 - poisson_cdf(k - 1, m) >= 0.025),
+    };
+    Interval {
+        lo,
+        hi: solve(&|m| poisson_cdf(count, m) <= 0.025),
+    }
+}
+
+/// Two-sided exact p-value that two counts of rare events over the same exposure (the same bins)
+/// come from one rate: given their sum, each count is binomial with p = 1/2.
+pub fn equal_rate_p_value(a: usize, b: usize) -> f64 {
+    let n = a + b;
+    // P(X <= min) for X ~ Binomial(n, 1/2), from log binomial coefficients.
+    let ln_choose = |k: usize| -> f64 {
+        (1..=k)
+            .map(|i| ((n - k + i) as f64).ln() - (i as f64).ln())
+            .sum()
+    };
+    let tail: f64 = (0..=a.min(b))
+        .map(|k| (ln_choose(k) - n as f64 * std::f64::consts::LN_2).exp())
+        .sum();
+    (2.0 * tail).min(1.0)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -204,5 +258,40 @@ mod tests {
         assert!(close(t_975(40), 2.0211, 1e-3), "{}", t_975(40));
         assert!(close(t_975(120), 1.9799, 1e-3), "{}", t_975(120));
         assert!(t_975(0).is_infinite());
+    }
+    #[test]
+    fn poisson_intervals_match_the_garwood_table() {
+        // Garwood (1936): 0 -> [0, 3.689], 1 -> [0.0253, 5.572], 2 -> [0.242, 7.225],
+        // 10 -> [4.795, 18.39]; the bounds of 0 and 1 by hand: -ln 0.025 and -ln 0.975.
+        let i0 = poisson_interval(0);
+        assert_eq!(i0.lo, 0.0);
+        assert!(close(i0.hi, -(0.025f64.ln()), 1e-6), "{i0:?}");
+        let i1 = poisson_interval(1);
+        assert!(close(i1.lo, -(0.975f64.ln()), 1e-6), "{i1:?}");
+        assert!(close(i1.hi, 5.572, 1e-3), "{i1:?}");
+        let i2 = poisson_interval(2);
+        assert!(
+            close(i2.lo, 0.242, 1e-3) && close(i2.hi, 7.225, 1e-3),
+            "{i2:?}"
+        );
+        let i10 = poisson_interval(10);
+        assert!(
+            close(i10.lo, 4.795, 1e-3) && close(i10.hi, 18.39, 1e-2),
+            "{i10:?}"
+        );
+        // e^-2 (1 + 2 + 2): P(X <= 2) at mean 2.
+        assert!(close(poisson_cdf(2, 2.0), 5.0 * (-2.0f64).exp(), 1e-12));
+        assert_eq!(poisson_cdf(3, 0.0), 1.0);
+    }
+
+    #[test]
+    fn equal_rates_by_hand() {
+        // 2 against 6: P(X <= 2) for Binomial(8, 1/2) = (1 + 8 + 28) / 256, doubled.
+        assert!(close(equal_rate_p_value(2, 6), 74.0 / 256.0, 1e-12));
+        assert!(close(equal_rate_p_value(6, 2), 74.0 / 256.0, 1e-12));
+        // 0 against 5: 2 / 32.
+        assert!(close(equal_rate_p_value(0, 5), 2.0 / 32.0, 1e-12));
+        assert_eq!(equal_rate_p_value(4, 4), 1.0);
+        assert_eq!(equal_rate_p_value(0, 0), 1.0);
     }
 }

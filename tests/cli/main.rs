@@ -6,6 +6,7 @@
 mod common;
 
 mod cli_bench_clutter_rejects_bad_input;
+mod cli_bench_compare_pairs_two_runs;
 mod cli_error_messages_are_precise;
 mod cli_label_writes_homework_labels;
 mod cli_physics_overrides;
