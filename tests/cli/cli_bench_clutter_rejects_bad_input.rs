@@ -2,22 +2,14 @@
 
 use crate::common;
 
-use std::process::Command;
-
 fn clutter(args: &[&str], out: &std::path::Path) -> (bool, String, String) {
-    let output = Command::new(env!("CARGO_BIN_EXE_pickmap"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .args(["bench", "clutter", "--headless"])
-        .args(args)
-        .arg("--out")
-        .arg(out)
-        .output()
-        .unwrap();
-    (
-        output.status.success(),
-        String::from_utf8_lossy(&output.stdout).into_owned(),
-        String::from_utf8_lossy(&output.stderr).into_owned(),
-    )
+    let mut all: Vec<std::ffi::OsString> = ["bench", "clutter", "--headless"]
+        .iter()
+        .chain(args)
+        .map(|a| a.into())
+        .collect();
+    all.extend(["--out".into(), out.as_os_str().to_owned()]);
+    common::run_pickmap(&all)
 }
 
 fn assert_refused(args: &[&str], out: &std::path::Path, says: &str) {

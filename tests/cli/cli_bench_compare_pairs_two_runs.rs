@@ -3,19 +3,9 @@
 use crate::common;
 
 use std::path::Path;
-use std::process::Command;
 
 fn pickmap(args: &[&str]) -> (bool, String, String) {
-    let output = Command::new(env!("CARGO_BIN_EXE_pickmap"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        output.status.success(),
-        String::from_utf8_lossy(&output.stdout).into_owned(),
-        String::from_utf8_lossy(&output.stderr).into_owned(),
-    )
+    common::run_pickmap(args)
 }
 
 fn compare(a: &Path, b: &Path, extra: &[&str]) -> (bool, String, String) {
