@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 
 use crate::util::stats::{
-    Interval, SampleSummary, equal_rate_p_value, paired_difference, poisson_interval,
+    Interval, SampleSummary, equal_rate_p_value, paired_difference, poisson_rate_interval,
     wilson_interval,
 };
 
@@ -158,17 +158,13 @@ impl Side {
         let sum = |f: fn(&RunBin) -> usize| bins.iter().map(|b| f(b)).sum::<usize>();
         let n = bins.len().max(1) as f64;
         let lost = sum(|b| b.lost);
-        let per_bin = poisson_interval(lost);
         let (successes, attempts) = (sum(|b| b.successes), sum(|b| b.attempts));
         Self {
             label: format!("{} ({})", run.path.display(), run.policy),
             command_line: run.command_line.clone(),
             left_mean: sum(|b| b.left) as f64 / n,
             lost,
-            lost_per_bin_ci95: Interval {
-                lo: per_bin.lo / n,
-                hi: per_bin.hi / n,
-            },
+            lost_per_bin_ci95: poisson_rate_interval(lost, bins.len()),
             successes,
             attempts,
             gsr_ci95: wilson_interval(successes, attempts),

@@ -173,6 +173,17 @@ pub fn poisson_interval(count: usize) -> Interval {
     }
 }
 
+/// The exact 95 % interval of a rate from `count` events over `exposure` units (e.g. objects lost
+/// over bins): [`poisson_interval`] divided by the exposure (at least 1).
+pub fn poisson_rate_interval(count: usize, exposure: usize) -> Interval {
+    let i = poisson_interval(count);
+    let n = exposure.max(1) as f64;
+    Interval {
+        lo: i.lo / n,
+        hi: i.hi / n,
+    }
+}
+
 /// Two-sided exact p-value that two counts of rare events over the same exposure (the same bins)
 /// come from one rate: given their sum, each count is binomial with p = 1/2.
 pub fn equal_rate_p_value(a: usize, b: usize) -> f64 {
@@ -278,6 +289,12 @@ mod tests {
         assert!(
             close(i10.lo, 4.795, 1e-3) && close(i10.hi, 18.39, 1e-2),
             "{i10:?}"
+        );
+        // As a rate: 2 objects lost over 30 bins.
+        let r = poisson_rate_interval(2, 30);
+        assert!(
+            close(r.lo, 0.242 / 30.0, 1e-4) && close(r.hi, 7.225 / 30.0, 1e-4),
+            "{r:?}"
         );
         // e^-2 (1 + 2 + 2): P(X <= 2) at mean 2.
         assert!(close(poisson_cdf(2, 2.0), 5.0 * (-2.0f64).exp(), 1e-12));

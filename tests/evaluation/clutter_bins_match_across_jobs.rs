@@ -113,11 +113,20 @@ fn bins_are_paired_and_independent_of_the_worker_count() {
         "gsr",
         "dr",
         "lost_mean",
+        "lost_ci95",
         "transport",
     ] {
         assert!(!json["policies"][0]["summary"][key].is_null(), "{key}");
     }
     assert!(json["paired"][0]["left_diff_ci95"].is_array());
+    // Lost objects' interval is exact Poisson over the bins: its upper end is positive even at 0.
+    let lost = &json["policies"][0]["summary"];
+    let (count, hi) = (
+        lost["lost_mean"].as_f64().unwrap() * 2.0,
+        lost["lost_ci95"][1].as_f64().unwrap(),
+    );
+    let table = pickmap::util::stats::poisson_rate_interval(count.round() as usize, 2);
+    assert!((hi - table.hi).abs() < 1e-12 && hi > 0.0, "{lost}");
     let md = std::fs::read_to_string(one.path().join("clutter.md")).unwrap();
     assert!(
         md.contains("| oracle |") && md.contains("| random |"),

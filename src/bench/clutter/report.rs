@@ -11,7 +11,9 @@ use crate::evaluation::attempt::AttemptRecord;
 use crate::policy::PolicySpec;
 use crate::sim::Sim;
 use crate::util::fs::{file_hash, write_atomic};
-use crate::util::stats::{Interval, paired_difference, summarise, wilson_interval};
+use crate::util::stats::{
+    Interval, paired_difference, poisson_rate_interval, summarise, wilson_interval,
+};
 
 pub const JSON_FILE: &str = "clutter.json";
 pub const MARKDOWN_FILE: &str = "clutter.md";
@@ -155,6 +157,8 @@ pub struct PolicySummary {
     pub dr: f64,
     /// Objects that ended outside both totes, per bin.
     pub lost_mean: f64,
+    /// Exact (Garwood) 95 % interval of `lost_mean`: losses are rare, and a few bins say little.
+    pub lost_ci95: Interval,
     /// Successful lifts whose object landed in tote 2 / successful lifts.
     pub transport: f64,
     pub attempts: usize,
@@ -188,6 +192,7 @@ impl PolicySummary {
             gsr_ci95: wilson_interval(successes, attempts),
             dr: sum(|b| b.moved) as f64 / sum(|b| b.objects).max(1) as f64,
             lost_mean: sum(|b| b.lost) as f64 / bins,
+            lost_ci95: poisson_rate_interval(sum(|b| b.lost), per_bin.len()),
             transport: sum(|b| b.arrived) as f64 / successes.max(1) as f64,
             attempts,
             successes,
@@ -358,12 +363,12 @@ impl ClutterReport {
             physics_summary(&self.physics),
             self.command_line
         );
-        s += "| policy | objects left: mean ± se | 95 % interval | worst | grasp success | declutter | lost per bin | transport | attempts per bin |\n";
+        s += "| policy | objects left: mean ± se | 95 % interval | worst | grasp success | declutter | lost per bin [95 %] | transport | attempts per bin |\n";
         s += "| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
         for p in &self.policies {
             let m = &p.summary;
             s += &format!(
-                "| {} | {:.2} ± {:.2} | {} | {} | {:.1} % {} | {:.1} % | {:.2} | {:.1} % | {:.1} |\n",
+                "| {} | {:.2} ± {:.2} | {} | {} | {:.1} % {} | {:.1} % | {:.2} {} | {:.1} % | {:.1} |\n",
                 p.policy,
                 m.left_mean,
                 m.left_se,
@@ -373,6 +378,7 @@ impl ClutterReport {
                 m.gsr_ci95.percent(),
                 100.0 * m.dr,
                 m.lost_mean,
+                m.lost_ci95.two_decimals(),
                 100.0 * m.transport,
                 m.attempts_mean
             );
