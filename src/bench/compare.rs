@@ -34,6 +34,15 @@ pub enum CompareError {
     },
     #[error("{path} has several policies ({available}): name one with --policy")]
     WhichPolicy { path: PathBuf, available: String },
+    #[error("{path} holds no policy's bins")]
+    NoPolicies { path: PathBuf },
+    #[error("{path}, policy '{policy}', seed {seed}: {why}")]
+    BadBin {
+        path: PathBuf,
+        policy: String,
+        seed: u64,
+        why: String,
+    },
     #[error("{path} lists seed {seed} twice for '{policy}'")]
     SeedTwice {
         path: PathBuf,
@@ -48,12 +57,48 @@ pub enum CompareError {
 #[derive(Debug, Clone, Copy, Deserialize)]
 pub struct RunBin {
     pub seed: u64,
+    /// Objects dropped into tote 1.
+    pub objects: usize,
     pub left: usize,
     pub lost: usize,
     pub attempts: usize,
     pub successes: usize,
     pub arrived: usize,
 }
+
+impl RunBin {
+    /// Why the bin's counts cannot come from a run, if they cannot (they also bound every sum).
+    fn inconsistency(&self) -> Option<String> {
+        if self.objects > MAX_OBJECTS_PER_BIN {
+            Some(format!(
+                "{} objects (at most {MAX_OBJECTS_PER_BIN})",
+                self.objects
+            ))
+        } else if self.left + self.lost > self.objects {
+            Some(format!(
+                "{} left and {} lost of {} objects",
+                self.left, self.lost, self.objects
+            ))
+        } else if self.attempts > MAX_ATTEMPTS_PER_BIN || self.successes > self.attempts {
+            Some(format!(
+                "{} successes in {} attempts",
+                self.successes, self.attempts
+            ))
+        } else if self.arrived > self.successes {
+            Some(format!(
+                "{} arrived of {} successes",
+                self.arrived, self.successes
+            ))
+        } else {
+            None
+        }
+    }
+}
+
+/// Bounds a bin's counts must keep (far above any real bin), so a corrupted file cannot make the
+/// sums or the exact intervals run away.
+const MAX_OBJECTS_PER_BIN: usize = 10_000;
+const MAX_ATTEMPTS_PER_BIN: usize = 1_000_000;
 
 #[derive(Deserialize)]
 struct RunPolicy {
@@ -65,6 +110,10 @@ struct RunPolicy {
 struct RunFile {
     #[serde(default)]
     command_line: String,
+    #[serde(default)]
+    attempts: usize,
+    #[serde(default)]
+    object_set: String,
     policies: Vec<RunPolicy>,
 }
 
@@ -74,6 +123,9 @@ pub struct Run {
     pub path: PathBuf,
     pub policy: String,
     pub command_line: String,
+    /// The attempt budget of each bin and the object set the run dropped.
+    pub attempts: usize,
+    pub object_set: String,
     pub bins: BTreeMap<u64, RunBin>,
 }
 
@@ -109,6 +161,7 @@ impl Run {
                     available: available(),
                 })?,
             None => match report.policies.as_slice() {
+                [] => return Err(CompareError::NoPolicies { path: file.clone() }),
                 [only] => only,
                 _ => {
                     return Err(CompareError::WhichPolicy {
@@ -120,6 +173,14 @@ impl Run {
         };
         let mut bins = BTreeMap::new();
         for b in &chosen.per_bin {
+            if let Some(why) = b.inconsistency() {
+                return Err(CompareError::BadBin {
+                    path: file.clone(),
+                    policy: chosen.policy.clone(),
+                    seed: b.seed,
+                    why,
+                });
+            }
             if bins.insert(b.seed, *b).is_some() {
                 return Err(CompareError::SeedTwice {
                     path: file.clone(),
@@ -132,6 +193,8 @@ impl Run {
             path: file,
             policy: chosen.policy.clone(),
             command_line: report.command_line.clone(),
+            attempts: report.attempts,
+            object_set: report.object_set.clone(),
             bins,
         })
     }
@@ -197,6 +260,8 @@ pub struct Comparison {
     pub lost_p_value: f64,
     /// Seeds only one of the runs has (left out).
     pub unpaired: usize,
+    /// What differs between the runs besides the recipe compared: the attempt budget, the object set.
+    pub differences: Vec<String>,
 }
 
 /// Compares `b` against `a` over the seeds both ran.
@@ -217,6 +282,19 @@ pub fn compare(a: &Run, b: &Run) -> Result<Comparison, CompareError> {
     let (la, lb) = (left(a), left(b));
     let count = |f: fn(f64, f64) -> bool| la.iter().zip(&lb).filter(|(x, y)| f(**x, **y)).count();
     let (side_a, side_b) = (Side::of(a, &seeds), Side::of(b, &seeds));
+    let mut differences = Vec::new();
+    if a.attempts != b.attempts {
+        differences.push(format!(
+            "attempts per bin: A {}, B {}",
+            a.attempts, b.attempts
+        ));
+    }
+    if a.object_set != b.object_set {
+        differences.push(format!(
+            "object set: A {}, B {}",
+            a.object_set, b.object_set
+        ));
+    }
     Ok(Comparison {
         left_b_minus_a: paired_difference(&lb, &la),
         b_fewer: count(|x, y| y < x),
@@ -224,6 +302,7 @@ pub fn compare(a: &Run, b: &Run) -> Result<Comparison, CompareError> {
         b_more: count(|x, y| y > x),
         lost_p_value: equal_rate_p_value(side_a.lost, side_b.lost),
         unpaired: a.bins.len() + b.bins.len() - 2 * seeds.len(),
+        differences,
         a: side_a,
         b: side_b,
         seeds,
@@ -244,9 +323,12 @@ impl Comparison {
         if self.unpaired > 0 {
             let _ = writeln!(
                 out,
-                "- {} bins only one run has are left out",
+                "- left out: {} bin(s) that only one run has",
                 self.unpaired
             );
+        }
+        for d in &self.differences {
+            let _ = writeln!(out, "- the runs differ in more than the recipe: {d}");
         }
         out.push_str(
             "\n| | objects left | lost (95 % interval a bin) | grasp success | transport |\n",
@@ -283,8 +365,13 @@ impl Comparison {
         );
         let _ = writeln!(
             out,
-            "Objects lost, {} against {}: p = {:.2} that both lose at one rate (exact, two-sided).",
-            self.a.lost, self.b.lost, self.lost_p_value,
+            "Objects lost, {} against {}: p = {} that both lose at one rate (exact, two-sided).",
+            self.a.lost,
+            self.b.lost,
+            match self.lost_p_value {
+                p if p < 0.001 => "< 0.001".to_string(),
+                p => format!("{p:.3}"),
+            },
         );
         out
     }
@@ -299,11 +386,14 @@ mod tests {
             path: PathBuf::from(name),
             policy: "oracle".into(),
             command_line: String::new(),
+            attempts: 25,
+            object_set: "assets/objects".into(),
             bins: bins
                 .iter()
                 .map(|&(seed, left, lost)| {
                     let bin = RunBin {
                         seed,
+                        objects: 15,
                         left,
                         lost,
                         attempts: 10,
@@ -330,10 +420,39 @@ mod tests {
         assert!((c.lost_p_value - equal_rate_p_value(1, 3)).abs() < 1e-12);
         assert!((c.a.left_mean - 2.0).abs() < 1e-12);
         assert!(c.markdown().contains("B left fewer in 1 bins"));
+        let mut other_set = b.clone();
+        other_set.object_set = "meshes".into();
+        let differs = compare(&a, &other_set).unwrap().markdown();
+        assert!(
+            differs.contains("object set: A assets/objects, B meshes"),
+            "{differs}"
+        );
         let none = run("c", &[(5, 0, 0)]);
         assert!(matches!(
             compare(&a, &none),
             Err(CompareError::NoCommonBins { .. })
         ));
+    }
+
+    #[test]
+    fn counts_no_run_can_have_are_refused() {
+        let bin = |left, lost, successes, arrived| RunBin {
+            seed: 1,
+            objects: 15,
+            left,
+            lost,
+            attempts: 25,
+            successes,
+            arrived,
+        };
+        assert!(bin(2, 1, 12, 12).inconsistency().is_none());
+        assert!(bin(15, 1, 0, 0).inconsistency().is_some());
+        assert!(bin(0, 0, 26, 0).inconsistency().is_some());
+        assert!(bin(0, 0, 12, 13).inconsistency().is_some());
+        let huge = RunBin {
+            objects: 1 << 40,
+            ..bin(0, 0, 0, 0)
+        };
+        assert!(huge.inconsistency().is_some());
     }
 }
