@@ -9,8 +9,8 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 
 use crate::util::stats::{
-    Interval, SampleSummary, equal_rate_p_value, paired_difference, poisson_rate_interval,
-    wilson_interval,
+    Interval, SampleSummary, equal_rate_p_value, order_counts, paired_difference,
+    poisson_rate_interval, wilson_interval,
 };
 
 /// A run could not be read or compared.
@@ -280,7 +280,7 @@ pub fn compare(a: &Run, b: &Run) -> Result<Comparison, CompareError> {
     }
     let left = |r: &Run| -> Vec<f64> { seeds.iter().map(|s| r.bins[s].left as f64).collect() };
     let (la, lb) = (left(a), left(b));
-    let count = |f: fn(f64, f64) -> bool| la.iter().zip(&lb).filter(|(x, y)| f(**x, **y)).count();
+    let (b_fewer, ties, b_more) = order_counts(&lb, &la);
     let (side_a, side_b) = (Side::of(a, &seeds), Side::of(b, &seeds));
     let mut differences = Vec::new();
     if a.attempts != b.attempts {
@@ -297,9 +297,9 @@ pub fn compare(a: &Run, b: &Run) -> Result<Comparison, CompareError> {
     }
     Ok(Comparison {
         left_b_minus_a: paired_difference(&lb, &la),
-        b_fewer: count(|x, y| y < x),
-        ties: count(|x, y| x == y),
-        b_more: count(|x, y| y > x),
+        b_fewer,
+        ties,
+        b_more,
         lost_p_value: equal_rate_p_value(side_a.lost, side_b.lost),
         unpaired: a.bins.len() + b.bins.len() - 2 * seeds.len(),
         differences,

@@ -120,6 +120,16 @@ pub fn paired_difference(a: &[f64], b: &[f64]) -> SampleSummary {
     summarise(&d)
 }
 
+/// In how many pairs `a[i]` is below, equal to and above `b[i]` (the same bins seen twice).
+pub fn order_counts(a: &[f64], b: &[f64]) -> (usize, usize, usize) {
+    let count = |f: fn(f64, f64) -> bool| a.iter().zip(b).filter(|(x, y)| f(**x, **y)).count();
+    (
+        count(|x, y| x < y),
+        count(|x, y| x == y),
+        count(|x, y| x > y),
+    )
+}
+
 /// The Wilson score 95 % interval of `successes` out of `trials` (0 trials: `[0, 1]`).
 pub fn wilson_interval(successes: usize, trials: usize) -> Interval {
     if trials == 0 {
@@ -241,6 +251,14 @@ mod tests {
         assert!(close(d.se, 0.645_497, 1e-6), "{d:?}");
         assert!(close(d.ci95.lo, -0.553_97, 1e-4), "{d:?}");
         assert!(close(d.ci95.hi, 3.553_97, 1e-4), "{d:?}");
+    }
+
+    #[test]
+    fn order_counts_by_hand() {
+        assert_eq!(
+            order_counts(&[1.0, 2.0, 3.0, 3.0], &[2.0, 2.0, 1.0, 0.0]),
+            (1, 1, 2)
+        );
     }
 
     #[test]

@@ -12,7 +12,7 @@ use crate::policy::PolicySpec;
 use crate::sim::Sim;
 use crate::util::fs::{file_hash, write_atomic};
 use crate::util::stats::{
-    Interval, paired_difference, poisson_rate_interval, summarise, wilson_interval,
+    Interval, order_counts, paired_difference, poisson_rate_interval, summarise, wilson_interval,
 };
 
 pub const JSON_FILE: &str = "clutter.json";
@@ -257,17 +257,16 @@ impl PairedDifference {
         let left = |r: &PolicyResult| r.per_bin.iter().map(|b| b.left as f64).collect::<Vec<_>>();
         let (la, lb) = (left(a), left(b));
         let d = paired_difference(&la, &lb);
-        let count =
-            |f: fn(f64, f64) -> bool| la.iter().zip(&lb).filter(|(x, y)| f(**x, **y)).count();
+        let (a_better, ties, b_better) = order_counts(&la, &lb);
         Self {
             a: a.policy.clone(),
             b: b.policy.clone(),
             left_diff_mean: d.mean,
             left_diff_se: d.se,
             left_diff_ci95: d.ci95,
-            a_better: count(|x, y| x < y),
-            ties: count(|x, y| x == y),
-            b_better: count(|x, y| x > y),
+            a_better,
+            ties,
+            b_better,
         }
     }
 }
