@@ -54,6 +54,8 @@ pub struct SpawnReport {
 pub enum SimError {
     #[error("object '{name}' is not among the loaded models ({known})")]
     UnknownObject { name: String, known: String },
+    #[error("there is no object {index} (the scene has {known})")]
+    NoSuchObject { index: usize, known: usize },
     #[error("the robot model has no link '{0}'")]
     MissingLink(String),
     #[error(transparent)]
@@ -410,6 +412,18 @@ impl Sim {
             .get(o.body)
             .map(|b| convert::to_isometry(b.position()))
             .unwrap_or_else(Isometry3::identity)
+    }
+
+    /// Puts object `index` at `pose` (world), at rest: for scenes set up by hand (tests, debugging).
+    pub fn set_object_pose(&mut self, index: usize, pose: &Isometry3<f64>) -> Result<(), SimError> {
+        let known = self.objects.len();
+        let body = (self.objects.get(index).map(|o| o.body))
+            .and_then(|b| self.world.bodies.get_mut(b))
+            .ok_or(SimError::NoSuchObject { index, known })?;
+        body.set_position(convert::pose(pose), true);
+        body.set_linvel(Default::default(), true);
+        body.set_angvel(Default::default(), true);
+        Ok(())
     }
 
     pub fn object_position(&self, o: &SimObject) -> Point3<f64> {

@@ -84,6 +84,14 @@ pub struct PhysicsParams {
     /// The descent stops where the hand presses objects down harder than this (N), as the UR5's
     /// force limit stops the arm: a kinematic arm would otherwise drive an object into the floor.
     pub descent_force_limit_n: f64,
+    /// After the release over tote 2 the hand checks that it is empty, as a wrist load reading
+    /// would: an object still resting on the gripper or the arm with more than this (N, its
+    /// weight; 0.1 N is 10 g), hung on a finger or riding on another, is tilted off before the swing
+    /// home, which threw such objects out of the totes.
+    pub place_empty_load_n: f64,
+    /// How far that shake tilts the hand (rad, about the closing axis through the tool tip, once
+    /// each way; 0: no shake).
+    pub shake_tilt_rad: f64,
     /// Angular damping of objects (1/s), standing in for rolling resistance.
     pub object_angular_damping_per_s: f32,
     /// An object is at rest below this speed (m/s).
@@ -128,6 +136,8 @@ impl Default for PhysicsParams {
             lift_inward_m: 0.1,
             lift_straight_m: 0.1,
             descent_force_limit_n: 150.0,
+            place_empty_load_n: 0.1,
+            shake_tilt_rad: 1.5,
             object_angular_damping_per_s: 2.0,
             rest_linear_m_s: 0.01,
             rest_angular_rad_s: 0.1,

@@ -20,6 +20,8 @@ pub const APPROACH_HEIGHT_M: f64 = 0.3;
 pub const HELD_HEIGHT_M: f64 = 0.3;
 /// Fully closed below this opening (m).
 pub const CLOSED_OPENING_M: f64 = 0.002;
+/// Tilts of an open hand that still carries something after the release (one each way).
+const MAX_SHAKES: u32 = 2;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -32,6 +34,8 @@ pub enum Phase {
     GoHome,
     MoveToPlace,
     Release,
+    /// Tilting off an object that stayed on the open hand after the release.
+    ShakeOff,
     Return,
 }
 
@@ -94,6 +98,8 @@ pub struct Task {
     /// What was still between the pads once the jaw had opened fully (a wedged object).
     held_after_open: Option<usize>,
     unreachable: Option<Unreachable>,
+    /// Tilts done to shake off what stayed on the open hand.
+    shakes: u32,
 }
 
 /// World pose of the flange that puts the tool tip at `tip` with the fingers closing along `yaw_rad`.
@@ -112,6 +118,22 @@ pub fn flange_for_tool_tip(
         Translation3::new(tip.x, tip.y, tip.z + tool_tip_m),
         rotation,
     )
+}
+
+/// `world_from_flange` turned by `angle_rad` about the fingers' closing axis (the flange's x) through
+/// the tool tip, `tool_tip_m` below the flange: the pads swing sideways while the tip stays put.
+fn tilted_about_tool_tip(
+    world_from_flange: &Isometry3<f64>,
+    angle_rad: f64,
+    tool_tip_m: f64,
+) -> Isometry3<f64> {
+    let axis = world_from_flange.rotation * Vector3::x_axis();
+    let tip = world_from_flange * nalgebra::Point3::new(0.0, 0.0, tool_tip_m);
+    let turn = UnitQuaternion::from_axis_angle(&axis, angle_rad);
+    let about_tip = Translation3::from(tip.coords)
+        * Isometry3::from_parts(Translation3::identity(), turn)
+        * Translation3::from(-tip.coords);
+    about_tip * world_from_flange
 }
 
 /// The lift's move toward the middle of tote 1 from above `tip` (world, floor plane): at most
@@ -280,6 +302,7 @@ impl Task {
             held_at_start: None,
             held_after_open: None,
             unreachable: None,
+            shakes: 0,
         }
     }
 
@@ -384,6 +407,11 @@ impl Task {
                     self.segments
                         .push_back((Phase::GoHome, Segment::Joints(home)));
                 }
+                Phase::Release | Phase::ShakeOff
+                    if matches!(self.segments.front(), Some((Phase::Return, _))) =>
+                {
+                    self.shake_off_what_stays(sim);
+                }
                 _ => {}
             }
         }
@@ -424,6 +452,44 @@ impl Task {
         }
         if let Segment::Line { to, .. } = self.segments[first].1 {
             self.segments[first].1 = Segment::line(here, to, sim.physics());
+        }
+    }
+
+    /// Before the swing home from tote 2: if the open hand still carries something (an object hung
+    /// on a finger or riding on another: the swing home threw those out of the totes), tilts it off,
+    /// once each way; what still stays goes home at the carry's speed and drops into tote 1 at the
+    /// next open.
+    fn shake_off_what_stays(&mut self, sim: &Sim) {
+        let physics = sim.physics();
+        let load_n = sim.vertical_push_on_objects_n();
+        if load_n <= physics.place_empty_load_n {
+            return;
+        }
+        tracing::debug!(
+            load_n,
+            shakes = self.shakes,
+            "the open hand still carries something"
+        );
+        let joints = sim.arm_joints();
+        let here = ur5::world_from_flange(&joints);
+        let sign = if self.shakes % 2 == 0 { 1.0 } else { -1.0 };
+        let tilted = tilted_about_tool_tip(&here, sign * physics.shake_tilt_rad, sim.tool_tip_m());
+        if self.shakes < MAX_SHAKES
+            && physics.shake_tilt_rad > 0.0
+            && solve(&tilted, &joints).is_ok()
+        {
+            self.segments
+                .push_front((Phase::ShakeOff, Segment::line(tilted, here, physics)));
+            self.segments
+                .push_front((Phase::ShakeOff, Segment::line(here, tilted, physics)));
+            self.shakes += 1;
+        } else if let Some((Phase::Return, Segment::Joints(_))) = self.segments.front() {
+            self.segments[0].1 = Segment::Joints(JointMove::new(
+                joints,
+                ur5::HOME_JOINTS_RAD,
+                physics.carry_speed_rad_s,
+                physics.carry_acceleration_rad_s2,
+            ));
         }
     }
 
@@ -573,6 +639,27 @@ impl Sim {
 mod tests {
     use super::*;
     use nalgebra::Point3;
+
+    #[test]
+    fn the_shake_turns_the_hand_about_its_closing_axis_through_the_tool_tip() {
+        // Fingers closing along world y, the tip 0.15 m below a flange at (-0.5, 0, 0.83).
+        let tip = Point3::new(-0.5, 0.0, 0.68);
+        let flange = flange_for_tool_tip(&tip, std::f64::consts::FRAC_PI_2, 0.15);
+        let tilted = tilted_about_tool_tip(&flange, 0.5, 0.15);
+        let tilted_tip = tilted * Point3::new(0.0, 0.0, 0.15);
+        assert!((tilted_tip - tip).norm() < 1e-12, "{tilted_tip}");
+        // The closing axis stays; the approach axis (flange z, down) leans 0.5 rad off the vertical.
+        let closing = tilted.rotation * Vector3::x();
+        assert!((closing - Vector3::y()).norm() < 1e-12, "{closing}");
+        let approach = tilted.rotation * Vector3::z();
+        assert!((approach.dot(&-Vector3::z()) - 0.5f64.cos()).abs() < 1e-12);
+        // The flange swings 0.15 sin(0.5) m sideways, across the closing axis.
+        let d = tilted.translation.vector - flange.translation.vector;
+        assert!(
+            (d.x.abs() - 0.15 * 0.5f64.sin()).abs() < 1e-12 && d.y.abs() < 1e-12,
+            "{d}"
+        );
+    }
 
     #[test]
     fn the_lift_moves_toward_the_middle_of_tote_1_and_never_past_it() {

@@ -13,6 +13,7 @@ mod sim_determinism;
 mod sim_grasp_bad_input;
 mod sim_grip_fails_where_friction_cannot_hold;
 mod sim_oracle_grasp_and_place;
+mod sim_place_tilts_off_what_stays_on_the_hand;
 mod sim_regrasp_releases_what_it_held;
 mod sim_settling_fifteen_objects;
 mod sim_task_steps_through_phases;
