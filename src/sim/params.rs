@@ -34,7 +34,10 @@ pub struct PhysicsParams {
     /// Finger position servo stiffness (N/m); with the force limit it closes at a bounded speed
     /// and grips at `grip_force_n`.
     pub finger_servo_stiffness_n_m: f32,
-    /// Finger position servo damping (N s/m).
+    /// Finger position servo damping (N s/m): 400 is twice critical for a 0.2 kg finger on the
+    /// 50 000 N/m servo, so a finger does not ring against what it squeezes, as a 2F-85's geared,
+    /// non-backdrivable finger does not (at 100 the pads' force on a 20 g berry swung between 25
+    /// and 125 N from step to step until the hold let go).
     pub finger_servo_damping_n_s_m: f32,
     /// The fingers count as blocked once they lag the closing sweep by this much (m).
     pub finger_stall_lag_m: f64,
@@ -118,7 +121,7 @@ impl Default for PhysicsParams {
             finger_speed_m_s: 0.1,
             grip_force_n: 70.0,
             finger_servo_stiffness_n_m: 50_000.0,
-            finger_servo_damping_n_s_m: 100.0,
+            finger_servo_damping_n_s_m: 400.0,
             finger_stall_lag_m: 0.003,
             linkage_stiffness_n_m: 5_000.0,
             linkage_damping_n_s_m: 0.0,
