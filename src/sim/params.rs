@@ -330,7 +330,7 @@ mod tests {
 
     #[test]
     fn every_field_has_a_key_and_defaults_override_nothing() {
-        assert_eq!(PhysicsParams::keys().len(), 33);
+        assert_eq!(PhysicsParams::keys().len(), 35);
         assert!(PhysicsParams::default().overrides().is_empty());
     }
 }
