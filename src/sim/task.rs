@@ -472,7 +472,11 @@ impl Task {
         );
         let joints = sim.arm_joints();
         let here = ur5::world_from_flange(&joints);
-        let sign = if self.shakes.is_multiple_of(2) { 1.0 } else { -1.0 };
+        let sign = if self.shakes.is_multiple_of(2) {
+            1.0
+        } else {
+            -1.0
+        };
         let tilted = tilted_about_tool_tip(&here, sign * physics.shake_tilt_rad, sim.tool_tip_m());
         if self.shakes < MAX_SHAKES
             && physics.shake_tilt_rad > 0.0
