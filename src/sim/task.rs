@@ -22,6 +22,8 @@ pub const HELD_HEIGHT_M: f64 = 0.3;
 pub const CLOSED_OPENING_M: f64 = 0.002;
 /// Tilts of an open hand that still carries something after the release (one each way).
 const MAX_SHAKES: u32 = 2;
+/// The wait after a tilt before the hand looks again (s): what slid off has left the hand by then.
+const SHAKE_SETTLE_S: f64 = 0.25;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -121,7 +123,7 @@ pub fn flange_for_tool_tip(
 }
 
 /// `world_from_flange` turned by `angle_rad` about the fingers' closing axis (the flange's x) through
-/// the tool tip, `tool_tip_m` below the flange: the pads swing sideways while the tip stays put.
+/// the tool tip, `tool_tip_m` below the flange: the pads swing sideways, the tip ends where it was.
 fn tilted_about_tool_tip(
     world_from_flange: &Isometry3<f64>,
     angle_rad: f64,
@@ -457,8 +459,8 @@ impl Task {
 
     /// Before the swing home from tote 2: if the open hand still carries something (an object hung
     /// on a finger or riding on another: the swing home threw those out of the totes), tilts it off,
-    /// once each way; what still stays goes home at the carry's speed and drops into tote 1 at the
-    /// next open.
+    /// once each way, at the carry's joint speed, and waits for what fell; what still stays goes
+    /// home at the carry's speed instead of being thrown.
     fn shake_off_what_stays(&mut self, sim: &Sim) {
         let physics = sim.physics();
         let load_n = sim.vertical_push_on_objects_n();
@@ -471,29 +473,38 @@ impl Task {
             "the open hand still carries something"
         );
         let joints = sim.arm_joints();
-        let here = ur5::world_from_flange(&joints);
+        let (speed, acceleration) = (physics.carry_speed_rad_s, physics.carry_acceleration_rad_s2);
         let sign = if self.shakes.is_multiple_of(2) {
             1.0
         } else {
             -1.0
         };
+        let here = ur5::world_from_flange(&joints);
         let tilted = tilted_about_tool_tip(&here, sign * physics.shake_tilt_rad, sim.tool_tip_m());
-        if self.shakes < MAX_SHAKES
-            && physics.shake_tilt_rad > 0.0
-            && solve(&tilted, &joints).is_ok()
-        {
-            self.segments
-                .push_front((Phase::ShakeOff, Segment::line(tilted, here, physics)));
-            self.segments
-                .push_front((Phase::ShakeOff, Segment::line(here, tilted, physics)));
-            self.shakes += 1;
-        } else if let Some((Phase::Return, Segment::Joints(_))) = self.segments.front() {
-            self.segments[0].1 = Segment::Joints(JointMove::new(
-                joints,
-                ur5::HOME_JOINTS_RAD,
-                physics.carry_speed_rad_s,
-                physics.carry_acceleration_rad_s2,
-            ));
+        let tilted_joints = solve(&tilted, &joints).ok();
+        match tilted_joints {
+            Some(tilted_joints) if self.shakes < MAX_SHAKES && physics.shake_tilt_rad > 0.0 => {
+                // Pushed to the front in reverse: tilt, back, wait, then look again.
+                let legs = [
+                    Segment::Joints(JointMove::new(joints, tilted_joints, speed, acceleration)),
+                    Segment::Joints(JointMove::new(tilted_joints, joints, speed, acceleration)),
+                    Segment::Hold { s: SHAKE_SETTLE_S },
+                ];
+                for leg in legs.into_iter().rev() {
+                    self.segments.push_front((Phase::ShakeOff, leg));
+                }
+                self.shakes += 1;
+            }
+            _ => {
+                if let Some((Phase::Return, Segment::Joints(_))) = self.segments.front() {
+                    self.segments[0].1 = Segment::Joints(JointMove::new(
+                        joints,
+                        ur5::HOME_JOINTS_RAD,
+                        speed,
+                        acceleration,
+                    ));
+                }
+            }
         }
     }
 
