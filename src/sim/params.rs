@@ -87,10 +87,10 @@ pub struct PhysicsParams {
     /// The descent stops where the hand presses objects down harder than this (N), as the UR5's
     /// force limit stops the arm: a kinematic arm would otherwise drive an object into the floor.
     pub descent_force_limit_n: f64,
-    /// After the release over tote 2 the hand checks that it is empty, as a wrist load reading
-    /// would: an object still resting on the gripper or the arm with more than this (N, its
-    /// weight; 0.1 N is 10 g), hung on a finger or riding on another, is tilted off before the swing
-    /// home, which threw such objects out of the totes.
+    /// After the release over tote 2 the hand checks that it is empty: an object still pressing
+    /// down on the gripper or the arm with more than this (N, its weight; 0.1 N is 10 g), hung on a
+    /// finger or riding on another, or one still between the open pads, is tilted off before the
+    /// swing home, which threw such objects out of the totes.
     pub place_empty_load_n: f64,
     /// How far that shake tilts the hand (rad, about the closing axis through the tool tip, once
     /// each way; 0: no shake).

@@ -458,17 +458,22 @@ impl Task {
     }
 
     /// Before the swing home from tote 2: if the open hand still carries something (an object hung
-    /// on a finger or riding on another: the swing home threw those out of the totes), tilts it off,
+    /// on a finger, riding on another or wedged between the pads: the swing home threw those out of
+    /// the totes), tilts it off,
     /// once each way, at the carry's joint speed, and waits for what fell; what still stays goes
     /// home at the carry's speed instead of being thrown.
     fn shake_off_what_stays(&mut self, sim: &Sim) {
         let physics = sim.physics();
         let load_n = sim.vertical_push_on_objects_n();
-        if load_n <= physics.place_empty_load_n {
+        // An object wedged between the open pads can hang on their friction alone, which presses
+        // no load down on the hand.
+        let wedged = sim.object_between_pads();
+        if load_n <= physics.place_empty_load_n && wedged.is_none() {
             return;
         }
         tracing::debug!(
             load_n,
+            ?wedged,
             shakes = self.shakes,
             "the open hand still carries something"
         );
