@@ -132,10 +132,7 @@ fn tilted_about_tool_tip(
     let axis = world_from_flange.rotation * Vector3::x_axis();
     let tip = world_from_flange * nalgebra::Point3::new(0.0, 0.0, tool_tip_m);
     let turn = UnitQuaternion::from_axis_angle(&axis, angle_rad);
-    let about_tip = Translation3::from(tip.coords)
-        * Isometry3::from_parts(Translation3::identity(), turn)
-        * Translation3::from(-tip.coords);
-    about_tip * world_from_flange
+    Isometry3::rotation_wrt_point(turn, tip) * world_from_flange
 }
 
 /// The lift's move toward the middle of tote 1 from above `tip` (world, floor plane): at most
@@ -459,9 +456,8 @@ impl Task {
 
     /// Before the swing home from tote 2: if the open hand still carries something (an object hung
     /// on a finger, riding on another or wedged between the pads: the swing home threw those out of
-    /// the totes), tilts it off,
-    /// once each way, at the carry's joint speed, and waits for what fell; what still stays goes
-    /// home at the carry's speed instead of being thrown.
+    /// the totes), tilts it off, once each way, at the carry's joint speed, and waits for what fell;
+    /// what still stays goes home at the carry's speed instead of being thrown.
     fn shake_off_what_stays(&mut self, sim: &Sim) {
         let physics = sim.physics();
         let load_n = sim.vertical_push_on_objects_n();
@@ -484,11 +480,20 @@ impl Task {
         } else {
             -1.0
         };
-        let here = ur5::world_from_flange(&joints);
-        let tilted = tilted_about_tool_tip(&here, sign * physics.shake_tilt_rad, sim.tool_tip_m());
-        let tilted_joints = solve(&tilted, &joints).ok();
+        // The tilted pose is solved only while tilts are left.
+        let tilted_joints = (self.shakes < MAX_SHAKES && physics.shake_tilt_rad > 0.0)
+            .then(|| {
+                let here = ur5::world_from_flange(&joints);
+                let angle_rad = sign * physics.shake_tilt_rad;
+                solve(
+                    &tilted_about_tool_tip(&here, angle_rad, sim.tool_tip_m()),
+                    &joints,
+                )
+                .ok()
+            })
+            .flatten();
         match tilted_joints {
-            Some(tilted_joints) if self.shakes < MAX_SHAKES && physics.shake_tilt_rad > 0.0 => {
+            Some(tilted_joints) => {
                 // Pushed to the front in reverse: tilt, back, wait, then look again.
                 let legs = [
                     Segment::Joints(JointMove::new(joints, tilted_joints, speed, acceleration)),
